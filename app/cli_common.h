@@ -1,0 +1,25 @@
+// Helpers shared by the subcommands: parameter assembly, errors, JSON numbers.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sticky/learning/params.h"
+
+namespace sticky::app {
+
+/// Bad input from the user (a file, a value): reported in one line, exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// base, then the --params file, then the --set NAME=VALUE pairs (variant first), validated.
+learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::string& params_file,
+                                       const std::vector<std::string>& sets);
+
+/// The parameter table as text for --help.
+std::string ParamHelp();
+
+}  // namespace sticky::app

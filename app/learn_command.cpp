@@ -1,0 +1,150 @@
+#include "learn_command.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.h"
+#include "sticky/io/trajectory.h"
+#include "sticky/learning/evaluate.h"
+#include "sticky/learning/learner.h"
+
+namespace sticky::app {
+
+void AddLearnCommand(CLI::App& app, LearnOptions& opt) {
+  auto* cmd = app.add_subcommand("learn", "Stream a recorded trajectory (CSV t,x,y,z) through the learner");
+  cmd->add_option("--input", opt.input, "CSV with a header containing t,x,y,z (s, m, robot frame)")
+      ->required();
+  cmd->add_option("--horizon", opt.horizon, "samples predicted after each sample")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--predictions", opt.predictions, "write step,t,h,x,y,z,matched rows here");
+  cmd->add_option("--set", opt.sets, "NAME=VALUE, a learner parameter (repeatable)");
+  cmd->add_option("--params", opt.params_file, "TOML file of NAME = VALUE parameters")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--rate", opt.rate, "learner rate, Hz (input is resampled to it)")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--load-memory", opt.load_memory, "start from a saved learner state")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--save-memory", opt.save_memory, "save the learner state at the end");
+  auto* gen = cmd->add_option("--generate", opt.generate,
+                              "after the input, feed predictions back for SECONDS (Fig. 5)")
+                  ->check(CLI::Range(0.0, 1e6));
+  auto* gen_out = cmd->add_option("--generated", opt.generated, "write the generated t,x,y,z here");
+  gen->needs(gen_out);
+  gen_out->needs(gen);
+  cmd->footer(ParamHelp());
+}
+
+
+int RunLearn(const LearnOptions& opt) {
+  using learning::Learner;
+  // the learner: a saved one, or fresh, with the parameters given
+  std::optional<Learner> learner;
+  if (!opt.load_memory.empty()) {
+    try {
+      learner.emplace(learning::LearnerParams{});
+      learner->Load(opt.load_memory);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+    const auto params = AssembleParams(learner->params(), opt.params_file, opt.sets);
+    try {
+      learner->SetParams(params);
+    } catch (const learning::ParamError& e) {
+      throw UsageError(std::string(e.what()) + " (loaded from " + opt.load_memory + ")");
+    }
+  } else {
+    learner.emplace(AssembleParams({}, opt.params_file, opt.sets));
+  }
+
+  io::Trajectory input;
+  try {
+    input = io::Resample(io::ReadTrajectoryCsv(opt.input), opt.rate);
+  } catch (const io::InputError& e) {
+    throw UsageError(e.what());
+  }
+  std::cerr << "learn: " << input.size() << " samples at " << opt.rate << " Hz from " << opt.input
+            << ", variant " << learner->params().Get("variant") << "\n";
+
+  // outputs are written under temporary names and renamed only when complete
+  std::unique_ptr<io::AtomicFile> pred_file;
+  if (!opt.predictions.empty()) {
+    pred_file = std::make_unique<io::AtomicFile>(opt.predictions);
+    pred_file->Write("step,t,h,x,y,z,matched\n");
+  }
+  const double dt = 1.0 / opt.rate;
+  const double t0 = input.t.front();
+  learning::StreamOptions so;
+  so.horizon = opt.horizon;
+  so.scored.clear();
+  for (int h : {1, 5, 10})
+    if (h <= opt.horizon) so.scored.push_back(h);
+  so.time = true;
+  std::string rows;
+  if (pred_file) {
+    so.on_prediction = [&](size_t step, int h, const learning::Prediction& p) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%zu,%.6f,%d,%.9g,%.9g,%.9g,%d\n", step,
+                    t0 + static_cast<double>(step + static_cast<size_t>(h)) * dt, h, p.p.x(),
+                    p.p.y(), p.p.z(), p.matched ? 1 : 0);
+      rows += buf;
+      if (rows.size() > (1u << 20)) {
+        pred_file->Write(rows);
+        rows.clear();
+      }
+    };
+  }
+  const auto res = learning::Stream(*learner, input.p, so);
+  if (pred_file) {
+    pred_file->Write(rows);
+    pred_file->Commit();
+  }
+
+  size_t generated = 0;
+  if (!opt.generated.empty()) {
+    const auto count = static_cast<size_t>(std::llround(opt.generate * opt.rate));
+    const auto gen = learning::Generate(*learner, count);
+    generated = gen.size();
+    io::AtomicFile f(opt.generated);
+    std::string text = "t,x,y,z\n";
+    const double t_end = t0 + static_cast<double>(input.size() - 1) * dt;
+    for (size_t k = 0; k < gen.size(); ++k) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "%.6f,%.9g,%.9g,%.9g\n",
+                    t_end + static_cast<double>(k + 1) * dt, gen[k].x(), gen[k].y(), gen[k].z());
+      text += buf;
+    }
+    f.Write(text);
+    f.Commit();
+  }
+  if (!opt.save_memory.empty()) learner->Save(opt.save_memory);
+
+  nlohmann::ordered_json j;
+  const auto& st = learner->stats();
+  j["samples"] = res.samples;
+  j["prototypes"] = learner->memory().Size();
+  j["matched_fraction"] = res.MatchedFraction();
+  j["us_per_sample"] = {{"median", learning::Quantile(res.sample_us, 0.5)},
+                        {"p99", learning::Quantile(res.sample_us, 0.99)}};
+  j["memory_bytes"] = learner->MemoryBytes();
+  nlohmann::ordered_json err = nlohmann::ordered_json::object();
+  for (int h : so.scored)
+    if (res.error_count.count(h) && res.error_count.at(h) > 0) err[std::to_string(h)] = res.MeanError(h);
+  j["error_m"] = err;
+  j["variant"] = learner->params().Get("variant");
+  j["inserted"] = st.inserted;
+  j["blended"] = st.blended;
+  j["deleted"] = learner->memory().Deletions();
+  j["outside"] = st.outside;
+  j["generated_samples"] = generated;
+  std::cout << j.dump() << std::endl;
+  return 0;
+}
+
+}  // namespace sticky::app

@@ -1,0 +1,45 @@
+// sticky-hands: one program, one subcommand per job.
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "demo_command.h"
+#include "learn_command.h"
+
+int main(int argc, char** argv) {
+  using namespace sticky::app;
+  CLI::App app{"sticky-hands: a humanoid robot that learns to play Tai Chi sticky hands"};
+  app.require_subcommand(1);
+  LearnOptions learn;
+  DemoOptions demo;
+  AddLearnCommand(app, learn);
+  AddDemoCommand(app, demo);
+  auto* params = app.add_subcommand("params", "List the learner parameters, ranges and defaults");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "sticky-hands: error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    if (app.got_subcommand("learn")) return RunLearn(learn);
+    if (app.got_subcommand("demo")) return RunDemo(demo);
+    if (params->parsed()) {
+      std::cout << ParamHelp();
+      return 0;
+    }
+  } catch (const UsageError& e) {
+    std::cerr << "sticky-hands: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "sticky-hands: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,60 @@
+// Hand trajectories as CSV files (`t,x,y,z`), resampling, and writing files safely.
+#pragma once
+
+#include <cstdio>
+#include <stdexcept>
+#include <string_view>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace sticky::io {
+
+/// A malformed input: the message names the file, the line and the problem.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Trajectory {
+  std::vector<double> t;           ///< seconds, strictly increasing
+  std::vector<Eigen::Vector3d> p;  ///< metres
+  size_t size() const { return t.size(); }
+};
+
+/// Reads a CSV whose header holds the columns t, x, y, z (others ignored, any order).
+/// Throws InputError for a missing file or column, a non-numeric, NaN or infinite value,
+/// a short row, or time that does not increase.
+Trajectory ReadTrajectoryCsv(const std::string& path);
+
+/// Parses CSV text (what ReadTrajectoryCsv reads); `name` is used in messages.
+Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name);
+
+/// Linear resampling to `rate` Hz from the first time on. A trajectory already sampled at
+/// that rate (every step within 1e-6 s of 1/rate) is returned unchanged.
+Trajectory Resample(const Trajectory& in, double rate);
+
+/// A file written under a temporary name and renamed into place by Commit(); destroyed
+/// without Commit() (an error on the way) it removes the temporary and leaves path untouched.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  void Write(std::string_view data);
+  /// Flushes, closes and renames; throws std::runtime_error on failure.
+  void Commit();
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* f_ = nullptr;
+  bool failed_ = false;
+};
+
+/// Writes content to path through a temporary file in the same folder and a rename, so that
+/// a reader never sees a partial file and an existing file is replaced only on success.
+void WriteFileAtomic(const std::string& path, const std::string& content);
+
+}  // namespace sticky::io

@@ -1,0 +1,175 @@
+// Prototype memory: the voxel array with nearest-first search (sec 2.2) and the
+// reinforcement-ordered deletion heap (sec 2.3, eq 14).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sticky/learning/params.h"
+#include "sticky/learning/prototype.h"
+
+namespace sticky::learning {
+
+inline constexpr uint32_t kNone = 0xFFFFFFFFu;
+
+/// One entry of the pre-sorted voxel offset list: (dx, dy, dz) and the minimum distance
+/// d_k (m) between any point of a voxel and any point of the voxel so offset.
+struct VoxelOffset {
+  int dx, dy, dz;
+  double dk;
+};
+
+/// All offsets with d_k <= bound, sorted by d_k (ties in a fixed order); first (0,0,0,0).
+std::vector<VoxelOffset> MakeOffsetList(double voxel, double bound);
+
+/// The metric of eqs 8-11 with bounds (M_p, M_a), evaluated without acos/cos where M_a is
+/// pi / 2^(k+1) (double-angle identities), exactly as the voxel search and brute force do.
+class Metric {
+ public:
+  Metric(double mp, double ma);
+  /// d for a position difference squared and the cosine of the angle between unit directions.
+  float operator()(float dist_sq, float cos_theta) const;
+  double mp() const { return mp_; }
+
+ private:
+  double mp_, ma_;
+  float inv_mp_;
+  int doublings_;  ///< -1: general M_a, use acos/cos
+  float factor_;   ///< pi / (2 M_a)
+};
+
+/// What a search found, and what it cost.
+struct SearchResult {
+  uint32_t slot = kNone;  ///< best prototype with d <= 1, or kNone
+  float d = 0.0f;
+  int voxels = 0;         ///< offset-list entries visited
+  int compared = 0;       ///< prototypes whose distance was computed
+  bool cut = false;       ///< the budget ended the search before it terminated by itself
+  bool found() const { return slot != kNone; }
+};
+
+/// A stored prototype, widened to double (the memory keeps it in single precision).
+struct StoredPrototype {
+  Prototype proto;
+  uint32_t blends = 0;     ///< blend count n (a fresh prototype: 0)
+  uint64_t deletion = 0;   ///< deletion index (clock units)
+};
+
+/// Which search: the prediction bounds (M_p, M_a) or the merge bounds (M*_p, M*_a).
+enum class Bounds { kPredict, kMerge };
+
+class PrototypeMemory {
+ public:
+  explicit PrototypeMemory(const LearnerParams& params);
+
+  /// Nearest prototype under the metric for the query (position p, unit direction u),
+  /// visiting voxels nearest-first and stopping early; budget 0 = unlimited voxels.
+  SearchResult Search(const Vec3& p, const Vec3& u, Bounds bounds, int budget) const;
+  /// The same answer by comparing every stored prototype (for tests and benchmarks).
+  SearchResult BruteForce(const Vec3& p, const Vec3& u, Bounds bounds) const;
+
+  /// True if p lies inside the cube (only such prototypes are stored).
+  bool Inside(const Vec3& p) const;
+  /// Stores a new prototype with the given deletion index; when the memory is full the
+  /// prototype with the smallest deletion index is deleted first. Returns the slot, or kNone
+  /// if p lies outside the cube.
+  uint32_t Insert(const Prototype& proto, uint64_t deletion);
+  /// Replaces a stored prototype's values (after a blend), moving it to its new voxel and
+  /// repositioning it in the heap.
+  void Update(uint32_t slot, const Prototype& proto, uint32_t blends, uint64_t deletion);
+
+  /// The prototype in slot, widened to double (as used by prediction and blending).
+  StoredPrototype Get(uint32_t slot) const;
+  bool Alive(uint32_t slot) const { return slot < cold_.size() && cold_[slot].heap_pos != kNone; }
+  size_t Size() const { return heap_.size(); }
+  size_t SlotCount() const { return cold_.size(); }
+  uint64_t Deletions() const { return deletions_; }
+  /// The slot at the top of the deletion heap (next to go), or kNone.
+  uint32_t HeapTop() const { return heap_.empty() ? kNone : heap_[0]; }
+  const std::vector<uint32_t>& HeapArray() const { return heap_; }
+  const std::vector<uint32_t>& FreeSlots() const { return free_; }
+  /// Checks the heap order, the heap positions and the voxel lists; false if anything is off.
+  bool CheckInvariants() const;
+
+  size_t GridHeads() const { return heads_.size(); }
+  const std::vector<VoxelOffset>& PredictOffsets() const { return predict_offsets_; }
+  const std::vector<VoxelOffset>& MergeOffsets() const { return merge_offsets_; }
+  /// Bytes allocated by the memory (grid heads, bitmap, prototypes, heap, offset lists).
+  size_t MemoryBytes() const;
+  /// Bytes per stored prototype beyond the grid heads and offset lists (capacity included).
+  static constexpr size_t BytesPerPrototype() {
+    return sizeof(Hot) + sizeof(Cold) + sizeof(uint32_t);
+  }
+
+  /// A slot exactly as stored (single precision), for saving and loading.
+  struct RawSlot {
+    bool alive = false;
+    float f[14] = {};  ///< p, matched direction u, v, a, T (w, x, y, z)
+    uint32_t blends = 0;
+    uint64_t deletion = 0;
+  };
+  std::vector<RawSlot> ExportSlots() const;
+  /// Replaces the whole contents with saved slots, heap order and free list, after checking
+  /// them (finite, inside the cube, a valid heap of exactly the live slots). On failure
+  /// returns false with the reason and leaves the memory unchanged.
+  bool Import(const std::vector<RawSlot>& slots, const std::vector<uint32_t>& heap,
+              const std::vector<uint32_t>& free_slots, uint64_t deletions, std::string* why);
+
+  bool operator==(const PrototypeMemory& o) const;
+
+ private:
+  // search-hot part: position and the direction compared by the metric, and the voxel link
+  struct Hot {
+    float p[3];
+    float u[3];
+    uint32_t next;
+  };
+  // the rest of the prototype
+  struct Cold {
+    float v[3];
+    float a;
+    float q[4];  // w, x, y, z
+    uint32_t blends;
+    uint32_t heap_pos;  // kNone for a free slot
+    uint64_t deletion;
+  };
+
+  uint32_t VoxelOf(const float p[3]) const;
+  void VoxelCoords(const Vec3& p, int c[3]) const;
+  void Link(uint32_t slot);
+  void Unlink(uint32_t slot);
+  void Encode(uint32_t slot, const Prototype& proto);
+  Vec3 MatchDirection(const Prototype& proto) const;
+  void Remove(uint32_t slot);
+  // heap on (deletion, slot)
+  bool Less(uint32_t a, uint32_t b) const;
+  void SiftUp(size_t i);
+  void SiftDown(size_t i);
+  void HeapFix(size_t i);
+  void HeapSet(size_t i, uint32_t slot);
+
+  int grid_;
+  double voxel_, inv_voxel_;
+  Vec3 min_corner_;
+  size_t max_;
+  bool literal_match_;
+  Metric predict_metric_, merge_metric_;
+  std::vector<VoxelOffset> predict_offsets_, merge_offsets_;
+  // the offset lists as the search walks them: linear index step and d_k / M_p
+  struct Step {
+    int dx, dy, dz;
+    int64_t delta;
+    float dk_scaled;
+  };
+  std::vector<Step> predict_steps_, merge_steps_;
+  std::vector<uint32_t> heads_;
+  std::vector<uint64_t> occupied_;  // one bit per voxel
+  std::vector<Hot> hot_;
+  std::vector<Cold> cold_;
+  std::vector<uint32_t> heap_;
+  std::vector<uint32_t> free_;
+  uint64_t deletions_ = 0;
+};
+
+}  // namespace sticky::learning

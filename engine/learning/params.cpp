@@ -1,0 +1,247 @@
+#include "sticky/learning/params.h"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+namespace sticky::learning {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Entry {
+  const char* name;
+  const char* kind;
+  double lo, hi;
+  bool lo_open;
+  const char* doc;
+  double LearnerParams::*real = nullptr;
+  int LearnerParams::*integer = nullptr;
+  bool LearnerParams::*flag = nullptr;
+};
+
+const std::vector<Entry>& Entries() {
+  using P = LearnerParams;
+  static const std::vector<Entry> entries = {
+      {"gp", "real", 0, 1, false, "positional gravity g_p (eq 6)", &P::gp},
+      {"gv", "real", 0, 1, false, "speed blending g_v (eq 7)", &P::gv},
+      {"gd", "real", 0, 1, false, "velocity damping g_d (section 9.5; paper 0)", &P::gd},
+      {"mp", "real", 0, 2, true, "prediction match bound M_p, m", &P::mp},
+      {"ma", "real", 0, kPi, true, "prediction match bound M_a, rad", &P::ma},
+      {"mp_merge", "real", 0, 2, true, "merge bound M*_p, m", &P::mp_merge},
+      {"ma_merge", "real", 0, kPi, true, "merge bound M*_a, rad", &P::ma_merge},
+      {"am", "real", 0, 1000, false, "non-linear averaging A_M (eq 13)", &P::am},
+      {"ag", "real", 0, 100, false, "non-linear averaging A_G (eq 13)", &P::ag},
+      {"dm", "real", 0, 1e9, false, "retention asymptote D_M, samples (eq 14)", &P::dm},
+      {"dg", "real", 0, 100, false, "retention rate D_G (eq 14)", &P::dg},
+      {"dp", "real", 0, 10, false, "retention power D_P (eq 14)", &P::dp},
+      {"voxel", "real", 0.005, 1, false, "voxel side, m", &P::voxel},
+      {"grid", "int", 1, 256, false, "voxels per side of the cube", nullptr, &P::grid},
+      {"center_x", "real", -10, 10, false, "cube centre x, m (robot frame)", &P::center_x},
+      {"center_y", "real", -10, 10, false, "cube centre y, m", &P::center_y},
+      {"center_z", "real", -10, 10, false, "cube centre z, m", &P::center_z},
+      {"smoothing", "int", 1, 32, false, "cyclic smoothing buffer, samples", nullptr,
+       &P::smoothing},
+      {"delay", "int", 0, 100000, false, "delay buffer, samples", nullptr, &P::delay},
+      {"max_prototypes", "int", 1, 10000000, false, "memory bound, prototypes", nullptr,
+       &P::max_prototypes},
+      {"search_budget", "int", 0, 1000000, false, "voxels visited per search, 0 = unlimited",
+       nullptr, &P::search_budget},
+      {"vector_average", "bool", 0, 1, false, "9.1 average velocity vectors, rebuild a and T",
+       nullptr, nullptr, &P::vector_average},
+      {"const_extrapolation", "bool", 0, 1, false, "9.2 extrapolate at constant speed",
+       nullptr, nullptr, &P::const_extrapolation},
+      {"tracker", "bool", 0, 1, false, "9.3 alpha-beta tracker starts query and rollout",
+       nullptr, nullptr, &P::tracker},
+      {"tracker_alpha", "real", 0, 1, true, "tracker position gain", &P::tracker_alpha},
+      {"tracker_beta", "real", 0, 1, false, "tracker velocity gain", &P::tracker_beta},
+      {"bend_scale", "bool", 0, 1, false, "9.4 scale the bend by s_j/|v_i| (keeps curvature)",
+       nullptr, nullptr, &P::bend_scale},
+      {"sg_smoothing", "bool", 0, 1, false, "quadratic smoothing weights (no chord shrink)",
+       nullptr, nullptr, &P::sg_smoothing},
+      {"literal_match", "bool", 0, 1, false, "paper's literal query P'_{j-1}, outgoing velocity",
+       nullptr, nullptr, &P::literal_match},
+  };
+  return entries;
+}
+
+std::string RangeText(const Entry& e) {
+  std::ostringstream os;
+  if (std::string(e.kind) == "bool") return "0 or 1";
+  os << (e.lo_open ? "(" : "[") << e.lo << ", " << e.hi << "]";
+  return os.str();
+}
+
+const Entry* Find(std::string_view name) {
+  for (const auto& e : Entries())
+    if (name == e.name) return &e;
+  return nullptr;
+}
+
+bool ParseDouble(std::string_view s, double& out) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  if (s.empty()) return false;
+  const char* b = s.data();
+  if (*b == '+') ++b;
+  auto [ptr, ec] = std::from_chars(b, s.data() + s.size(), out);
+  return ec == std::errc() && ptr == s.data() + s.size();
+}
+
+void CheckRange(const Entry& e, double v) {
+  const bool ok = std::isfinite(v) && (e.lo_open ? v > e.lo : v >= e.lo) && v <= e.hi;
+  if (!ok) {
+    std::ostringstream os;
+    os << "parameter " << e.name << " = " << v << " is out of range " << RangeText(e);
+    throw ParamError(os.str());
+  }
+}
+
+}  // namespace
+
+void LearnerParams::ApplyVariant(Variant v) {
+  variant = v;
+  const bool improved = v == Variant::kImproved;
+  vector_average = improved;
+  const_extrapolation = improved;
+  tracker = improved;
+  bend_scale = improved;
+  sg_smoothing = improved;
+  literal_match = false;
+  gd = improved ? 0.1 : 0.0;
+}
+
+void LearnerParams::Set(std::string_view name, std::string_view value) {
+  if (name == "variant") {
+    if (value == "paper") {
+      ApplyVariant(Variant::kPaper);
+    } else if (value == "improved") {
+      ApplyVariant(Variant::kImproved);
+    } else {
+      throw ParamError("parameter variant = " + std::string(value) +
+                       " must be paper or improved");
+    }
+    return;
+  }
+  const Entry* e = Find(name);
+  if (!e) throw ParamError("unknown parameter '" + std::string(name) + "'");
+  if (e->flag) {
+    if (value == "1" || value == "true" || value == "on") {
+      this->*(e->flag) = true;
+    } else if (value == "0" || value == "false" || value == "off") {
+      this->*(e->flag) = false;
+    } else {
+      throw ParamError("parameter " + std::string(name) + " = " + std::string(value) +
+                       " must be 0 or 1");
+    }
+    return;
+  }
+  double v = 0;
+  if (!ParseDouble(value, v))
+    throw ParamError("parameter " + std::string(name) + " = '" + std::string(value) +
+                     "' is not a number");
+  CheckRange(*e, v);
+  if (e->integer) {
+    if (v != std::floor(v))
+      throw ParamError("parameter " + std::string(name) + " = " + std::string(value) +
+                       " must be an integer");
+    this->*(e->integer) = static_cast<int>(v);
+  } else {
+    this->*(e->real) = v;
+  }
+}
+
+std::string LearnerParams::Get(std::string_view name) const {
+  if (name == "variant") return variant == Variant::kPaper ? "paper" : "improved";
+  const Entry* e = Find(name);
+  if (!e) throw ParamError("unknown parameter '" + std::string(name) + "'");
+  if (e->flag) return this->*(e->flag) ? "1" : "0";
+  if (e->integer) return std::to_string(this->*(e->integer));
+  char buf[64];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, this->*(e->real));
+  (void)ec;
+  return std::string(buf, ptr);
+}
+
+void LearnerParams::Validate() const {
+  for (const auto& e : Entries()) {
+    if (e.real) CheckRange(e, this->*(e.real));
+    if (e.integer) CheckRange(e, this->*(e.integer));
+  }
+  // the sorted offset list grows with (mp / voxel)^3: keep it to a sane size
+  const double reach = std::ceil(std::max(mp, mp_merge) / voxel) + 1;
+  if (reach > 40)
+    throw ParamError("parameters mp / voxel = " + std::to_string(mp / voxel) +
+                     " give too large a search neighbourhood (at most 39 voxels)");
+}
+
+const std::vector<ParamInfo>& ParamTable() {
+  static const std::vector<ParamInfo> table = [] {
+    std::vector<ParamInfo> t;
+    t.push_back({"variant", "enum", "paper or improved",
+                 "preset of all improvement options (applied first)"});
+    for (const auto& e : Entries()) t.push_back({e.name, e.kind, RangeText(e), e.doc});
+    return t;
+  }();
+  return table;
+}
+
+double BlendDenominator(const LearnerParams& p, double n) {
+  return 1.0 + p.am - p.am / (1.0 + n * p.ag);
+}
+
+double RetentionPeriod(const LearnerParams& p, double n) {
+  return p.dm - p.dm / (1.0 + p.dg * std::pow(n, p.dp));
+}
+
+LearnerParams LoadParamsFile(const std::string& path, LearnerParams base) {
+  toml::table tbl;
+  try {
+    tbl = toml::parse_file(path);
+  } catch (const toml::parse_error& err) {
+    std::ostringstream os;
+    os << path << ":" << err.source().begin.line << ": " << err.description();
+    throw ParamError(os.str());
+  }
+  auto where = [&](const toml::node& n) {
+    return path + ":" + std::to_string(n.source().begin.line) + ": ";
+  };
+  // the variant preset first, whatever its place in the file
+  if (auto* v = tbl.get("variant")) {
+    auto s = v->value<std::string>();
+    if (!s) throw ParamError(where(*v) + "variant must be a string, paper or improved");
+    try {
+      base.Set("variant", *s);
+    } catch (const ParamError& e) {
+      throw ParamError(where(*v) + e.what());
+    }
+  }
+  for (auto&& [key, node] : tbl) {
+    if (key.str() == "variant") continue;
+    std::string text;
+    if (auto b = node.value_exact<bool>()) {
+      text.push_back(*b ? '1' : '0');
+    } else if (auto i = node.value_exact<int64_t>()) {
+      text = std::to_string(*i);
+    } else if (auto d = node.value_exact<double>()) {
+      char buf[64];
+      auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, *d);
+      (void)ec;
+      text.assign(buf, ptr);
+    } else {
+      throw ParamError(where(node) + "parameter " + std::string(key.str()) +
+                       " must be a number or a boolean");
+    }
+    try {
+      base.Set(key.str(), text);
+    } catch (const ParamError& e) {
+      throw ParamError(where(node) + e.what());
+    }
+  }
+  base.Validate();
+  return base;
+}
+
+}  // namespace sticky::learning

@@ -1,0 +1,3 @@
+add_library(sticky_scenarios paths.cpp)
+target_include_directories(sticky_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sticky_scenarios PUBLIC sticky_io Eigen3::Eigen PRIVATE sticky_warnings)
