@@ -33,13 +33,43 @@ TrajectoryState Learner::Start() const {
   return s;
 }
 
-Prediction Learner::Step(const TrajectoryState& s) {
+Vec3 Learner::Capped(const Vec3& step) const {
+  // a guard, not a fix: the paper's speed ratio can grow a step geometrically (section 9.1-9.2);
+  // no step may exceed the cube's side, so values stay finite however long a rollout runs
+  const double limit = params_.grid * params_.voxel;
+  const double n = step.norm();
+  return n > limit ? Vec3(step * (limit / n)) : step;
+}
+
+Prediction Learner::Extrapolate(const TrajectoryState& s) const {
   Prediction out;
   out.p = s.p0;
   if (s.points < 2) return out;
   const Vec3 step = s.p0 - s.p1;
   const double len = step.norm();
-  if (!(len >= kMinStep)) return out;  // at rest: no direction to follow
+  if (!(len >= kMinStep)) return out;
+  // the trajectory's own latest prototype, g_p = 0; the paper's speed ratio a compounds at
+  // every step (9.2), the improved extrapolation keeps the speed and the last bend
+  Vec3 nominal = step;
+  if (s.points >= 3) {
+    if (const auto own = MakePrototype(s.p2, s.p1, s.p0)) {
+      const double speed = params_.const_extrapolation
+                               ? len
+                               : ((1.0 - params_.gv) * own->a + params_.gv) * len;
+      nominal = speed * (own->T * (step / len));
+    }
+  }
+  out.p = s.p0 + Capped(nominal);
+  return out;
+}
+
+Learner::Candidates Learner::Propose(const TrajectoryState& s) {
+  Candidates c;
+  c.extrapolated = Extrapolate(s);
+  if (s.points < 2) return c;
+  const Vec3 step = s.p0 - s.p1;
+  const double len = step.norm();
+  if (!(len >= kMinStep)) return c;  // at rest: no direction to follow
   const Vec3 u = step / len;
 
   // the paper searches with P'_{j-1} (position p'_{j-1}); the project with p'_j
@@ -47,40 +77,40 @@ Prediction Learner::Step(const TrajectoryState& s) {
   const SearchResult r = memory_.Search(query, u, Bounds::kPredict, params_.search_budget);
   ++stats_.searches;
   if (r.cut) ++stats_.cut;
+  if (!r.found()) return c;
 
-  if (r.found()) {
-    const Prototype P = memory_.Get(r.slot).proto;
-    const double vi = P.v.norm();
-    // eq 7: the speed, blended toward the stored speed
-    const double s_j = (1.0 - params_.gv) * P.a * len + params_.gv * vi;
-    // the bend per sample, scaled to keep the curvature when the speed differs (9.4)
-    const Quat T = params_.bend_scale && vi >= kMinStep ? ScaleRotation(P.T, s_j / vi) : P.T;
-    const Vec3 nominal = s_j * (T * u);
-    // eq 6, plus the velocity damping of 9.5
-    out.p = s.p0 + nominal + params_.gp * (P.p - s.p0) + params_.gd * (P.v - nominal);
-    out.matched = true;
-    out.slot = r.slot;
-    out.d = r.d;
-    return out;
-  }
-
-  // extrapolation with the trajectory's own latest prototype, g_p = 0
-  Vec3 nominal = step;
-  if (s.points >= 3) {
-    if (const auto own = MakePrototype(s.p2, s.p1, s.p0)) {
-      const double speed = params_.const_extrapolation
-                               ? len
-                               : ((1.0 - params_.gv) * own->a + params_.gv) * len;
-      nominal = speed * (own->T * u);
-    }
-  }
-  out.p = s.p0 + nominal;
-  return out;
+  const Prototype P = memory_.Get(r.slot).proto;
+  const double vi = P.v.norm();
+  // eq 7: the speed, blended toward the stored speed; g_s damps it further (section 9.5)
+  double s_j = (1.0 - params_.gv) * P.a * len + params_.gv * vi;
+  s_j += params_.gs * (vi - s_j);
+  // the bend per sample, scaled to keep the curvature when the speed differs (9.4)
+  // (capped: near a stop the stored step is tiny and the ratio meaningless)
+  const Quat T = params_.bend_scale && vi >= kMinStep
+                     ? ScaleRotation(P.T, std::min(params_.bend_scale_max, s_j / vi))
+                     : P.T;
+  const Vec3 nominal = s_j * (T * u);
+  // eq 6, plus the direction damping of 9.5: toward the stored direction at the current
+  // speed, so that a path performed faster or slower keeps its own speed
+  const Vec3 toward = vi >= kMinStep ? Vec3(P.v * (s_j / vi)) : nominal;
+  c.from_memory = true;
+  c.remembered.p =
+      s.p0 + Capped(nominal + params_.gp * (P.p - s.p0) + params_.gd * (toward - nominal));
+  c.remembered.matched = true;
+  c.remembered.slot = r.slot;
+  c.remembered.d = r.d;
+  return c;
 }
 
+Prediction Learner::Choose(const Candidates& c) const {
+  return c.from_memory && !veto_ ? c.remembered : c.extrapolated;
+}
+
+Prediction Learner::Step(const TrajectoryState& s) { return Choose(Propose(s)); }
+
 Prediction Learner::PredictNext() {
-  if (!next_) next_ = Step(Start());
-  return *next_;
+  if (!next_) next_ = Propose(Start());
+  return Choose(*next_);
 }
 
 std::vector<Prediction> Learner::Predict(int horizon) {
@@ -115,7 +145,29 @@ bool Learner::Observe(const Vec3& z) {
     return false;
   }
 
-  // tracker: its prediction step is eqs 6-7 themselves, so fed its own prediction it is unchanged
+  // the one-step prediction made for this sample, scored and used by the tracker
+  if (Start().points >= 2) {
+    if (!next_) next_ = Propose(Start());
+    const Candidates cand = *next_;
+    const Prediction chosen = Choose(cand);
+    if (params_.arbiter && cand.from_memory) {
+      // which predictor has been right lately: memory, or the trajectory's own extrapolation
+      const double r = params_.arbiter_rate;
+      memory_err_ += r * ((z - cand.remembered.p).squaredNorm() - memory_err_);
+      extrap_err_ += r * ((z - cand.extrapolated.p).squaredNorm() - extrap_err_);
+    }
+    if (params_.tracker && tracked_ >= 2) {
+      // the tracker's prediction step is eqs 6-7 themselves, so fed its own prediction it is
+      // unchanged; it trusts a prediction from memory more than an extrapolation
+      const Vec3 residual = z - chosen.p;
+      const double alpha = chosen.matched ? params_.tracker_alpha : params_.extrap_alpha;
+      const double beta = chosen.matched ? params_.tracker_beta : params_.extrap_beta;
+      v_prev_ = v_;
+      v_ = (chosen.p - x_) + beta * residual;
+      x_ = chosen.p + alpha * residual;
+    }
+  }
+  veto_ = params_.arbiter && memory_err_ > extrap_err_;
   if (params_.tracker) {
     if (tracked_ == 0) {
       x_ = z;
@@ -123,12 +175,6 @@ bool Learner::Observe(const Vec3& z) {
     } else if (tracked_ == 1) {
       v_ = z - x_;
       x_ = z;
-    } else {
-      const Vec3 pred = PredictNext().p;
-      const Vec3 residual = z - pred;
-      v_prev_ = v_;
-      v_ = (pred - x_) + params_.tracker_beta * residual;
-      x_ = pred + params_.tracker_alpha * residual;
     }
     tracked_ = std::min(tracked_ + 1, 3);
   }
@@ -209,6 +255,7 @@ size_t Learner::MemoryBytes() const {
 bool Learner::operator==(const Learner& o) const {
   return params_ == o.params_ && stats_ == o.stats_ && raw_ == o.raw_ && x_ == o.x_ &&
          v_ == o.v_ && v_prev_ == o.v_prev_ && tracked_ == o.tracked_ &&
+         memory_err_ == o.memory_err_ && extrap_err_ == o.extrap_err_ && veto_ == o.veto_ &&
          std::equal(smoothing_.begin(), smoothing_.end(), o.smoothing_.begin(),
                     o.smoothing_.end()) &&
          std::equal(delay_.begin(), delay_.end(), o.delay_.begin(), o.delay_.end()) &&

@@ -1,6 +1,7 @@
 // Saving and loading the whole learner state: a versioned binary file with a magic header
 // and a CRC-32 of the payload, written to a temporary file and renamed into place.
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -136,6 +137,9 @@ std::string Learner::Serialize() const {
   w.V3(v_);
   w.V3(v_prev_);
   w.Put<int32_t>(tracked_);
+  w.Put<double>(memory_err_);
+  w.Put<double>(extrap_err_);
+  w.Put<uint8_t>(veto_ ? 1 : 0);
   for (const auto* buf : {&smoothing_, &delay_}) {
     w.Put<uint32_t>(static_cast<uint32_t>(buf->size()));
     for (const auto& p : *buf) w.Proto(p);
@@ -221,6 +225,12 @@ Learner Learner::Deserialize(const std::string& b, const std::string& what) {
   L.v_ = r.V3();
   L.v_prev_ = r.V3();
   L.tracked_ = r.Get<int32_t>();
+  L.memory_err_ = r.Get<double>();
+  L.extrap_err_ = r.Get<double>();
+  L.veto_ = r.Get<uint8_t>() != 0;
+  if (!(L.memory_err_ >= 0.0) || !(L.extrap_err_ >= 0.0) || !std::isfinite(L.memory_err_) ||
+      !std::isfinite(L.extrap_err_))
+    r.Fail("bad arbiter state");
   if (L.raw_.points < 0 || L.raw_.points > 3 || L.tracked_ < 0 || L.tracked_ > 3)
     r.Fail("bad trajectory state");
   if (!L.raw_.p0.allFinite() || !L.raw_.p1.allFinite() || !L.raw_.p2.allFinite() ||

@@ -27,7 +27,8 @@ const std::vector<Entry>& Entries() {
   static const std::vector<Entry> entries = {
       {"gp", "real", 0, 1, false, "positional gravity g_p (eq 6)", &P::gp},
       {"gv", "real", 0, 1, false, "speed blending g_v (eq 7)", &P::gv},
-      {"gd", "real", 0, 1, false, "velocity damping g_d (section 9.5; paper 0)", &P::gd},
+      {"gd", "real", 0, 1, false, "direction damping g_d (section 9.5; paper 0)", &P::gd},
+      {"gs", "real", 0, 1, false, "speed damping g_s (section 9.5; paper 0)", &P::gs},
       {"mp", "real", 0, 2, true, "prediction match bound M_p, m", &P::mp},
       {"ma", "real", 0, kPi, true, "prediction match bound M_a, rad", &P::ma},
       {"mp_merge", "real", 0, 2, true, "merge bound M*_p, m", &P::mp_merge},
@@ -57,8 +58,17 @@ const std::vector<Entry>& Entries() {
        nullptr, nullptr, &P::tracker},
       {"tracker_alpha", "real", 0, 1, true, "tracker position gain", &P::tracker_alpha},
       {"tracker_beta", "real", 0, 1, false, "tracker velocity gain", &P::tracker_beta},
+      {"extrap_alpha", "real", 0, 1, true, "tracker position gain after an extrapolation",
+       &P::extrap_alpha},
+      {"extrap_beta", "real", 0, 1, false, "tracker velocity gain after an extrapolation",
+       &P::extrap_beta},
+      {"arbiter", "bool", 0, 1, false, "use extrapolation while memory has predicted worse",
+       nullptr, nullptr, &P::arbiter},
+      {"arbiter_rate", "real", 0, 1, true, "arbiter running-mean rate per sample",
+       &P::arbiter_rate},
       {"bend_scale", "bool", 0, 1, false, "9.4 scale the bend by s_j/|v_i| (keeps curvature)",
        nullptr, nullptr, &P::bend_scale},
+      {"bend_scale_max", "real", 1, 10, false, "largest bend scale factor", &P::bend_scale_max},
       {"sg_smoothing", "bool", 0, 1, false, "quadratic smoothing weights (no chord shrink)",
        nullptr, nullptr, &P::sg_smoothing},
       {"literal_match", "bool", 0, 1, false, "paper's literal query P'_{j-1}, outgoing velocity",
@@ -109,8 +119,10 @@ void LearnerParams::ApplyVariant(Variant v) {
   tracker = improved;
   bend_scale = improved;
   sg_smoothing = improved;
+  arbiter = improved;
   literal_match = false;
   gd = improved ? 0.1 : 0.0;
+  gs = improved ? 0.04 : 0.0;
 }
 
 void LearnerParams::Set(std::string_view name, std::string_view value) {

@@ -54,7 +54,7 @@ Eigen::Vector3d Wander::At(double t) const {
   const double amp[3] = {0.07, 0.04, 0.02};
   Eigen::Vector3d p = center;
   for (int axis = 0; axis < 3; ++axis)
-    for (int k = 0; k < 3; ++k) p[axis] += amp[k] * std::sin(kTwoPi * f[axis][k] * t + phase(rng));
+    for (int k = 0; k < 3; ++k) p[axis] += amp[k] * std::sin(kTwoPi * f[axis][k] * tempo * t + phase(rng));
   p.x() += 0.05 * std::sin(kTwoPi * t / 400.0);  // slow drift
   return p;
 }

@@ -57,6 +57,8 @@ class Learner {
   /// One prediction step of eqs 6-7 (or extrapolation) from an arbitrary state.
   Prediction Step(const TrajectoryState& s);
 
+  /// True while the arbiter prefers extrapolation because memory has predicted worse.
+  bool MemoryVetoed() const { return veto_; }
   /// Where the rollout starts: the tracker's filtered state, or the last raw samples.
   TrajectoryState Start() const;
 
@@ -84,6 +86,17 @@ class Learner {
   bool operator==(const Learner& o) const;
 
  private:
+  // the two one-step predictions from a state: from a stored prototype (if one matches)
+  // and the trajectory's own extrapolation
+  struct Candidates {
+    Prediction remembered;
+    Prediction extrapolated;
+    bool from_memory = false;
+  };
+  Candidates Propose(const TrajectoryState& s);
+  Prediction Choose(const Candidates& c) const;
+  Prediction Extrapolate(const TrajectoryState& s) const;
+  Vec3 Capped(const Vec3& step) const;
   void Learn(const Prototype& proto);
   void Store(const Prototype& proto);
   std::optional<Prototype> Smoothed() const;
@@ -99,7 +112,10 @@ class Learner {
   int tracked_ = 0;                     // samples the tracker has seen (capped at 3)
   std::deque<Prototype> smoothing_;     // newest at the back
   std::deque<Prototype> delay_;         // newest at the back
-  std::optional<Prediction> next_;      // cached PredictNext
+  double memory_err_ = 0.0;             // arbiter: running mean squared one-step errors
+  double extrap_err_ = 0.0;
+  bool veto_ = false;                   // arbiter: memory has been worse than extrapolation
+  std::optional<Candidates> next_;      // cached one-step candidates
 };
 
 }  // namespace sticky::learning

@@ -24,7 +24,8 @@ struct LearnerParams {
   // prediction blending (eqs 6-7) and the velocity damping of section 9.5
   double gp = 0.0025;  ///< positional gravity g_p
   double gv = 0.0025;  ///< speed blending g_v
-  double gd = 0.1;     ///< velocity damping g_d (0 in the paper variant)
+  double gd = 0.1;     ///< direction damping g_d (section 9.5; 0 in the paper variant)
+  double gs = 0.04;    ///< speed damping g_s toward the stored speed (9.5; 0 in the paper)
   // metric bounds (eqs 8-11)
   double mp = 0.15;                       ///< prediction match bound M_p (m)
   double ma = 0.78539816339744830962;     ///< prediction match bound M_a (rad)
@@ -55,7 +56,12 @@ struct LearnerParams {
   bool tracker = true;           ///< 9.3 alpha-beta tracker as query and rollout start
   double tracker_alpha = 0.5;    ///< tracker position gain
   double tracker_beta = 0.15;    ///< tracker velocity gain
+  double extrap_alpha = 1.0;     ///< tracker position gain when the prediction extrapolated
+  double extrap_beta = 0.3;      ///< tracker velocity gain when the prediction extrapolated
+  bool arbiter = true;           ///< fall back to extrapolation while memory predicts worse
+  double arbiter_rate = 0.05;    ///< arbiter's running-mean rate per sample
   bool bend_scale = true;        ///< 9.4 scale the bend angle by s_j / |v_i|
+  double bend_scale_max = 1.5;   ///< the largest bend scale (near stops the ratio explodes)
   bool sg_smoothing = true;      ///< quadratic (Savitzky-Golay) smoothing weights: no chord shrink
   bool literal_match = false;    ///< the paper's literal query P'_{j-1} against outgoing velocity
 
