@@ -32,6 +32,14 @@ void AddLearnCommand(CLI::App& app, LearnOptions& opt) {
   cmd->add_option("--load-memory", opt.load_memory, "start from a saved learner state")
       ->check(CLI::ExistingFile);
   cmd->add_option("--save-memory", opt.save_memory, "save the learner state at the end");
+  cmd->add_option("--recenter", opt.recenter,
+                  "X Y Z: translate the input so that its mean position is here (m; for "
+                  "recordings not in the robot frame)")
+      ->expected(3);
+  cmd->add_option("--time-scale", opt.time_scale,
+                  "multiply the input's times before resampling (3 plays it three times slower)")
+      ->check(CLI::Range(0.01, 100.0))
+      ->capture_default_str();
   auto* gen = cmd->add_option("--generate", opt.generate,
                               "after the input, feed predictions back for SECONDS (Fig. 5)")
                   ->check(CLI::Range(0.0, 1e6));
@@ -65,7 +73,16 @@ int RunLearn(const LearnOptions& opt) {
 
   io::Trajectory input;
   try {
-    input = io::Resample(io::ReadTrajectoryCsv(opt.input), opt.rate);
+    io::Trajectory raw = io::ReadTrajectoryCsv(opt.input);
+    for (double& t : raw.t) t *= opt.time_scale;
+    if (opt.recenter.size() == 3) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& p : raw.p) mean += p;
+      mean /= static_cast<double>(raw.p.size());
+      const Eigen::Vector3d target(opt.recenter[0], opt.recenter[1], opt.recenter[2]);
+      for (auto& p : raw.p) p += target - mean;
+    }
+    input = io::Resample(raw, opt.rate);
   } catch (const io::InputError& e) {
     throw UsageError(e.what());
   }
@@ -107,10 +124,12 @@ int RunLearn(const LearnOptions& opt) {
   }
 
   size_t generated = 0;
+  learning::GenerationScore gen_score;
   if (!opt.generated.empty()) {
     const auto count = static_cast<size_t>(std::llround(opt.generate * opt.rate));
     const auto gen = learning::Generate(*learner, count);
     generated = gen.size();
+    gen_score = learning::ScoreGeneration(input.p, gen, gen.size() / 2);
     io::AtomicFile f(opt.generated);
     std::string text = "t,x,y,z\n";
     const double t_end = t0 + static_cast<double>(input.size() - 1) * dt;
@@ -142,7 +161,13 @@ int RunLearn(const LearnOptions& opt) {
   j["blended"] = st.blended;
   j["deleted"] = learner->memory().Deletions();
   j["outside"] = st.outside;
-  j["generated_samples"] = generated;
+  if (!opt.generated.empty()) {
+    // the Fig. 5 experiment: how the second half of the generated path sits on the input
+    j["generated"] = {{"samples", generated},
+                      {"median_distance_m", gen_score.median_m},
+                      {"max_distance_m", gen_score.max_m},
+                      {"speed_ratio", gen_score.speed_ratio}};
+  }
   std::cout << j.dump() << std::endl;
   return 0;
 }

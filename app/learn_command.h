@@ -18,6 +18,8 @@ struct LearnOptions {
   std::string load_memory, save_memory;
   double generate = 0.0;
   std::string generated;
+  std::vector<double> recenter;  ///< x, y, z: move the input's mean position here
+  double time_scale = 1.0;       ///< multiply the input's times (3 = three times slower)
 };
 
 void AddLearnCommand(CLI::App& app, LearnOptions& opt);

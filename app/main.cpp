@@ -7,6 +7,7 @@
 #include "cli_common.h"
 #include "demo_command.h"
 #include "learn_command.h"
+#include "trajectory_command.h"
 
 int main(int argc, char** argv) {
   using namespace sticky::app;
@@ -17,6 +18,8 @@ int main(int argc, char** argv) {
   AddLearnCommand(app, learn);
   AddDemoCommand(app, demo);
   auto* params = app.add_subcommand("params", "List the learner parameters, ranges and defaults");
+  TrajectoryOptions traj;
+  AddTrajectoryCommand(app, traj);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -30,6 +33,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("learn")) return RunLearn(learn);
     if (app.got_subcommand("demo")) return RunDemo(demo);
+    if (app.got_subcommand("trajectory")) return RunTrajectory(traj);
     if (params->parsed()) {
       std::cout << ParamHelp();
       return 0;

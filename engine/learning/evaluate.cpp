@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 namespace sticky::learning {
 
@@ -47,6 +49,40 @@ std::vector<Vec3> Generate(Learner& learner, size_t count) {
     out.push_back(p);
   }
   return out;
+}
+
+GenerationScore ScoreGeneration(const std::vector<Vec3>& learned,
+                                const std::vector<Vec3>& generated, size_t from) {
+  GenerationScore s;
+  if (learned.size() < 2 || generated.size() <= from + 1) return s;
+  std::vector<double> dist;
+  dist.reserve(generated.size() - from);
+  for (size_t k = from; k < generated.size(); ++k) {
+    const Vec3& q = generated[k];
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t i = 1; i < learned.size(); ++i) {
+      const Vec3 a = learned[i - 1], ab = learned[i] - a;
+      const double len2 = ab.squaredNorm();
+      const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      best = std::min(best, (a + t * ab - q).squaredNorm());
+    }
+    dist.push_back(std::sqrt(best));
+  }
+  s.max_m = *std::max_element(dist.begin(), dist.end());
+  s.median_m = Quantile(dist, 0.5);
+  // speed from chords over 5 samples, the same estimator for both: the plain path length of
+  // a noisy recording would count the noise as motion
+  auto speed = [](const std::vector<Vec3>& p, size_t begin) {
+    constexpr size_t kChord = 5;
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t k = begin; k + kChord < p.size(); ++k, ++n) sum += (p[k + kChord] - p[k]).norm();
+    return n ? sum / static_cast<double>(n * kChord) : 0.0;
+  };
+  const double gen_speed = speed(generated, from);
+  const double learned_speed = speed(learned, 0);
+  s.speed_ratio = learned_speed > 0 ? gen_speed / learned_speed : 0.0;
+  return s;
 }
 
 double ConstantVelocityError(const std::vector<Vec3>& s, int h, size_t score_from) {

@@ -37,6 +37,17 @@ StreamResult Stream(Learner& learner, const std::vector<Vec3>& samples, const St
 /// contact force were always balanced (the paper's Fig. 5); returns the generated samples.
 std::vector<Vec3> Generate(Learner& learner, size_t count);
 
+/// How a generated path (Generate) compares with the learned one, over generated[from..]:
+/// the median and largest distance to the polyline through the learned samples, and the
+/// generated mean speed as a fraction of the learned mean speed (both from 5-sample chords).
+struct GenerationScore {
+  double median_m = 0.0;
+  double max_m = 0.0;
+  double speed_ratio = 0.0;
+};
+GenerationScore ScoreGeneration(const std::vector<Vec3>& learned,
+                                const std::vector<Vec3>& generated, size_t from);
+
 /// Mean error of constant-velocity extrapolation p_j + h (p_j - p_{j-1}) at horizon h, over
 /// the same steps Stream scores.
 double ConstantVelocityError(const std::vector<Vec3>& samples, int h, size_t score_from = 0);
