@@ -74,7 +74,7 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name) 
       const std::string_view cell = cells[static_cast<size_t>(col[k])];
       const char* b = cell.data();
       const char* e = cell.data() + cell.size();
-      if (b != e && *b == '+') ++b;
+      if (b != e && *b == '+' && b + 1 != e && b[1] != '-') ++b;
       auto [ptr, ec] = std::from_chars(b, e, v[k]);
       if (cell.empty() || ec != std::errc() || ptr != e)
         fail(lineno, std::string("column ") + names[k] + ": '" + std::string(cell) +

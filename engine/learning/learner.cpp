@@ -130,7 +130,7 @@ std::vector<Prediction> Learner::Predict(int horizon) {
 }
 
 bool Learner::Observe(const Vec3& z) {
-  if (!z.allFinite()) {
+  if (!z.allFinite() || z.cwiseAbs().maxCoeff() > kMaxCoordinate) {
     ++stats_.rejected;
     // a lost sample: the tracker coasts on its prediction, learning restarts after the gap
     if (params_.tracker && tracked_ >= 2) {
@@ -256,6 +256,7 @@ bool Learner::operator==(const Learner& o) const {
   return params_ == o.params_ && stats_ == o.stats_ && raw_ == o.raw_ && x_ == o.x_ &&
          v_ == o.v_ && v_prev_ == o.v_prev_ && tracked_ == o.tracked_ &&
          memory_err_ == o.memory_err_ && extrap_err_ == o.extrap_err_ && veto_ == o.veto_ &&
+         next_ == o.next_ &&
          std::equal(smoothing_.begin(), smoothing_.end(), o.smoothing_.begin(),
                     o.smoothing_.end()) &&
          std::equal(delay_.begin(), delay_.end(), o.delay_.begin(), o.delay_.end()) &&

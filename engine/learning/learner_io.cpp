@@ -140,6 +140,17 @@ std::string Learner::Serialize() const {
   w.Put<double>(memory_err_);
   w.Put<double>(extrap_err_);
   w.Put<uint8_t>(veto_ ? 1 : 0);
+  // the cached one-step candidates: a loaded learner must search exactly when this one would
+  w.Put<uint8_t>(next_ ? 1 : 0);
+  if (next_) {
+    w.Put<uint8_t>(next_->from_memory ? 1 : 0);
+    for (const Prediction* p : {&next_->remembered, &next_->extrapolated}) {
+      w.V3(p->p);
+      w.Put<uint8_t>(p->matched ? 1 : 0);
+      w.Put<uint32_t>(p->slot);
+      w.Put<float>(p->d);
+    }
+  }
   for (const auto* buf : {&smoothing_, &delay_}) {
     w.Put<uint32_t>(static_cast<uint32_t>(buf->size()));
     for (const auto& p : *buf) w.Proto(p);
@@ -231,6 +242,20 @@ Learner Learner::Deserialize(const std::string& b, const std::string& what) {
   if (!(L.memory_err_ >= 0.0) || !(L.extrap_err_ >= 0.0) || !std::isfinite(L.memory_err_) ||
       !std::isfinite(L.extrap_err_))
     r.Fail("bad arbiter state");
+  std::vector<uint32_t> cached_slots;
+  if (r.Get<uint8_t>() != 0) {
+    Candidates c;
+    c.from_memory = r.Get<uint8_t>() != 0;
+    for (Prediction* p : {&c.remembered, &c.extrapolated}) {
+      p->p = r.V3();
+      p->matched = r.Get<uint8_t>() != 0;
+      p->slot = r.Get<uint32_t>();
+      p->d = r.Get<float>();
+      if (!p->p.allFinite() || !std::isfinite(p->d)) r.Fail("bad cached prediction");
+      if (p->matched) cached_slots.push_back(p->slot);
+    }
+    L.next_ = c;
+  }
   if (L.raw_.points < 0 || L.raw_.points > 3 || L.tracked_ < 0 || L.tracked_ > 3)
     r.Fail("bad trajectory state");
   if (!L.raw_.p0.allFinite() || !L.raw_.p1.allFinite() || !L.raw_.p2.allFinite() ||
@@ -261,6 +286,8 @@ Learner Learner::Deserialize(const std::string& b, const std::string& what) {
   if (!r.AtEnd()) r.Fail("unexpected bytes at the end of the payload");
   std::string why;
   if (!L.memory_.Import(slots, heap, free_slots, deletions, &why)) r.Fail(why);
+  for (uint32_t s : cached_slots)
+    if (!L.memory_.Alive(s)) r.Fail("a cached prediction names a free slot");
   return L;
 }
 

@@ -95,7 +95,7 @@ bool ParseDouble(std::string_view s, double& out) {
   while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
   if (s.empty()) return false;
   const char* b = s.data();
-  if (*b == '+') ++b;
+  if (*b == '+' && s.size() > 1 && s[1] != '-') ++b;
   auto [ptr, ec] = std::from_chars(b, s.data() + s.size(), out);
   return ec == std::errc() && ptr == s.data() + s.size();
 }

@@ -24,7 +24,9 @@ Quat RotationBetween(const Vec3& u, const Vec3& w) {
 
 std::optional<Prototype> FromVelocities(const Vec3& p, const Vec3& v_in, const Vec3& v_out) {
   const double n_in = v_in.norm(), n_out = v_out.norm();
-  if (!(n_in >= kMinStep) || !(n_out >= kMinStep) || !p.allFinite()) return std::nullopt;
+  if (!(n_in >= kMinStep) || !(n_out >= kMinStep) || !std::isfinite(n_in) ||
+      !std::isfinite(n_out) || !p.allFinite())
+    return std::nullopt;
   Prototype P;
   P.p = p;
   P.v = v_out;
@@ -63,7 +65,8 @@ std::optional<Prototype> AveragePrototypes(std::span<const Prototype> protos,
     q += weights[i] * qi;
   }
   const double qn = q.norm();
-  if (!(qn > 1e-12) || !(v.norm() >= kMinStep) || !(a > 0.0) || !p.allFinite()) {
+  if (!(qn > 1e-12) || !std::isfinite(qn) || !(v.norm() >= kMinStep) || !v.allFinite() ||
+      !(a > 0.0) || !std::isfinite(a) || !p.allFinite()) {
     return std::nullopt;
   }
   Prototype P;

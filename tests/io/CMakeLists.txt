@@ -1,1 +1,2 @@
 # tests for io
+sticky_add_test(trajectory_test SOURCES trajectory_test.cpp LIBS sticky_io)

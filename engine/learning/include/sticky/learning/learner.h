@@ -20,12 +20,15 @@ struct Prediction {
   bool matched = false;   ///< a stored prototype was used (else extrapolated)
   uint32_t slot = kNone;  ///< the matched prototype
   float d = 0.0f;         ///< its distance
+  bool operator==(const Prediction& o) const {
+    return p == o.p && matched == o.matched && slot == o.slot && d == o.d;
+  }
 };
 
 /// Counters that describe what the learner has done.
 struct LearnerStats {
   uint64_t samples = 0;    ///< accepted samples (the clock)
-  uint64_t rejected = 0;   ///< non-finite samples refused
+  uint64_t rejected = 0;   ///< non-finite or absurdly far samples refused
   uint64_t at_rest = 0;    ///< samples that gave no prototype (a step shorter than kMinStep)
   uint64_t inserted = 0;   ///< prototypes inserted into memory
   uint64_t blended = 0;    ///< prototypes merged into a stored one
@@ -47,7 +50,8 @@ class Learner {
   /// Validates the parameters (throws ParamError).
   explicit Learner(const LearnerParams& params);
 
-  /// Feeds one sample (m, robot frame). Non-finite samples are refused (counted, false).
+  /// Feeds one sample (m, robot frame). Non-finite samples, and coordinates beyond
+  /// kMaxCoordinate, are refused (counted as rejected, false).
   bool Observe(const Vec3& sample);
   /// The next sample predicted from the current state (cached until the next Observe).
   Prediction PredictNext();
@@ -92,6 +96,7 @@ class Learner {
     Prediction remembered;
     Prediction extrapolated;
     bool from_memory = false;
+    bool operator==(const Candidates&) const = default;
   };
   Candidates Propose(const TrajectoryState& s);
   Prediction Choose(const Candidates& c) const;

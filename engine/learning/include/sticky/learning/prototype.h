@@ -14,6 +14,9 @@ using Quat = Eigen::Quaterniond;
 
 /// Steps shorter than this (m per sample) carry no direction: the hand is at rest.
 inline constexpr double kMinStep = 1e-6;
+/// Samples farther than this from the origin (m) are refused like non-finite ones: no hand
+/// gets there, and squared lengths of far larger values overflow.
+inline constexpr double kMaxCoordinate = 1e6;
 
 struct Prototype {
   Vec3 p = Vec3::Zero();       ///< position p_i
