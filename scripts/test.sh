@@ -4,5 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
-scripts/setup.sh "$@"
+[ $# -gt 0 ] && shift
+scripts/setup.sh "$build" -DSTICKY_BUILD_TESTS=ON "$@"
 ctest --test-dir "$build" --output-on-failure -j2 --timeout 600
