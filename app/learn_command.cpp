@@ -89,12 +89,22 @@ int RunLearn(const LearnOptions& opt) {
   std::cerr << "learn: " << input.size() << " samples at " << opt.rate << " Hz from " << opt.input
             << ", variant " << learner->params().Get("variant") << "\n";
 
-  // outputs are written under temporary names and renamed only when complete
-  std::unique_ptr<io::AtomicFile> pred_file;
+  // every output is written under a temporary name, opened now (a bad path fails before any
+  // work) and renamed into place only when all of them are complete
+  auto open_output = [](const std::string& path) {
+    try {
+      return std::make_unique<io::AtomicFile>(path);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+  };
+  std::unique_ptr<io::AtomicFile> pred_file, gen_file, mem_file;
   if (!opt.predictions.empty()) {
-    pred_file = std::make_unique<io::AtomicFile>(opt.predictions);
+    pred_file = open_output(opt.predictions);
     pred_file->Write("step,t,h,x,y,z,matched\n");
   }
+  if (!opt.generated.empty()) gen_file = open_output(opt.generated);
+  if (!opt.save_memory.empty()) mem_file = open_output(opt.save_memory);
   const double dt = 1.0 / opt.rate;
   const double t0 = input.t.front();
   learning::StreamOptions so;
@@ -118,19 +128,15 @@ int RunLearn(const LearnOptions& opt) {
     };
   }
   const auto res = learning::Stream(*learner, input.p, so);
-  if (pred_file) {
-    pred_file->Write(rows);
-    pred_file->Commit();
-  }
+  if (pred_file) pred_file->Write(rows);
 
   size_t generated = 0;
   learning::GenerationScore gen_score;
-  if (!opt.generated.empty()) {
+  if (gen_file) {
     const auto count = static_cast<size_t>(std::llround(opt.generate * opt.rate));
     const auto gen = learning::Generate(*learner, count);
     generated = gen.size();
     gen_score = learning::ScoreGeneration(input.p, gen, gen.size() / 2);
-    io::AtomicFile f(opt.generated);
     std::string text = "t,x,y,z\n";
     const double t_end = t0 + static_cast<double>(input.size() - 1) * dt;
     for (size_t k = 0; k < gen.size(); ++k) {
@@ -139,10 +145,11 @@ int RunLearn(const LearnOptions& opt) {
                     t_end + static_cast<double>(k + 1) * dt, gen[k].x(), gen[k].y(), gen[k].z());
       text += buf;
     }
-    f.Write(text);
-    f.Commit();
+    gen_file->Write(text);
   }
-  if (!opt.save_memory.empty()) learner->Save(opt.save_memory);
+  if (mem_file) mem_file->Write(learner->Serialize());
+  for (auto* f : {mem_file.get(), gen_file.get(), pred_file.get()})
+    if (f) f->Commit();
 
   nlohmann::ordered_json j;
   const auto& st = learner->stats();

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   using namespace sticky::app;
   CLI::App app{"sticky-hands: a humanoid robot that learns to play Tai Chi sticky hands"};
   app.require_subcommand(1);
+  app.footer("Each subcommand has --help; `sticky-hands params` lists the learner parameters.");
   LearnOptions learn;
   DemoOptions demo;
   AddLearnCommand(app, learn);

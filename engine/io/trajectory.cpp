@@ -93,6 +93,8 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name) 
 }
 
 Trajectory ReadTrajectoryCsv(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a CSV file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   std::ostringstream ss;

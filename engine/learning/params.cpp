@@ -120,7 +120,6 @@ void LearnerParams::ApplyVariant(Variant v) {
   bend_scale = improved;
   sg_smoothing = improved;
   arbiter = improved;
-  literal_match = false;
   gd = improved ? 0.1 : 0.0;
   gs = improved ? 0.04 : 0.0;
 }

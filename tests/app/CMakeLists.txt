@@ -1,1 +1,5 @@
-# tests for app
+# tests for app: end-to-end runs of the sticky-hands program (STICKY_BIN_DIR/sticky-hands)
+sticky_add_test(cli_test SOURCES cli_test.cpp
+  LIBS sticky_learning nlohmann_json::nlohmann_json LABELS app)
+# the tests run the program: build it first
+add_dependencies(cli_test sticky-hands)

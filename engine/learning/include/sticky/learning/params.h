@@ -65,7 +65,8 @@ struct LearnerParams {
   bool sg_smoothing = true;      ///< quadratic (Savitzky-Golay) smoothing weights: no chord shrink
   bool literal_match = false;    ///< the paper's literal query P'_{j-1} against outgoing velocity
 
-  /// Applies the preset of a variant: every improvement option at its paper or improved value.
+  /// Applies the preset of a variant: every improvement option at its paper or improved value
+  /// (literal_match, which shapes the memory, is left alone).
   void ApplyVariant(Variant v);
 
   /// Sets one parameter by name from text; throws ParamError naming the parameter and range.
