@@ -8,7 +8,9 @@ namespace sticky::learning {
 Learner::Learner(const LearnerParams& params)
     : params_((params.Validate(), params)),
       memory_(params_),
-      smoothing_weights_(SmoothingWeights(params_.smoothing, params_.sg_smoothing)) {}
+      smoothing_weights_(SmoothingWeights(params_.smoothing, params_.sg_smoothing)) {
+  smoothing_.reserve(static_cast<size_t>(params_.smoothing));
+}
 
 void Learner::SetParams(const LearnerParams& p) {
   p.Validate();
@@ -197,13 +199,13 @@ bool Learner::Observe(const Vec3& z) {
 }
 
 std::optional<Prototype> Learner::Smoothed() const {
-  const std::vector<Prototype> buf(smoothing_.begin(), smoothing_.end());
-  return AveragePrototypes(buf, smoothing_weights_, params_.vector_average);
+  return AveragePrototypes(smoothing_, smoothing_weights_, params_.vector_average);
 }
 
 void Learner::Learn(const Prototype& proto) {
+  // a few entries: shifting them costs less than a ring's index arithmetic
+  if (smoothing_.size() == static_cast<size_t>(params_.smoothing)) smoothing_.erase(smoothing_.begin());
   smoothing_.push_back(proto);
-  if (smoothing_.size() > static_cast<size_t>(params_.smoothing)) smoothing_.pop_front();
   if (smoothing_.size() < static_cast<size_t>(params_.smoothing)) return;
   const auto avg = Smoothed();
   if (!avg) return;

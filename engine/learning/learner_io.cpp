@@ -151,10 +151,12 @@ std::string Learner::Serialize() const {
       w.Put<float>(p->d);
     }
   }
-  for (const auto* buf : {&smoothing_, &delay_}) {
-    w.Put<uint32_t>(static_cast<uint32_t>(buf->size()));
-    for (const auto& p : *buf) w.Proto(p);
-  }
+  auto put_buffer = [&](const auto& buf) {
+    w.Put<uint32_t>(static_cast<uint32_t>(buf.size()));
+    for (const auto& p : buf) w.Proto(p);
+  };
+  put_buffer(smoothing_);
+  put_buffer(delay_);
   const auto slots = memory_.ExportSlots();
   w.Put<uint32_t>(static_cast<uint32_t>(slots.size()));
   for (const auto& r : slots) {
@@ -261,10 +263,12 @@ Learner Learner::Deserialize(const std::string& b, const std::string& what) {
   if (!L.raw_.p0.allFinite() || !L.raw_.p1.allFinite() || !L.raw_.p2.allFinite() ||
       !L.x_.allFinite() || !L.v_.allFinite() || !L.v_prev_.allFinite())
     r.Fail("the trajectory state holds a non-finite value");
-  for (auto* buf : {&L.smoothing_, &L.delay_}) {
+  auto get_buffer = [&](auto& buf) {
     const uint32_t n = r.Count(88);
-    for (uint32_t i = 0; i < n; ++i) buf->push_back(r.Proto());
-  }
+    for (uint32_t i = 0; i < n; ++i) buf.push_back(r.Proto());
+  };
+  get_buffer(L.smoothing_);
+  get_buffer(L.delay_);
   if (L.smoothing_.size() > static_cast<size_t>(params.smoothing) ||
       L.delay_.size() > static_cast<size_t>(params.delay))
     r.Fail("a buffer is longer than its parameter");

@@ -45,24 +45,13 @@ Metric::Metric(double mp, double ma)
     : mp_(mp),
       ma_(ma),
       inv_mp_(static_cast<float>(1.0 / mp)),
-      doublings_(DoublingsFor(ma)),
+      doublings_(DoublingsFor(ma) <= 3 ? DoublingsFor(ma) : -1),
       factor_(static_cast<float>(kPi / (2.0 * ma))) {}
 
-float Metric::operator()(float dist_sq, float cos_theta) const {
-  float angular;
-  if (doublings_ >= 0) {
-    // theta' = min(pi, 2^k theta): cos 2x = 2 cos^2 x - 1, clamped at x = pi/2 by max(c, 0)
-    float c = cos_theta;
-    for (int k = 0; k < doublings_; ++k) {
-      const float m = std::max(c, 0.0f);
-      c = 2.0f * m * m - 1.0f;
-    }
-    angular = 1.0f - std::clamp(c, -1.0f, 1.0f);
-  } else {
-    const float theta = std::acos(std::clamp(cos_theta, -1.0f, 1.0f));
-    angular = 1.0f - std::cos(std::min(static_cast<float>(kPi), factor_ * theta));
-  }
-  return angular + std::sqrt(dist_sq) * inv_mp_;
+float Metric::General(float dist_sq, float cos_theta) const {
+  const float theta = std::acos(detail::Clamp1(cos_theta));
+  const float angular = 1.0f - std::cos(std::min(static_cast<float>(kPi), factor_ * theta));
+  return angular + detail::Sqrt(dist_sq) * inv_mp_;
 }
 
 PrototypeMemory::PrototypeMemory(const LearnerParams& params)
@@ -90,6 +79,22 @@ PrototypeMemory::PrototypeMemory(const LearnerParams& params)
   };
   predict_steps_ = steps(predict_offsets_, params.mp);
   merge_steps_ = steps(merge_offsets_, params.mp_merge);
+  auto reach = [](const std::vector<VoxelOffset>& offs) {
+    int r = 0;
+    for (const auto& o : offs) r = std::max({r, std::abs(o.dx), std::abs(o.dy), std::abs(o.dz)});
+    return r;
+  };
+  predict_offsets_.shrink_to_fit();
+  merge_offsets_.shrink_to_fit();
+  predict_steps_.shrink_to_fit();
+  merge_steps_.shrink_to_fit();
+  predict_reach_ = reach(predict_offsets_);
+  merge_reach_ = reach(merge_offsets_);
+  // slots grow to the memory bound and no further
+  const size_t first = std::min<size_t>(max_, 1024);
+  hot_.reserve(first);
+  cold_.reserve(first);
+  heap_.reserve(first);
 }
 
 void PrototypeMemory::VoxelCoords(const Vec3& p, int c[3]) const {
@@ -115,8 +120,21 @@ bool PrototypeMemory::Inside(const Vec3& p) const {
 
 SearchResult PrototypeMemory::Search(const Vec3& p, const Vec3& u, Bounds bounds,
                                      int budget) const {
+  switch ((bounds == Bounds::kPredict ? predict_metric_ : merge_metric_).doublings()) {
+    case 0: return SearchImpl<0>(p, u, bounds, budget);
+    case 1: return SearchImpl<1>(p, u, bounds, budget);
+    case 2: return SearchImpl<2>(p, u, bounds, budget);
+    case 3: return SearchImpl<3>(p, u, bounds, budget);
+    default: return SearchImpl<-1>(p, u, bounds, budget);
+  }
+}
+
+template <int K>
+SearchResult PrototypeMemory::SearchImpl(const Vec3& p, const Vec3& u, Bounds bounds,
+                                         int budget) const {
   const auto& steps = bounds == Bounds::kPredict ? predict_steps_ : merge_steps_;
   const Metric& metric = bounds == Bounds::kPredict ? predict_metric_ : merge_metric_;
+  const int reach = bounds == Bounds::kPredict ? predict_reach_ : merge_reach_;
   SearchResult r;
   // a query outside the cube searches from its projection onto the cube: distances from the
   // projection never exceed those from the query, so the voxel bounds stay valid
@@ -127,12 +145,25 @@ SearchResult PrototypeMemory::Search(const Vec3& p, const Vec3& u, Bounds bounds
                        static_cast<float>(p.z())};
   const float qu[3] = {static_cast<float>(u.x()), static_cast<float>(u.y()),
                        static_cast<float>(u.z())};
+  // squared gap from the query point (projected into the cube) to the voxel at offset d along
+  // each axis, shrunk a little so that rounding can only keep a voxel, never drop one: a voxel
+  // farther than best * M_p from the query holds no prototype that can win
+  float gap2[3][2 * kMaxReach + 1];
+  for (int k = 0; k < 3; ++k) {
+    const double lo = min_corner_[k] + c[k] * voxel_;
+    const double f = std::clamp(p[k], lo, lo + voxel_) - lo;  // offset inside the voxel
+    for (int d = -reach; d <= reach; ++d) {
+      const double g = std::max({0.0, d * voxel_ - f, f - (d + 1) * voxel_});
+      gap2[k][d + reach] = static_cast<float>(g * g * (1.0 - 1e-6));
+    }
+  }
+  const float mp2 = static_cast<float>(metric.mp() * metric.mp());
   float best = 1.0f;  // only d <= 1 matches
+  float prune2 = mp2 * 1.0001f;
   uint32_t best_slot = kNone;
   const size_t limit = budget > 0 ? std::min(steps.size(), static_cast<size_t>(budget))
                                   : steps.size();
-  size_t k = 0;
-  for (; k < steps.size(); ++k) {
+  for (size_t k = 0; k < steps.size(); ++k) {
     const Step& s = steps[k];
     // every prototype in this voxel or a later one scores at least d_k / M_p
     if (s.dk_scaled > best) break;
@@ -148,15 +179,23 @@ SearchResult PrototypeMemory::Search(const Vec3& p, const Vec3& u, Bounds bounds
       continue;
     const size_t v = static_cast<size_t>(base + s.delta);
     if (!((occupied_[v >> 6] >> (v & 63)) & 1u)) continue;
+    if (gap2[0][s.dx + reach] + gap2[1][s.dy + reach] + gap2[2][s.dz + reach] > prune2) continue;
     for (uint32_t i = heads_[v]; i != kNone; i = hot_[i].next) {
       const Hot& h = hot_[i];
       const float dx = h.p[0] - qp[0], dy = h.p[1] - qp[1], dz = h.p[2] - qp[2];
       const float cosv = h.u[0] * qu[0] + h.u[1] * qu[1] + h.u[2] * qu[2];
-      const float d = metric(dx * dx + dy * dy + dz * dz, cosv);
+      const float dsq = dx * dx + dy * dy + dz * dz;
+      float d;
+      if constexpr (K >= 0) {
+        d = metric.Eval<K>(dsq, cosv);
+      } else {
+        d = metric.General(dsq, cosv);
+      }
       ++r.compared;
       if (d < best || (d == best && i < best_slot)) {
         best = d;
         best_slot = i;
+        prune2 = best * best * mp2 * 1.0001f;
       }
     }
   }
@@ -238,6 +277,13 @@ uint32_t PrototypeMemory::Insert(const Prototype& proto, uint64_t deletion) {
     free_.pop_back();
   } else {
     slot = static_cast<uint32_t>(hot_.size());
+    if (hot_.size() == hot_.capacity()) {
+      // grow by doubling, but never past the memory bound: at the bound nothing is wasted
+      const size_t cap = std::min(max_, std::max<size_t>(2 * hot_.capacity(), 16));
+      hot_.reserve(cap);
+      cold_.reserve(cap);
+      heap_.reserve(cap);
+    }
     hot_.push_back({});
     cold_.push_back({});
   }

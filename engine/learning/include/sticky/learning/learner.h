@@ -115,7 +115,7 @@ class Learner {
   Vec3 v_ = Vec3::Zero();               // tracker velocity (m per sample)
   Vec3 v_prev_ = Vec3::Zero();          // tracker velocity one sample earlier
   int tracked_ = 0;                     // samples the tracker has seen (capped at 3)
-  std::deque<Prototype> smoothing_;     // newest at the back
+  std::vector<Prototype> smoothing_;    // newest at the back
   std::deque<Prototype> delay_;         // newest at the back
   double memory_err_ = 0.0;             // arbiter: running mean squared one-step errors
   double extrap_err_ = 0.0;
