@@ -16,7 +16,8 @@
 namespace sticky::app {
 
 void AddLearnCommand(CLI::App& app, LearnOptions& opt) {
-  auto* cmd = app.add_subcommand("learn", "Stream a recorded trajectory (CSV t,x,y,z) through the learner");
+  auto* cmd =
+      app.add_subcommand("learn", "Stream a recorded trajectory (CSV t,x,y,z) through the learner");
   cmd->add_option("--input", opt.input, "CSV with a header containing t,x,y,z (s, m, robot frame)")
       ->required();
   cmd->add_option("--horizon", opt.horizon, "samples predicted after each sample")
@@ -48,7 +49,6 @@ void AddLearnCommand(CLI::App& app, LearnOptions& opt) {
   gen_out->needs(gen);
   cmd->footer(ParamHelp());
 }
-
 
 int RunLearn(const LearnOptions& opt) {
   using learning::Learner;
@@ -161,7 +161,8 @@ int RunLearn(const LearnOptions& opt) {
   j["memory_bytes"] = learner->MemoryBytes();
   nlohmann::ordered_json err = nlohmann::ordered_json::object();
   for (int h : so.scored)
-    if (res.error_count.count(h) && res.error_count.at(h) > 0) err[std::to_string(h)] = res.MeanError(h);
+    if (res.error_count.count(h) && res.error_count.at(h) > 0)
+      err[std::to_string(h)] = res.MeanError(h);
   j["error_m"] = err;
   j["variant"] = learner->params().Get("variant");
   j["inserted"] = st.inserted;

@@ -9,12 +9,17 @@
 namespace sticky::app {
 
 void AddTrajectoryCommand(CLI::App& app, TrajectoryOptions& opt) {
-  auto* cmd = app.add_subcommand("trajectory", "Write a built-in synthetic hand path as CSV t,x,y,z");
+  auto* cmd =
+      app.add_subcommand("trajectory", "Write a built-in synthetic hand path as CSV t,x,y,z");
   cmd->add_option("--name", opt.name, "torsion-loop, circle or wander")
       ->check(CLI::IsMember(scenarios::BuiltinNames()))
       ->capture_default_str();
-  cmd->add_option("--seconds", opt.seconds, "duration")->check(CLI::Range(0.1, 1e5))->capture_default_str();
-  cmd->add_option("--rate", opt.rate, "samples per second")->check(CLI::Range(0.1, 1000.0))->capture_default_str();
+  cmd->add_option("--seconds", opt.seconds, "duration")
+      ->check(CLI::Range(0.1, 1e5))
+      ->capture_default_str();
+  cmd->add_option("--rate", opt.rate, "samples per second")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
   cmd->add_option("--noise", opt.noise, "sensor noise, m (standard deviation per axis)")
       ->check(CLI::Range(0.0, 0.1))
       ->capture_default_str();

@@ -13,7 +13,8 @@ namespace {
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -60,8 +61,9 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name) 
         col[k] = static_cast<int>(c);
       }
   for (int k = 0; k < 4; ++k)
-    if (col[k] < 0) fail(header_lineno, std::string("missing column ") + names[k] +
-                                            " (the header must contain t,x,y,z)");
+    if (col[k] < 0)
+      fail(header_lineno,
+           std::string("missing column ") + names[k] + " (the header must contain t,x,y,z)");
   Trajectory tr;
   while (std::getline(in, line)) {
     ++lineno;
@@ -77,14 +79,14 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name) 
       if (b != e && *b == '+' && b + 1 != e && b[1] != '-') ++b;
       auto [ptr, ec] = std::from_chars(b, e, v[k]);
       if (cell.empty() || ec != std::errc() || ptr != e)
-        fail(lineno, std::string("column ") + names[k] + ": '" + std::string(cell) +
-                         "' is not a number");
+        fail(lineno,
+             std::string("column ") + names[k] + ": '" + std::string(cell) + "' is not a number");
       if (!std::isfinite(v[k]))
         fail(lineno, std::string("column ") + names[k] + ": value is not finite");
     }
     if (!tr.t.empty() && !(v[0] > tr.t.back()))
-      fail(lineno, "time " + std::string(cells[static_cast<size_t>(col[0])]) +
-                       " does not increase");
+      fail(lineno,
+           "time " + std::string(cells[static_cast<size_t>(col[0])]) + " does not increase");
     tr.t.push_back(v[0]);
     tr.p.emplace_back(v[1], v[2], v[3]);
   }
@@ -94,7 +96,8 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name) 
 
 Trajectory ReadTrajectoryCsv(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a CSV file");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a folder, not a CSV file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   std::ostringstream ss;

@@ -14,9 +14,9 @@ Learner::Learner(const LearnerParams& params)
 
 void Learner::SetParams(const LearnerParams& p) {
   p.Validate();
-  for (const char* name : {"voxel", "grid", "center_x", "center_y", "center_z", "mp", "ma",
-                           "mp_merge", "ma_merge", "smoothing", "delay", "max_prototypes",
-                           "literal_match"})
+  for (const char* name :
+       {"voxel", "grid", "center_x", "center_y", "center_z", "mp", "ma", "mp_merge", "ma_merge",
+        "smoothing", "delay", "max_prototypes", "literal_match"})
     if (p.Get(name) != params_.Get(name))
       throw ParamError("parameter " + std::string(name) + " cannot change on a learner that " +
                        "holds memory (it is " + params_.Get(name) + ")");
@@ -55,9 +55,8 @@ Prediction Learner::Extrapolate(const TrajectoryState& s) const {
   Vec3 nominal = step;
   if (s.points >= 3) {
     if (const auto own = MakePrototype(s.p2, s.p1, s.p0)) {
-      const double speed = params_.const_extrapolation
-                               ? len
-                               : ((1.0 - params_.gv) * own->a + params_.gv) * len;
+      const double speed =
+          params_.const_extrapolation ? len : ((1.0 - params_.gv) * own->a + params_.gv) * len;
       nominal = speed * (own->T * (step / len));
     }
   }
@@ -108,7 +107,9 @@ Prediction Learner::Choose(const Candidates& c) const {
   return c.from_memory && !veto_ ? c.remembered : c.extrapolated;
 }
 
-Prediction Learner::Step(const TrajectoryState& s) { return Choose(Propose(s)); }
+Prediction Learner::Step(const TrajectoryState& s) {
+  return Choose(Propose(s));
+}
 
 Prediction Learner::PredictNext() {
   if (!next_) next_ = Propose(Start());
@@ -204,7 +205,8 @@ std::optional<Prototype> Learner::Smoothed() const {
 
 void Learner::Learn(const Prototype& proto) {
   // a few entries: shifting them costs less than a ring's index arithmetic
-  if (smoothing_.size() == static_cast<size_t>(params_.smoothing)) smoothing_.erase(smoothing_.begin());
+  if (smoothing_.size() == static_cast<size_t>(params_.smoothing))
+    smoothing_.erase(smoothing_.begin());
   smoothing_.push_back(proto);
   if (smoothing_.size() < static_cast<size_t>(params_.smoothing)) return;
   const auto avg = Smoothed();
@@ -255,10 +257,9 @@ size_t Learner::MemoryBytes() const {
 }
 
 bool Learner::operator==(const Learner& o) const {
-  return params_ == o.params_ && stats_ == o.stats_ && raw_ == o.raw_ && x_ == o.x_ &&
-         v_ == o.v_ && v_prev_ == o.v_prev_ && tracked_ == o.tracked_ &&
-         memory_err_ == o.memory_err_ && extrap_err_ == o.extrap_err_ && veto_ == o.veto_ &&
-         next_ == o.next_ &&
+  return params_ == o.params_ && stats_ == o.stats_ && raw_ == o.raw_ && x_ == o.x_ && v_ == o.v_ &&
+         v_prev_ == o.v_prev_ && tracked_ == o.tracked_ && memory_err_ == o.memory_err_ &&
+         extrap_err_ == o.extrap_err_ && veto_ == o.veto_ && next_ == o.next_ &&
          std::equal(smoothing_.begin(), smoothing_.end(), o.smoothing_.begin(),
                     o.smoothing_.end()) &&
          std::equal(delay_.begin(), delay_.end(), o.delay_.begin(), o.delay_.end()) &&

@@ -126,8 +126,8 @@ std::string Learner::Serialize() const {
     w.Str(params_.Get(info.name));
   }
   const LearnerStats& s = stats_;
-  for (uint64_t c : {s.samples, s.rejected, s.at_rest, s.inserted, s.blended, s.outside,
-                     s.searches, s.cut})
+  for (uint64_t c :
+       {s.samples, s.rejected, s.at_rest, s.inserted, s.blended, s.outside, s.searches, s.cut})
     w.Put<uint64_t>(c);
   w.V3(raw_.p0);
   w.V3(raw_.p1);
@@ -295,7 +295,9 @@ Learner Learner::Deserialize(const std::string& b, const std::string& what) {
   return L;
 }
 
-void Learner::Save(const std::string& path) const { io::WriteFileAtomic(path, Serialize()); }
+void Learner::Save(const std::string& path) const {
+  io::WriteFileAtomic(path, Serialize());
+}
 
 void Learner::Load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -52,10 +52,10 @@ const std::vector<Entry>& Entries() {
        nullptr, &P::search_budget},
       {"vector_average", "bool", 0, 1, false, "9.1 average velocity vectors, rebuild a and T",
        nullptr, nullptr, &P::vector_average},
-      {"const_extrapolation", "bool", 0, 1, false, "9.2 extrapolate at constant speed",
-       nullptr, nullptr, &P::const_extrapolation},
-      {"tracker", "bool", 0, 1, false, "9.3 alpha-beta tracker starts query and rollout",
-       nullptr, nullptr, &P::tracker},
+      {"const_extrapolation", "bool", 0, 1, false, "9.2 extrapolate at constant speed", nullptr,
+       nullptr, &P::const_extrapolation},
+      {"tracker", "bool", 0, 1, false, "9.3 alpha-beta tracker starts query and rollout", nullptr,
+       nullptr, &P::tracker},
       {"tracker_alpha", "real", 0, 1, true, "tracker position gain", &P::tracker_alpha},
       {"tracker_beta", "real", 0, 1, false, "tracker velocity gain", &P::tracker_beta},
       {"extrap_alpha", "real", 0, 1, true, "tracker position gain after an extrapolation",
@@ -131,8 +131,7 @@ void LearnerParams::Set(std::string_view name, std::string_view value) {
     } else if (value == "improved") {
       ApplyVariant(Variant::kImproved);
     } else {
-      throw ParamError("parameter variant = " + std::string(value) +
-                       " must be paper or improved");
+      throw ParamError("parameter variant = " + std::string(value) + " must be paper or improved");
     }
     return;
   }

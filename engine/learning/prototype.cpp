@@ -40,8 +40,7 @@ std::optional<Prototype> MakePrototype(const Vec3& p0, const Vec3& p1, const Vec
 }
 
 std::optional<Prototype> AveragePrototypes(std::span<const Prototype> protos,
-                                           std::span<const double> weights,
-                                           bool vector_average) {
+                                           std::span<const double> weights, bool vector_average) {
   if (protos.empty() || protos.size() != weights.size()) return std::nullopt;
   Vec3 p = Vec3::Zero();
   for (size_t i = 0; i < protos.size(); ++i) p += weights[i] * protos[i].p;

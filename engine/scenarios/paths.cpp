@@ -27,7 +27,10 @@ double TorsionLoop::DistanceTo(const Eigen::Vector3d& p) const {
   double a = bt - period / n, b = bt + period / n;
   for (int it = 0; it < 40; ++it) {
     const double m1 = a + (b - a) * 0.381966, m2 = a + (b - a) * 0.618034;
-    if ((At(m1) - p).squaredNorm() < (At(m2) - p).squaredNorm()) b = m2; else a = m1;
+    if ((At(m1) - p).squaredNorm() < (At(m2) - p).squaredNorm())
+      b = m2;
+    else
+      a = m1;
   }
   return std::min(std::sqrt(best), (At(0.5 * (a + b)) - p).norm());
 }
@@ -54,12 +57,15 @@ Eigen::Vector3d Wander::At(double t) const {
   const double amp[3] = {0.07, 0.04, 0.02};
   Eigen::Vector3d p = center;
   for (int axis = 0; axis < 3; ++axis)
-    for (int k = 0; k < 3; ++k) p[axis] += amp[k] * std::sin(kTwoPi * f[axis][k] * tempo * t + phase(rng));
+    for (int k = 0; k < 3; ++k)
+      p[axis] += amp[k] * std::sin(kTwoPi * f[axis][k] * tempo * t + phase(rng));
   p.x() += 0.05 * std::sin(kTwoPi * t / 400.0);  // slow drift
   return p;
 }
 
-std::vector<std::string> BuiltinNames() { return {"torsion-loop", "circle", "wander"}; }
+std::vector<std::string> BuiltinNames() {
+  return {"torsion-loop", "circle", "wander"};
+}
 
 io::Trajectory Builtin(const std::string& name, double seconds, double rate, double noise,
                        uint32_t seed) {

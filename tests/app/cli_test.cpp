@@ -122,7 +122,7 @@ json SummaryOf(const RunResult& r) {
   std::string text = r.out;
   EXPECT_FALSE(text.empty()) << Describe(r);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << "stdout is not one line\n"
-                                                            << Describe(r);
+                                                           << Describe(r);
   json j;
   try {
     j = json::parse(text);
@@ -134,7 +134,9 @@ json SummaryOf(const RunResult& r) {
   return j;
 }
 
-size_t Lines(const std::string& s) { return static_cast<size_t>(std::count(s.begin(), s.end(), '\n')); }
+size_t Lines(const std::string& s) {
+  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
+}
 
 // ---------------------------------------------------------------------------------------
 // trajectories
@@ -208,7 +210,8 @@ std::vector<std::string> SplitCells(const std::string& line) {
   size_t start = 0;
   for (;;) {
     const size_t comma = line.find(',', start);
-    cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    cells.push_back(
+        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -284,7 +287,8 @@ double ConstantVelocityError(const std::vector<Vec>& s, size_t h) {
   size_t n = 0;
   for (size_t j = 1; j + h < s.size(); ++j) {
     Vec pred;
-    for (int a = 0; a < 3; ++a) pred[a] = s[j][a] + static_cast<double>(h) * (s[j][a] - s[j - 1][a]);
+    for (int a = 0; a < 3; ++a)
+      pred[a] = s[j][a] + static_cast<double>(h) * (s[j][a] - s[j - 1][a]);
     sum += Dist(pred, s[j + h]);
     ++n;
   }
@@ -419,7 +423,8 @@ bool MentionsNumber(const std::string& text, size_t from, long n) {
 }
 
 bool ContainsAnyCaseless(std::string text, const std::vector<std::string>& words) {
-  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   for (auto w : words) {
     std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return std::tolower(c); });
     if (text.find(w) != std::string::npos) return true;
@@ -496,7 +501,8 @@ TEST_F(Cli, SamplesFollowTheResamplingRuleForOtherRates) {
   std::vector<Case> cases;
   cases.push_back({"30 Hz input, 10 s", NoisyLoop(301, 30.0, 0.001, 3), 10.0, 101});
   cases.push_back({"10 Hz input at --rate 20", NoisyLoop(300, 10.0, 0.001, 4), 20.0, 599});
-  cases.push_back({"10 Hz input starting at t = 5 s", NoisyLoop(300, 10.0, 0.001, 5, 5.0), 10.0, 300});
+  cases.push_back(
+      {"10 Hz input starting at t = 5 s", NoisyLoop(300, 10.0, 0.001, 5, 5.0), 10.0, 300});
   Traj gap = NoisyLoop(100, 10.0, 0.001, 6);
   gap.t.erase(gap.t.begin() + 37);
   gap.p.erase(gap.p.begin() + 37);
@@ -596,7 +602,9 @@ TEST_F(Cli, PredictionsHaveOneRowPerStepAndHorizon) {
 
 /// Steps before which no prototype can be in memory: a prototype needs 3 samples, the
 /// smoothing buffer `smoothing` prototypes, and the delay buffer holds `delay` more.
-long FirstPossibleMatch(int delay, int smoothing) { return delay + smoothing; }
+long FirstPossibleMatch(int delay, int smoothing) {
+  return delay + smoothing;
+}
 
 TEST_F(Cli, PredictionsMatchOnlyOnceTheDelayBufferPassesPrototypesOn) {
   WriteTraj(P("loop.csv"), NoisyLoop(600, 10.0, 0.002, 14));
@@ -671,7 +679,8 @@ TEST_F(Cli, GenerateWritesSecondsTimesRateRowsAfterTheInput) {
   }
   // fed its own predictions, the learner keeps to the loop it learned
   double worst = 0;
-  for (size_t k = gen.size() / 2; k < gen.size(); ++k) worst = std::max(worst, DistanceToLoop(gen.p[k]));
+  for (size_t k = gen.size() / 2; k < gen.size(); ++k)
+    worst = std::max(worst, DistanceToLoop(gen.p[k]));
   EXPECT_LT(worst, 0.03) << "generated samples wander " << worst << " m from the loop";
   EXPECT_EQ(Leftovers(), std::vector<std::string>{});
 }
@@ -695,7 +704,7 @@ TEST_F(Cli, SameInputGivesByteIdenticalFiles) {
   for (int k = 0; k < 2; ++k) {
     const std::string s = std::to_string(k);
     j[k] = Learn(P("loop.csv"), {"--predictions", P("pred" + s + ".csv"), "--generate", "8",
-                                  "--generated", P("gen" + s + ".csv")});
+                                 "--generated", P("gen" + s + ".csv")});
   }
   const std::string p0 = ReadFile(P("pred0.csv")), g0 = ReadFile(P("gen0.csv"));
   ASSERT_GT(p0.size(), 1000u);
@@ -718,7 +727,8 @@ TEST_F(Cli, SavedMemoryLetsASecondFileMatchFromItsFirstSamples) {
   ASSERT_TRUE(fs::exists(P("mem.bin")));
   EXPECT_GT(fs::file_size(P("mem.bin")), 0u);
   EXPECT_EQ(Leftovers(), std::vector<std::string>{});
-  const json loaded = Learn(P("second.csv"), {"--load-memory", P("mem.bin"), "--predictions", P("loaded.csv")});
+  const json loaded =
+      Learn(P("second.csv"), {"--load-memory", P("mem.bin"), "--predictions", P("loaded.csv")});
   const json fresh = Learn(P("second.csv"), {"--predictions", P("fresh.csv")});
   EXPECT_GT(loaded["prototypes"].get<long>(), 0);
   EXPECT_GE(loaded["prototypes"].get<long>(), ja["prototypes"].get<long>() / 2);
@@ -736,7 +746,8 @@ TEST_F(Cli, SavedMemoryLetsASecondFileMatchFromItsFirstSamples) {
     if (r.step < 50) {
       EXPECT_EQ(r.matched, 0) << "step " << r.step;
     }
-  EXPECT_GT(loaded["matched_fraction"].get<double>(), fresh["matched_fraction"].get<double>() + 0.1);
+  EXPECT_GT(loaded["matched_fraction"].get<double>(),
+            fresh["matched_fraction"].get<double>() + 0.1);
   EXPECT_LT(loaded["error_m"]["10"].get<double>(), fresh["error_m"]["10"].get<double>());
 }
 
@@ -772,8 +783,8 @@ TEST_F(Cli, LoadedRunContinuesExactlyLikeAnUninterruptedOne) {
 TEST_F(Cli, LoadedMemoryAcceptsNonStructuralParameters) {
   WriteTraj(P("loop.csv"), NoisyLoop(200, 10.0, 0.002, 23));
   Learn(P("loop.csv"), {"--save-memory", P("mem.bin")});
-  const json j = Learn(P("loop.csv"), {"--load-memory", P("mem.bin"), "--set", "gp=0.01",
-                                        "--set", "variant=paper"});
+  const json j = Learn(
+      P("loop.csv"), {"--load-memory", P("mem.bin"), "--set", "gp=0.01", "--set", "variant=paper"});
   EXPECT_EQ(j["samples"], 200);
   EXPECT_GT(j["prototypes"].get<long>(), 0);
 }
@@ -787,8 +798,8 @@ TEST_F(Cli, StructuralParameterChangeOnLoadedMemoryIsRefused) {
     SCOPED_TRACE(set);
     const std::string name = std::string(set).substr(0, std::string(set).find('='));
     const RunResult r = Sticky({"learn", "--input", P("loop.csv"), "--load-memory", P("mem.bin"),
-                                "--set", set, "--predictions", P("old_pred.csv"), "--generate",
-                                "1", "--generated", P("gen.csv"), "--save-memory", P("mem2.bin")});
+                                "--set", set, "--predictions", P("old_pred.csv"), "--generate", "1",
+                                "--generated", P("gen.csv"), "--save-memory", P("mem2.bin")});
     ExpectOneLineError(r, {name});
     EXPECT_EQ(ReadFile(P("old_pred.csv")), "earlier predictions\n");
     EXPECT_FALSE(fs::exists(P("gen.csv")));
@@ -803,7 +814,9 @@ struct MemoryDamage {
   std::function<std::string(const std::string&, const std::string&)> damage;  // (memory, csv)
 };
 
-void PrintTo(const MemoryDamage& d, std::ostream* os) { *os << d.name; }
+void PrintTo(const MemoryDamage& d, std::ostream* os) {
+  *os << d.name;
+}
 
 class CorruptMemory : public Cli, public ::testing::WithParamInterface<MemoryDamage> {};
 
@@ -839,17 +852,31 @@ std::string Flip(std::string s, size_t pos, unsigned char mask = 0x01) {
 INSTANTIATE_TEST_SUITE_P(
     Damage, CorruptMemory,
     ::testing::Values(
-        MemoryDamage{"FlippedByteInTheMiddle", [](const std::string& m, const std::string&) { return Flip(m, m.size() / 2); }},
-        MemoryDamage{"FlippedFirstByte", [](const std::string& m, const std::string&) { return Flip(m, 0); }},
-        MemoryDamage{"FlippedByteNearTheStart", [](const std::string& m, const std::string&) { return Flip(m, 9, 0x80); }},
-        MemoryDamage{"FlippedLastByte", [](const std::string& m, const std::string&) { return Flip(m, m.size() - 1); }},
-        MemoryDamage{"TruncatedByTenBytes", [](const std::string& m, const std::string&) { return m.substr(0, m.size() - 10); }},
-        MemoryDamage{"TruncatedToHalf", [](const std::string& m, const std::string&) { return m.substr(0, m.size() / 2); }},
-        MemoryDamage{"TruncatedToTenBytes", [](const std::string& m, const std::string&) { return m.substr(0, 10); }},
+        MemoryDamage{
+            "FlippedByteInTheMiddle",
+            [](const std::string& m, const std::string&) { return Flip(m, m.size() / 2); }},
+        MemoryDamage{"FlippedFirstByte",
+                     [](const std::string& m, const std::string&) { return Flip(m, 0); }},
+        MemoryDamage{"FlippedByteNearTheStart",
+                     [](const std::string& m, const std::string&) { return Flip(m, 9, 0x80); }},
+        MemoryDamage{"FlippedLastByte", [](const std::string& m,
+                                           const std::string&) { return Flip(m, m.size() - 1); }},
+        MemoryDamage{
+            "TruncatedByTenBytes",
+            [](const std::string& m, const std::string&) { return m.substr(0, m.size() - 10); }},
+        MemoryDamage{
+            "TruncatedToHalf",
+            [](const std::string& m, const std::string&) { return m.substr(0, m.size() / 2); }},
+        MemoryDamage{"TruncatedToTenBytes",
+                     [](const std::string& m, const std::string&) { return m.substr(0, 10); }},
         MemoryDamage{"Empty", [](const std::string&, const std::string&) { return std::string(); }},
-        MemoryDamage{"TrailingByte", [](const std::string& m, const std::string&) { return m + "x"; }},
-        MemoryDamage{"ForeignFileACsv", [](const std::string&, const std::string& csv) { return csv; }},
-        MemoryDamage{"ForeignFileZeros", [](const std::string& m, const std::string&) { return std::string(m.size(), '\0'); }}),
+        MemoryDamage{"TrailingByte",
+                     [](const std::string& m, const std::string&) { return m + "x"; }},
+        MemoryDamage{"ForeignFileACsv",
+                     [](const std::string&, const std::string& csv) { return csv; }},
+        MemoryDamage{
+            "ForeignFileZeros",
+            [](const std::string& m, const std::string&) { return std::string(m.size(), '\0'); }}),
     [](const ::testing::TestParamInfo<MemoryDamage>& i) { return std::string(i.param.name); });
 
 TEST_F(Cli, MissingMemoryFileIsRefused) {
@@ -865,7 +892,8 @@ TEST_F(Cli, MissingMemoryFileIsRefused) {
 
 TEST_F(Cli, PaperVariantRunsAndDiffersFromTheDefault) {
   WriteTraj(P("loop.csv"), NoisyLoop(300, 10.0, 0.002, 27));
-  const json paper = Learn(P("loop.csv"), {"--set", "variant=paper", "--predictions", P("paper.csv")});
+  const json paper =
+      Learn(P("loop.csv"), {"--set", "variant=paper", "--predictions", P("paper.csv")});
   EXPECT_EQ(paper["samples"], 300);
   EXPECT_GT(paper["prototypes"].get<long>(), 0);
   if (paper.contains("variant")) {
@@ -890,10 +918,13 @@ TEST_F(Cli, VariantPresetAppliesFirstWhateverTheOrder) {
 
 TEST_F(Cli, BadOptionsAreUsageErrorsWithCodeTwo) {
   WriteTraj(P("loop.csv"), NoisyLoop(100, 10.0, 0.002, 29));
-  for (const std::vector<std::string>& extra :
-       {std::vector<std::string>{"--horizon", "0"}, {"--rate", "0"}, {"--generate", "5"},
-        {"--generated", P("gen.csv")}, {"--no-such-option"}}) {
-    std::vector<std::string> args = {"learn", "--input", P("loop.csv"), "--predictions", P("pred.csv")};
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--horizon", "0"},
+                                                {"--rate", "0"},
+                                                {"--generate", "5"},
+                                                {"--generated", P("gen.csv")},
+                                                {"--no-such-option"}}) {
+    std::vector<std::string> args = {"learn", "--input", P("loop.csv"), "--predictions",
+                                     P("pred.csv")};
     args.insert(args.end(), extra.begin(), extra.end());
     SCOPED_TRACE(extra.front());
     const RunResult r = Sticky(args);
@@ -915,8 +946,8 @@ struct BadInput {
   const char* name;
   // the file's text from the valid lines (header first); nullopt: no file at all
   std::function<std::optional<std::string>(std::vector<std::string>)> make;
-  long line;                            // the line to name, 0: none
-  std::vector<std::string> any_of;      // the problem, one of these words
+  long line;                        // the line to name, 0: none
+  std::vector<std::string> any_of;  // the problem, one of these words
 };
 
 std::string Join(const std::vector<std::string>& lines) {
@@ -936,7 +967,9 @@ std::vector<std::string> SetCell(std::vector<std::string> lines, size_t row, siz
   return lines;
 }
 
-void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
+void PrintTo(const BadInput& b, std::ostream* os) {
+  *os << b.name;
+}
 
 class BadInputFile : public Cli, public ::testing::WithParamInterface<BadInput> {};
 
@@ -947,9 +980,9 @@ TEST_P(BadInputFile, ExitsWithCodeTwoNamingFileAndLineAndWritesNothing) {
   if (text) WriteFile(input, *text);
   // a predictions file from an earlier run stays as it was; the other outputs do not appear
   WriteFile(P("pred.csv"), "step,t,h,x,y,z,matched\nearlier run\n");
-  const RunResult r = Sticky({"learn", "--input", input, "--predictions", P("pred.csv"),
-                              "--generate", "2", "--generated", P("gen.csv"), "--save-memory",
-                              P("mem.bin")});
+  const RunResult r =
+      Sticky({"learn", "--input", input, "--predictions", P("pred.csv"), "--generate", "2",
+              "--generated", P("gen.csv"), "--save-memory", P("mem.bin")});
   ExpectOneLineError(r, {input});
   const size_t after = r.err.find(input);
   if (GetParam().line > 0 && after != std::string::npos) {
@@ -965,37 +998,134 @@ TEST_P(BadInputFile, ExitsWithCodeTwoNamingFileAndLineAndWritesNothing) {
 
 using TextLines = std::vector<std::string>;
 
-INSTANTIATE_TEST_SUITE_P(
-    Cases, BadInputFile,
-    ::testing::Values(
-        BadInput{"MissingFile", [](TextLines) -> std::optional<std::string> { return std::nullopt; }, 0,
-                 {"open", "exist", "no such", "not found", "missing"}},
-        BadInput{"MissingColumnZ", [](TextLines l) -> std::optional<std::string> { l[0] = "t,x,y,w"; return Join(l); }, 1, {"z"}},
-        BadInput{"MissingColumnT", [](TextLines l) -> std::optional<std::string> { l[0] = "time,x,y,z"; return Join(l); }, 1, {"column t", "t,x,y,z"}},
-        BadInput{"NoHeaderAtAll", [](TextLines l) -> std::optional<std::string> { l.erase(l.begin()); return Join(l); }, 1, {"column", "header"}},
-        BadInput{"NonNumericValue", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 40, 2, "abc")); }, 41, {"number", "numeric"}},
-        BadInput{"EmptyCell", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 41, 1, "")); }, 42, {"number", "numeric", "empty", "missing"}},
-        BadInput{"NumberWithTrailingText", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 42, 3, "0.3m")); }, 43, {"number", "numeric"}},
-        BadInput{"NonNumericTime", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 7, 0, "noon")); }, 8, {"number", "numeric"}},
-        BadInput{"NaN", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 50, 3, "nan")); }, 51, {"finite", "nan", "number"}},
-        BadInput{"NaNTime", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 50, 0, "NaN")); }, 51, {"finite", "nan", "number"}},
-        BadInput{"Inf", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 60, 1, "inf")); }, 61, {"finite", "inf", "number"}},
-        BadInput{"MinusInf", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 61, 2, "-inf")); }, 62, {"finite", "inf", "number"}},
-        BadInput{"Overflow", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 62, 2, "1e999")); }, 63, {"finite", "range", "number"}},
-        BadInput{"TimeRepeated", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 30, 0, SplitCells(l[29])[0])); }, 31, {"increas"}},
-        BadInput{"TimeGoesBack", [](TextLines l) -> std::optional<std::string> { return Join(SetCell(l, 70, 0, "1.0")); }, 71, {"increas"}},
-        BadInput{"ShortRow", [](TextLines l) -> std::optional<std::string> { l[20] = "1.9,0.1"; return Join(l); }, 21, {"column", "value", "short", "missing"}},
-        BadInput{"LineCountIncludesBlankLinesAndCrlf",
-                 [](TextLines l) -> std::optional<std::string> {
-                   l = SetCell(l, 10, 1, "x");
-                   std::string s = "\r\n";  // line 1 blank, header on line 2
-                   for (const auto& line : l) s += line + "\r\n";
-                   return s;
-                 },
-                 12, {"number", "numeric"}},
-        BadInput{"HeaderOnly", [](TextLines l) -> std::optional<std::string> { return l[0] + "\n"; }, 0, {"row", "data", "empty", "sample"}},
-        BadInput{"EmptyFile", [](TextLines) -> std::optional<std::string> { return std::string(); }, 0, {"empty", "header"}}),
-    [](const ::testing::TestParamInfo<BadInput>& i) { return std::string(i.param.name); });
+INSTANTIATE_TEST_SUITE_P(Cases, BadInputFile,
+                         ::testing::Values(BadInput{"MissingFile",
+                                                    [](TextLines) -> std::optional<std::string> {
+                                                      return std::nullopt;
+                                                    },
+                                                    0,
+                                                    {"open", "exist", "no such", "not found",
+                                                     "missing"}},
+                                           BadInput{"MissingColumnZ",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      l[0] = "t,x,y,w";
+                                                      return Join(l);
+                                                    },
+                                                    1,
+                                                    {"z"}},
+                                           BadInput{"MissingColumnT",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      l[0] = "time,x,y,z";
+                                                      return Join(l);
+                                                    },
+                                                    1,
+                                                    {"column t", "t,x,y,z"}},
+                                           BadInput{"NoHeaderAtAll",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      l.erase(l.begin());
+                                                      return Join(l);
+                                                    },
+                                                    1,
+                                                    {"column", "header"}},
+                                           BadInput{"NonNumericValue",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 40, 2, "abc"));
+                                                    },
+                                                    41,
+                                                    {"number", "numeric"}},
+                                           BadInput{"EmptyCell",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 41, 1, ""));
+                                                    },
+                                                    42,
+                                                    {"number", "numeric", "empty", "missing"}},
+                                           BadInput{"NumberWithTrailingText",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 42, 3, "0.3m"));
+                                                    },
+                                                    43,
+                                                    {"number", "numeric"}},
+                                           BadInput{"NonNumericTime",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 7, 0, "noon"));
+                                                    },
+                                                    8,
+                                                    {"number", "numeric"}},
+                                           BadInput{"NaN",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 50, 3, "nan"));
+                                                    },
+                                                    51,
+                                                    {"finite", "nan", "number"}},
+                                           BadInput{"NaNTime",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 50, 0, "NaN"));
+                                                    },
+                                                    51,
+                                                    {"finite", "nan", "number"}},
+                                           BadInput{"Inf",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 60, 1, "inf"));
+                                                    },
+                                                    61,
+                                                    {"finite", "inf", "number"}},
+                                           BadInput{"MinusInf",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 61, 2, "-inf"));
+                                                    },
+                                                    62,
+                                                    {"finite", "inf", "number"}},
+                                           BadInput{"Overflow",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 62, 2, "1e999"));
+                                                    },
+                                                    63,
+                                                    {"finite", "range", "number"}},
+                                           BadInput{"TimeRepeated",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(
+                                                          SetCell(l, 30, 0, SplitCells(l[29])[0]));
+                                                    },
+                                                    31,
+                                                    {"increas"}},
+                                           BadInput{"TimeGoesBack",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 70, 0, "1.0"));
+                                                    },
+                                                    71,
+                                                    {"increas"}},
+                                           BadInput{"ShortRow",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      l[20] = "1.9,0.1";
+                                                      return Join(l);
+                                                    },
+                                                    21,
+                                                    {"column", "value", "short", "missing"}},
+                                           BadInput{"LineCountIncludesBlankLinesAndCrlf",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      l = SetCell(l, 10, 1, "x");
+                                                      std::string s =
+                                                          "\r\n";  // line 1 blank, header on line 2
+                                                      for (const auto& line : l) s += line + "\r\n";
+                                                      return s;
+                                                    },
+                                                    12,
+                                                    {"number", "numeric"}},
+                                           BadInput{"HeaderOnly",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return l[0] + "\n";
+                                                    },
+                                                    0,
+                                                    {"row", "data", "empty", "sample"}},
+                                           BadInput{"EmptyFile",
+                                                    [](TextLines) -> std::optional<std::string> {
+                                                      return std::string();
+                                                    },
+                                                    0,
+                                                    {"empty", "header"}}),
+                         [](const ::testing::TestParamInfo<BadInput>& i) {
+                           return std::string(i.param.name);
+                         });
 
 // =======================================================================================
 // bad --set values and params files
@@ -1006,7 +1136,9 @@ struct BadSet {
   std::string mention;
 };
 
-void PrintTo(const BadSet& b, std::ostream* os) { *os << "--set " << b.set; }
+void PrintTo(const BadSet& b, std::ostream* os) {
+  *os << "--set " << b.set;
+}
 
 class BadSetValue : public Cli, public ::testing::WithParamInterface<BadSet> {};
 
@@ -1026,17 +1158,14 @@ TEST_P(BadSetValue, ExitsWithCodeTwoNamingTheParameterAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadSetValue,
     ::testing::Values(BadSet{"UnknownName", "no_such_param=1", "no_such_param"},
-                      BadSet{"AboveRange", "gp=2", "gp"},
-                      BadSet{"BelowRange", "gv=-0.5", "gv"},
-                      BadSet{"OpenLowerBound", "mp=0", "mp"},
-                      BadSet{"NotANumber", "ma=wide", "ma"},
+                      BadSet{"AboveRange", "gp=2", "gp"}, BadSet{"BelowRange", "gv=-0.5", "gv"},
+                      BadSet{"OpenLowerBound", "mp=0", "mp"}, BadSet{"NotANumber", "ma=wide", "ma"},
                       BadSet{"NaN", "gd=nan", "gd"},
                       BadSet{"IntegerGivenAFraction", "grid=2.5", "grid"},
                       BadSet{"IntegerOutOfRange", "grid=0", "grid"},
                       BadSet{"BoolNotZeroOrOne", "tracker=2", "tracker"},
                       BadSet{"UnknownVariant", "variant=best", "variant"},
-                      BadSet{"NoEqualsSign", "gp", "gp"},
-                      BadSet{"EmptyName", "=3", "=3"}),
+                      BadSet{"NoEqualsSign", "gp", "gp"}, BadSet{"EmptyName", "=3", "=3"}),
     [](const ::testing::TestParamInfo<BadSet>& i) { return std::string(i.param.name); });
 
 TEST_F(Cli, BadParamsFileNamesTheFileAndLine) {
@@ -1053,8 +1182,8 @@ TEST_F(Cli, BadParamsFileNamesTheFileAndLine) {
     SCOPED_TRACE(c.text);
     const std::string file = P("params" + std::to_string(++n) + ".toml");
     WriteFile(file, c.text);
-    const RunResult r = Sticky({"learn", "--input", P("loop.csv"), "--params", file,
-                                "--predictions", P("pred.csv")});
+    const RunResult r = Sticky(
+        {"learn", "--input", P("loop.csv"), "--params", file, "--predictions", P("pred.csv")});
     ExpectOneLineError(r, {file, c.mention});
     const size_t at = r.err.find(file);
     if (at != std::string::npos) {
@@ -1088,7 +1217,8 @@ TEST_F(Cli, TimeScaleStretchesTheInputBeforeResampling) {
   // 300 rows at 10 Hz (0 .. 29.9 s) played twice as slowly: 0 .. 59.8 s, 599 samples at 10 Hz
   WriteTraj(P("loop.csv"), NoisyLoop(300, 10.0, 0.002, 34));
   EXPECT_EQ(Learn(P("loop.csv"))["samples"], 300);
-  const json j = Learn(P("loop.csv"), {"--time-scale", "2", "--horizon", "1", "--predictions", P("pred.csv")});
+  const json j =
+      Learn(P("loop.csv"), {"--time-scale", "2", "--horizon", "1", "--predictions", P("pred.csv")});
   EXPECT_EQ(j["samples"], 599);
   const auto rows = ReadPredictions(P("pred.csv"));
   ASSERT_EQ(rows.size(), 599u);
@@ -1105,7 +1235,7 @@ TEST_F(Cli, RecenterMovesARecordingIntoTheCube) {
   EXPECT_EQ(outside["prototypes"], 0);
   EXPECT_EQ(outside["matched_fraction"], 0.0);
   const json inside = Learn(P("far.csv"), {"--recenter", "0.18", "0.28", "0.30", "--horizon", "1",
-                                            "--predictions", P("pred.csv")});
+                                           "--predictions", P("pred.csv")});
   EXPECT_GT(inside["prototypes"].get<long>(), 0);
   EXPECT_GT(inside["matched_fraction"].get<double>(), 0.5);
   // the predictions lie about the new centre
@@ -1178,7 +1308,8 @@ TEST_F(Cli, ParamsListsEveryParameterWithItsDefault) {
 TEST_F(Cli, TopLevelHelpListsTheSubcommands) {
   const RunResult r = Sticky({"--help"});
   ASSERT_EQ(r.rc, 0) << Describe(r);
-  for (const char* sub : {"learn", "demo", "params"}) EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
+  for (const char* sub : {"learn", "demo", "params"})
+    EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
   const RunResult none = Sticky({});
   EXPECT_EQ(none.rc, 2) << "no subcommand\n" << Describe(none);
 }
@@ -1199,8 +1330,9 @@ TEST_F(Cli, FailedSaveMemoryLeavesNoOutputsBehind) {
   WriteTraj(P("loop.csv"), NoisyLoop(100, 10.0, 0.002, 40));
   WriteFile(P("pred.csv"), "earlier run\n");
   const std::string mem = P("no/such/dir/mem.bin");
-  const RunResult r = Sticky({"learn", "--input", P("loop.csv"), "--predictions", P("pred.csv"),
-                              "--generate", "1", "--generated", P("gen.csv"), "--save-memory", mem});
+  const RunResult r =
+      Sticky({"learn", "--input", P("loop.csv"), "--predictions", P("pred.csv"), "--generate", "1",
+              "--generated", P("gen.csv"), "--save-memory", mem});
   EXPECT_EQ(r.rc, 2) << Describe(r);
   EXPECT_TRUE(r.out.empty()) << Describe(r);
   EXPECT_NE(r.err.find(mem), std::string::npos) << Describe(r);

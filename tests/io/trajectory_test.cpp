@@ -76,14 +76,14 @@ TEST(ParseTrajectoryCsv, BadValuesNameTheLine) {
   struct Case {
     std::string row, part;
   };
-  for (const Case& c : {Case{"0.1,abc,0,0", "not a number"}, Case{"0.1,0,,0", "not a number"},
-                        Case{"0.1,0,0,1.5m", "not a number"}, Case{"0.1,0,0x1,0", "not a number"},
-                        Case{"0.1,nan,0,0", "not finite"}, Case{"0.1,0,NaN,0", "not finite"},
-                        Case{"0.1,0,0,inf", "not finite"}, Case{"0.1,-inf,0,0", "not finite"},
-                        Case{"0.1,1e999,0,0", "not a number"}, Case{"nan,0,0,0", "not finite"},
-                        Case{"0.1,0,0", "no value for column z"}, Case{"0.1", "no value"},
-                        Case{"0,1,1,1", "does not increase"},
-                        Case{"-0.1,1,1,1", "does not increase"}}) {
+  for (const Case& c :
+       {Case{"0.1,abc,0,0", "not a number"}, Case{"0.1,0,,0", "not a number"},
+        Case{"0.1,0,0,1.5m", "not a number"}, Case{"0.1,0,0x1,0", "not a number"},
+        Case{"0.1,nan,0,0", "not finite"}, Case{"0.1,0,NaN,0", "not finite"},
+        Case{"0.1,0,0,inf", "not finite"}, Case{"0.1,-inf,0,0", "not finite"},
+        Case{"0.1,1e999,0,0", "not a number"}, Case{"nan,0,0,0", "not finite"},
+        Case{"0.1,0,0", "no value for column z"}, Case{"0.1", "no value"},
+        Case{"0,1,1,1", "does not increase"}, Case{"-0.1,1,1,1", "does not increase"}}) {
     const std::string msg = ParseError(head + "\n" + c.row + "\n0.5,0,0,0\n", "rec.csv");
     EXPECT_TRUE(Has(msg, "rec.csv:4:")) << c.row << " -> " << msg;
     EXPECT_TRUE(Has(msg, c.part)) << c.row << " -> " << msg;
@@ -111,7 +111,9 @@ class Files : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  static void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+  static void Write(const std::string& path, const std::string& text) {
+    std::ofstream(path) << text;
+  }
   static std::string Read(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream ss;
@@ -152,7 +154,9 @@ TEST_F(Files, ReadTrajectoryCsv) {
 }
 
 // a smooth, non-linear path
-Eigen::Vector3d Path3(double t) { return {std::sin(t), t * t, std::exp(-t)}; }
+Eigen::Vector3d Path3(double t) {
+  return {std::sin(t), t * t, std::exp(-t)};
+}
 
 Trajectory SampleAt(double rate, double seconds, double t0 = 0.0) {
   Trajectory tr;

@@ -20,7 +20,9 @@ using scenarios::TorsionLoop;
 constexpr double kRate = 10.0;
 constexpr double kNoise = 0.002;  // 2 mm sensor noise
 
-LearnerParams Improved() { return LearnerParams{}; }
+LearnerParams Improved() {
+  return LearnerParams{};
+}
 LearnerParams Paper() {
   LearnerParams p;
   p.ApplyVariant(Variant::kPaper);
@@ -42,8 +44,8 @@ Ratio OneSecondRatio(const LearnerParams& params, const std::vector<Vec3>& sampl
   Learner learner(params);
   StreamOptions opt;
   opt.score_from = score_from;
-  const std::vector<Vec3> scored_part(samples.begin(), score_to ? samples.begin() + score_to
-                                                                : samples.end());
+  const std::vector<Vec3> scored_part(samples.begin(),
+                                      score_to ? samples.begin() + score_to : samples.end());
   // score only up to score_to: stream the prefix scored, the rest unscored
   auto res = Stream(learner, scored_part, opt);
   return {res.MeanError(10), ConstantVelocityError(scored_part, 10, score_from)};
@@ -53,8 +55,8 @@ Ratio OneSecondRatio(const LearnerParams& params, const std::vector<Vec3>& sampl
 struct GenerationStats {
   double median_m, max_m, speed_ratio;
 };
-GenerationStats Generation(const LearnerParams& params, uint32_t seed, double learn_s,
-                           double gen_s, const TorsionLoop& loop = {}) {
+GenerationStats Generation(const LearnerParams& params, uint32_t seed, double learn_s, double gen_s,
+                           const TorsionLoop& loop = {}) {
   Learner learner(params);
   const auto input = Sample(loop, learn_s, kRate, kNoise, seed);
   StreamOptions opt;
@@ -123,8 +125,8 @@ TEST(Behaviour, LoopGeneralisesToAnotherSpeed) {
     const auto copy = Sample(other, 2 * period, kRate, kNoise, 12);
     const auto all = Concat(learned.p, copy.p);
     const Ratio r = OneSecondRatio(Improved(), all, learned.p.size() + 10, learned.p.size() + 50);
-    std::cout << "period " << period << " s: " << r.learner * 100 << " cm vs const-v "
-              << r.cv * 100 << " cm, ratio " << r.value() << "\n";
+    std::cout << "period " << period << " s: " << r.learner * 100 << " cm vs const-v " << r.cv * 100
+              << " cm, ratio " << r.value() << "\n";
     EXPECT_LE(r.value(), 0.35) << "period " << period;
   }
 }
@@ -136,8 +138,8 @@ TEST(Behaviour, GenerationFromMemoryRepeatsTheLoop) {
   p.gp = 0.01;
   for (uint32_t seed = 1; seed <= 5; ++seed) {
     const GenerationStats g = Generation(p, seed, 90.0, 120.0);
-    std::cout << "seed " << seed << ": median " << g.median_m * 100 << " cm, max "
-              << g.max_m * 100 << " cm, speed " << g.speed_ratio * 100 << "%\n";
+    std::cout << "seed " << seed << ": median " << g.median_m * 100 << " cm, max " << g.max_m * 100
+              << " cm, speed " << g.speed_ratio * 100 << "%\n";
     EXPECT_LT(g.median_m, 0.025) << "seed " << seed;
     EXPECT_LT(g.max_m, 0.05) << "seed " << seed;
     EXPECT_NEAR(g.speed_ratio, 1.0, 0.15) << "seed " << seed;
@@ -254,8 +256,8 @@ TEST(Behaviour, VectorAveragingAloneStopsTheSpeedBias) {
 // moved into the robot's workspace; the learner must beat constant velocity one second ahead
 TEST(Behaviour, RealReachingMotion) {
   STICKY_REQUIRE_SHARED("dfki-hand-embodiment/recording_hand_top.csv", path);
-  const auto tr = testing::InWorkspace(io::ReadTrajectoryCsv(path.string()),
-                                       Vec3(0.18, 0.28, 0.30), kRate);
+  const auto tr =
+      testing::InWorkspace(io::ReadTrajectoryCsv(path.string()), Vec3(0.18, 0.28, 0.30), kRate);
   ASSERT_GT(tr.size(), 500u);
   const size_t half = tr.size() / 2;
   const Ratio r = OneSecondRatio(Improved(), tr.p, half);
@@ -269,8 +271,8 @@ TEST(Behaviour, RealReachingMotion) {
 // real dance motion (CMU salsa, slowed three times) that never repeats: the reference reached
 // 0.7-0.85 of constant velocity's error
 TEST(Behaviour, RealDanceMotion) {
-  for (const char* take : {"cmu-salsa/60_01_scaled_rHand_rootrel.csv",
-                           "cmu-salsa/61_02_scaled_lHand_rootrel.csv"}) {
+  for (const char* take :
+       {"cmu-salsa/60_01_scaled_rHand_rootrel.csv", "cmu-salsa/61_02_scaled_lHand_rootrel.csv"}) {
     STICKY_REQUIRE_SHARED(take, path);
     const auto tr = testing::InWorkspace(io::ReadTrajectoryCsv(path.string()),
                                          Vec3(0.18, 0.28, 0.30), kRate, 3.0);

@@ -54,7 +54,8 @@ class LearnerIo : public ::testing::Test {
 
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
   static void WriteBytes(const std::string& path, const std::string& bytes) {
-    std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(path, std::ios::binary)
+        .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   }
   static std::string ReadBytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);

@@ -36,7 +36,9 @@ bool Finite(const std::vector<Prediction>& ps) {
 
 // samples needed before the first prototype reaches memory: a prototype needs 3 samples,
 // the smoothing buffer `smoothing` prototypes, and the delay buffer must overflow
-int FirstStore(const LearnerParams& p) { return 2 + p.smoothing + p.delay; }
+int FirstStore(const LearnerParams& p) {
+  return 2 + p.smoothing + p.delay;
+}
 
 struct BufferCase {
   const char* name;
@@ -65,7 +67,8 @@ TEST_P(DelayBuffer, FreshTrajectoryCannotMatchItselfBeforeTheDelay) {
       ASSERT_EQ(L.stats().inserted, 1u);
       const auto w = SmoothingWeights(params.smoothing, params.sg_smoothing);
       Vec3 p = Vec3::Zero();
-      for (int i = 0; i < params.smoothing; ++i) p += w[static_cast<size_t>(i)] * samples[static_cast<size_t>(i + 1)];
+      for (int i = 0; i < params.smoothing; ++i)
+        p += w[static_cast<size_t>(i)] * samples[static_cast<size_t>(i + 1)];
       EXPECT_LT((L.memory().Get(L.memory().HeapTop()).proto.p - p).norm(), 1e-6);
     } else {
       // from then on one prototype leaves the delay buffer per sample
@@ -80,22 +83,26 @@ TEST_P(DelayBuffer, FreshTrajectoryCannotMatchItselfBeforeTheDelay) {
   EXPECT_EQ(L.stats().at_rest, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Buffers, DelayBuffer,
-    ::testing::Values(BufferCase{"improved", LearnerParams()}, BufferCase{"paper", Paper()},
-                      BufferCase{"short", [] {
-                                   LearnerParams p;
-                                   p.smoothing = 3;
-                                   p.delay = 10;
-                                   return p;
-                                 }()},
-                      BufferCase{"long", [] {
-                                   LearnerParams p = Paper();
-                                   p.smoothing = 6;
-                                   p.delay = 80;
-                                   return p;
-                                 }()}),
-    [](const ::testing::TestParamInfo<BufferCase>& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Buffers, DelayBuffer,
+                         ::testing::Values(BufferCase{"improved", LearnerParams()},
+                                           BufferCase{"paper", Paper()},
+                                           BufferCase{"short",
+                                                      [] {
+                                                        LearnerParams p;
+                                                        p.smoothing = 3;
+                                                        p.delay = 10;
+                                                        return p;
+                                                      }()},
+                                           BufferCase{"long",
+                                                      [] {
+                                                        LearnerParams p = Paper();
+                                                        p.smoothing = 6;
+                                                        p.delay = 80;
+                                                        return p;
+                                                      }()}),
+                         [](const ::testing::TestParamInfo<BufferCase>& info) {
+                           return std::string(info.param.name);
+                         });
 
 TEST(Learner, GapRestartsTheBuffers) {
   // with no delay, each sample after the smoothing buffer fills stores one prototype
@@ -136,17 +143,18 @@ TEST(Learner, GapRestartsTheBuffers) {
 std::vector<Vec3> Degenerate() {
   std::vector<Vec3> s;
   const Vec3 c(0.1, 0.3, 0.4);
-  for (int i = 0; i < 30; ++i) s.push_back(c);                                       // at rest
-  for (int i = 0; i < 40; ++i) s.push_back(c + 0.01 * i * Vec3(1, 0, 0));            // straight
-  for (int i = 0; i < 40; ++i) s.push_back(c + 0.02 * (i % 2) * Vec3(0, 1, 0));      // reversals
+  for (int i = 0; i < 30; ++i) s.push_back(c);                                   // at rest
+  for (int i = 0; i < 40; ++i) s.push_back(c + 0.01 * i * Vec3(1, 0, 0));        // straight
+  for (int i = 0; i < 40; ++i) s.push_back(c + 0.02 * (i % 2) * Vec3(0, 1, 0));  // reversals
   for (int i = 0; i < 40; ++i) s.push_back(c + 0.015 * std::abs(i % 8 - 4) * Vec3(0, 0, 1));
-  for (int i = 0; i < 20; ++i) s.push_back(c + 1e-8 * i * Vec3(1, 1, 1));            // creeping
-  for (int i = 0; i < 20; ++i) s.push_back(Vec3(5.0 + 0.01 * i, 0.3, 0.4));          // outside
-  for (int i = 0; i < 20; ++i) s.push_back(Vec3(0.1, -3.0, 100.0 + 0.02 * i));       // far outside
-  for (int i = 0; i < 10; ++i) s.push_back(Vec3(1e5 * (i % 2 ? 1 : -1), 0.0, 0.0));  // wild jumps
+  for (int i = 0; i < 20; ++i) s.push_back(c + 1e-8 * i * Vec3(1, 1, 1));             // creeping
+  for (int i = 0; i < 20; ++i) s.push_back(Vec3(5.0 + 0.01 * i, 0.3, 0.4));           // outside
+  for (int i = 0; i < 20; ++i) s.push_back(Vec3(0.1, -3.0, 100.0 + 0.02 * i));        // far outside
+  for (int i = 0; i < 10; ++i) s.push_back(Vec3(1e5 * (i % 2 ? 1 : -1), 0.0, 0.0));   // wild jumps
   for (int i = 0; i < 6; ++i) s.push_back(Vec3(0.1, 1e200 * (i % 2 ? 1 : -1), 0.4));  // absurd
   for (int i = 0; i < 30; ++i) s.push_back(c + 0.01 * (i % 3 == 0 ? -1.0 : 1.0) * Vec3(1, 1, 0));
-  for (int i = 0; i < 30; ++i) s.push_back(c + 0.05 * Vec3(std::cos(i), std::sin(i), 0.0));  // jumps
+  for (int i = 0; i < 30; ++i)
+    s.push_back(c + 0.05 * Vec3(std::cos(i), std::sin(i), 0.0));  // jumps
   // non-finite samples interleaved
   const double nan = std::numeric_limits<double>::quiet_NaN(),
                inf = std::numeric_limits<double>::infinity();
@@ -285,7 +293,7 @@ TEST(Learner, MatchedStepFollowsEqs6And7) {
         // 9.4: the bend scaled by s_j / |v_i|, at most bend_scale_max
         const Quat T =
             params.bend_scale ? ScaleRotation(P.T, std::min(params.bend_scale_max, s_j / vi)) : P.T;
-        const Vec3 expect = s.p0 + s_j * (T * u) + params.gp * (P.p - s.p0);     // eq 6
+        const Vec3 expect = s.p0 + s_j * (T * u) + params.gp * (P.p - s.p0);  // eq 6
         ASSERT_LT((got.p - expect).norm(), 1e-12) << k << " at speed " << speed;
         ASSERT_LE(got.d, 1.0f);
         // the match is the memory's best prototype for (p'_j, direction of p'_j - p'_{j-1})
@@ -411,9 +419,9 @@ TEST(Learner, SetParamsRefusesStructuralChanges) {
   const auto samples = Loop(20.0, 0.002, 13);
   for (const Vec3& x : samples) L.Observe(x);
   const Learner before = L;
-  for (const char* name : {"voxel", "grid", "center_x", "center_y", "center_z", "mp", "ma",
-                           "mp_merge", "ma_merge", "smoothing", "delay", "max_prototypes",
-                           "literal_match"}) {
+  for (const char* name :
+       {"voxel", "grid", "center_x", "center_y", "center_z", "mp", "ma", "mp_merge", "ma_merge",
+        "smoothing", "delay", "max_prototypes", "literal_match"}) {
     LearnerParams p = L.params();
     const std::string old = p.Get(name);
     p.Set(name, name == std::string("literal_match") ? "1"

@@ -53,7 +53,9 @@ TEST(OffsetList, CountsOfSection4) {
 }
 
 // the minimum distance between the unit voxels at 0 and at d, along one axis
-double Gap(int d) { return std::max(std::abs(d) - 1, 0); }
+double Gap(int d) {
+  return std::max(std::abs(d) - 1, 0);
+}
 
 TEST(OffsetList, EntriesAreTheVoxelsWithinTheBound) {
   for (const auto& [voxel, bound] : {std::pair{0.04, 0.15}, std::pair{0.04, 0.02},
@@ -320,7 +322,8 @@ TEST(Memory, BudgetedSearchAgreementGrowsWithBudget) {
 TEST(Memory, TiesGoToTheLowerSlot) {
   const LearnerParams params;
   PrototypeMemory m(params);
-  const Prototype P = *MakePrototype(Vec3(0.1, 0.3, 0.4), Vec3(0.11, 0.3, 0.4), Vec3(0.12, 0.31, 0.4));
+  const Prototype P =
+      *MakePrototype(Vec3(0.1, 0.3, 0.4), Vec3(0.11, 0.3, 0.4), Vec3(0.12, 0.31, 0.4));
   const uint32_t a = m.Insert(P, 5), b = m.Insert(P, 3);
   ASSERT_NE(a, kNone);
   ASSERT_NE(b, kNone);
@@ -336,7 +339,8 @@ TEST(Memory, TiesGoToTheLowerSlot) {
 
 TEST(Memory, MatchDirectionIsIncomingOrLiteralOutgoing) {
   // a 90 degree corner: incoming +x, outgoing +y
-  const Prototype P = *MakePrototype(Vec3(0.0, 0.4, 0.6), Vec3(0.02, 0.4, 0.6), Vec3(0.02, 0.42, 0.6));
+  const Prototype P =
+      *MakePrototype(Vec3(0.0, 0.4, 0.6), Vec3(0.02, 0.4, 0.6), Vec3(0.02, 0.42, 0.6));
   for (const bool literal : {false, true}) {
     LearnerParams params;
     params.literal_match = literal;
@@ -580,7 +584,8 @@ TEST(Memory, FullMemoryDeletesSmallestDeletionIndex) {
 TEST(Memory, UpdateMovesAPrototypeBetweenVoxels) {
   const LearnerParams params;
   PrototypeMemory m(params);
-  const Prototype a = *MakePrototype(Vec3(0.1, 0.3, 0.5), Vec3(0.11, 0.3, 0.5), Vec3(0.12, 0.3, 0.5));
+  const Prototype a =
+      *MakePrototype(Vec3(0.1, 0.3, 0.5), Vec3(0.11, 0.3, 0.5), Vec3(0.12, 0.3, 0.5));
   const uint32_t s = m.Insert(a, 0);
   Prototype b = a;
   b.p = Vec3(-0.4, 0.9, 1.1);  // far away

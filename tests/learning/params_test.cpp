@@ -126,9 +126,27 @@ TEST(Params, TableListsEveryParameterOnce) {
     EXPECT_NO_THROW(LearnerParams().Get(table[i].name)) << table[i].name;
   }
   // Table 1 and the improvements are all there
-  for (const char* name : {"gp", "gv", "gd", "mp", "ma", "mp_merge", "ma_merge", "am", "ag", "dm",
-                           "dg", "dp", "voxel", "grid", "smoothing", "delay", "max_prototypes",
-                           "search_budget", "vector_average", "tracker", "literal_match"}) {
+  for (const char* name : {"gp",
+                           "gv",
+                           "gd",
+                           "mp",
+                           "ma",
+                           "mp_merge",
+                           "ma_merge",
+                           "am",
+                           "ag",
+                           "dm",
+                           "dg",
+                           "dp",
+                           "voxel",
+                           "grid",
+                           "smoothing",
+                           "delay",
+                           "max_prototypes",
+                           "search_budget",
+                           "vector_average",
+                           "tracker",
+                           "literal_match"}) {
     bool found = false;
     for (const auto& info : table) found = found || info.name == name;
     EXPECT_TRUE(found) << name;
@@ -249,7 +267,8 @@ TEST(Params, RejectsUnknownNamesAndBadText) {
     }
   }
   // not finite
-  for (const char* bad : {"nan", "inf", "-inf", "1e999"}) EXPECT_THROW(p.Set("gp", bad), ParamError) << bad;
+  for (const char* bad : {"nan", "inf", "-inf", "1e999"})
+    EXPECT_THROW(p.Set("gp", bad), ParamError) << bad;
   // not integers for integer parameters
   for (const char* name : {"grid", "smoothing", "delay", "max_prototypes", "search_budget"})
     for (const char* bad : {"5.5", "10.01", "1e-3"}) {

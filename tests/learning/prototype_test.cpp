@@ -29,7 +29,9 @@ Vec3 RandomStep(std::mt19937_64& rng) {
 }
 
 // the rotation angle of a unit quaternion, in [0, pi]
-double AngleOf(const Quat& q) { return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w())); }
+double AngleOf(const Quat& q) {
+  return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w()));
+}
 
 TEST(MakePrototype, RebuildsOutgoingVelocityOnRandomTriples) {
   std::mt19937_64 rng(11);
@@ -77,8 +79,12 @@ TEST(MakePrototype, ParallelStepsGiveTheIdentity) {
 
 TEST(MakePrototype, AntiParallelStepsGiveAHalfTurnAboutAnOrthogonalAxis) {
   std::mt19937_64 rng(13);
-  std::vector<Vec3> dirs = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitX(),
-                            Vec3(1, 1, 1).normalized(), Vec3(1, -1, 0).normalized()};
+  std::vector<Vec3> dirs = {Vec3::UnitX(),
+                            Vec3::UnitY(),
+                            Vec3::UnitZ(),
+                            -Vec3::UnitX(),
+                            Vec3(1, 1, 1).normalized(),
+                            Vec3(1, -1, 0).normalized()};
   for (int i = 0; i < 1000; ++i) dirs.push_back(RandomUnit(rng));
   for (const Vec3& u : dirs) {
     const Vec3 p0(0.0, 0.4, 0.6);
@@ -157,8 +163,9 @@ TEST(AveragePrototypes, VectorAverageKeepsVelocityRelation) {
     // nearly parallel inputs (a smoothing buffer along a path) as well as arbitrary ones
     if (i % 2) {
       const Vec3 d = RandomUnit(rng);
-      for (auto& P : ps) P = *FromVelocities(P.p, 0.02 * d + 0.002 * RandomUnit(rng),
-                                             0.02 * d + 0.002 * RandomUnit(rng));
+      for (auto& P : ps)
+        P = *FromVelocities(P.p, 0.02 * d + 0.002 * RandomUnit(rng),
+                            0.02 * d + 0.002 * RandomUnit(rng));
     }
     Vec3 p = Vec3::Zero(), v_in = Vec3::Zero(), v_out = Vec3::Zero();
     for (size_t k = 0; k < n; ++k) {

@@ -11,15 +11,17 @@
 namespace sticky::testing {
 
 /// The folder of the shared hand recordings (../shared/data from the source tree).
-inline std::filesystem::path SharedData() { return STICKY_SHARED_DATA_DIR; }
+inline std::filesystem::path SharedData() {
+  return STICKY_SHARED_DATA_DIR;
+}
 
 /// The recording's path; the calling test skips, saying why, when the folder is absent.
-#define STICKY_REQUIRE_SHARED(rel, out)                                                   \
-  const std::filesystem::path out = ::sticky::testing::SharedData() / (rel);              \
-  if (!std::filesystem::exists(out)) {                                                    \
-    GTEST_SKIP() << "shared recording " << out                                            \
-                 << " is absent (the ../shared/data folder beside the repository holds "  \
-                    "it; CI has it)";                                                     \
+#define STICKY_REQUIRE_SHARED(rel, out)                                                  \
+  const std::filesystem::path out = ::sticky::testing::SharedData() / (rel);             \
+  if (!std::filesystem::exists(out)) {                                                   \
+    GTEST_SKIP() << "shared recording " << out                                           \
+                 << " is absent (the ../shared/data folder beside the repository holds " \
+                    "it; CI has it)";                                                    \
   }
 
 /// A recording moved into the robot's workspace: centred at `center` (its mean position)

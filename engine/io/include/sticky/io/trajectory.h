@@ -3,8 +3,8 @@
 
 #include <cstdio>
 #include <stdexcept>
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>

@@ -12,19 +12,19 @@ namespace sticky::learning {
 
 struct StreamResult {
   size_t samples = 0;
-  size_t matched = 0;                    ///< one-step predictions that used a stored prototype
-  std::map<int, double> error_sum;       ///< horizon -> summed error (m) where truth is known
+  size_t matched = 0;               ///< one-step predictions that used a stored prototype
+  std::map<int, double> error_sum;  ///< horizon -> summed error (m) where truth is known
   std::map<int, size_t> error_count;
-  std::vector<double> sample_us;         ///< observe + one-step predict, per sample (if timed)
+  std::vector<double> sample_us;  ///< observe + one-step predict, per sample (if timed)
   double MeanError(int h) const;
   double MatchedFraction() const { return samples ? double(matched) / double(samples) : 0.0; }
 };
 
 struct StreamOptions {
-  int horizon = 10;                   ///< rollout length after each sample (0: none)
+  int horizon = 10;                      ///< rollout length after each sample (0: none)
   std::vector<int> scored = {1, 5, 10};  ///< horizons whose mean error is kept
-  size_t score_from = 0;              ///< first step whose errors count
-  bool time = false;                  ///< measure observe + one-step predict per sample
+  size_t score_from = 0;                 ///< first step whose errors count
+  bool time = false;                     ///< measure observe + one-step predict per sample
   /// called for each rollout step: (step, h, prediction)
   std::function<void(size_t, int, const Prediction&)> on_prediction;
 };

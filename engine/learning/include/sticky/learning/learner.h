@@ -27,14 +27,14 @@ struct Prediction {
 
 /// Counters that describe what the learner has done.
 struct LearnerStats {
-  uint64_t samples = 0;    ///< accepted samples (the clock)
-  uint64_t rejected = 0;   ///< non-finite or absurdly far samples refused
-  uint64_t at_rest = 0;    ///< samples that gave no prototype (a step shorter than kMinStep)
-  uint64_t inserted = 0;   ///< prototypes inserted into memory
-  uint64_t blended = 0;    ///< prototypes merged into a stored one
-  uint64_t outside = 0;    ///< prototypes dropped because they lay outside the cube
-  uint64_t searches = 0;   ///< memory searches (prediction and merge)
-  uint64_t cut = 0;        ///< searches cut short by the budget
+  uint64_t samples = 0;   ///< accepted samples (the clock)
+  uint64_t rejected = 0;  ///< non-finite or absurdly far samples refused
+  uint64_t at_rest = 0;   ///< samples that gave no prototype (a step shorter than kMinStep)
+  uint64_t inserted = 0;  ///< prototypes inserted into memory
+  uint64_t blended = 0;   ///< prototypes merged into a stored one
+  uint64_t outside = 0;   ///< prototypes dropped because they lay outside the cube
+  uint64_t searches = 0;  ///< memory searches (prediction and merge)
+  uint64_t cut = 0;       ///< searches cut short by the budget
   bool operator==(const LearnerStats&) const = default;
 };
 
@@ -110,17 +110,17 @@ class Learner {
   PrototypeMemory memory_;
   std::vector<double> smoothing_weights_;
   LearnerStats stats_;
-  TrajectoryState raw_;                 // last raw samples
-  Vec3 x_ = Vec3::Zero();               // tracker position
-  Vec3 v_ = Vec3::Zero();               // tracker velocity (m per sample)
-  Vec3 v_prev_ = Vec3::Zero();          // tracker velocity one sample earlier
-  int tracked_ = 0;                     // samples the tracker has seen (capped at 3)
-  std::vector<Prototype> smoothing_;    // newest at the back
-  std::deque<Prototype> delay_;         // newest at the back
-  double memory_err_ = 0.0;             // arbiter: running mean squared one-step errors
+  TrajectoryState raw_;               // last raw samples
+  Vec3 x_ = Vec3::Zero();             // tracker position
+  Vec3 v_ = Vec3::Zero();             // tracker velocity (m per sample)
+  Vec3 v_prev_ = Vec3::Zero();        // tracker velocity one sample earlier
+  int tracked_ = 0;                   // samples the tracker has seen (capped at 3)
+  std::vector<Prototype> smoothing_;  // newest at the back
+  std::deque<Prototype> delay_;       // newest at the back
+  double memory_err_ = 0.0;           // arbiter: running mean squared one-step errors
   double extrap_err_ = 0.0;
-  bool veto_ = false;                   // arbiter: memory has been worse than extrapolation
-  std::optional<Candidates> next_;      // cached one-step candidates
+  bool veto_ = false;               // arbiter: memory has been worse than extrapolation
+  std::optional<Candidates> next_;  // cached one-step candidates
 };
 
 }  // namespace sticky::learning

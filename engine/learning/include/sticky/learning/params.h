@@ -27,9 +27,9 @@ struct LearnerParams {
   double gd = 0.1;     ///< direction damping g_d (section 9.5; 0 in the paper variant)
   double gs = 0.04;    ///< speed damping g_s toward the stored speed (9.5; 0 in the paper)
   // metric bounds (eqs 8-11)
-  double mp = 0.15;                       ///< prediction match bound M_p (m)
-  double ma = 0.78539816339744830962;     ///< prediction match bound M_a (rad)
-  double mp_merge = 0.02;                 ///< merge bound M*_p (m)
+  double mp = 0.15;                          ///< prediction match bound M_p (m)
+  double ma = 0.78539816339744830962;        ///< prediction match bound M_a (rad)
+  double mp_merge = 0.02;                    ///< merge bound M*_p (m)
   double ma_merge = 0.39269908169872415481;  ///< merge bound M*_a (rad)
   // non-linear averaging (eq 13) and retention (eq 14)
   double am = 10.0;
@@ -51,19 +51,19 @@ struct LearnerParams {
 
   Variant variant = Variant::kImproved;
   // improvements (EQUATIONS.md section 9); each can be switched alone
-  bool vector_average = true;    ///< 9.1 average v_in, v_out as vectors, rebuild a and T
+  bool vector_average = true;       ///< 9.1 average v_in, v_out as vectors, rebuild a and T
   bool const_extrapolation = true;  ///< 9.2 extrapolate at constant speed with the last bend
-  bool tracker = true;           ///< 9.3 alpha-beta tracker as query and rollout start
-  double tracker_alpha = 0.5;    ///< tracker position gain
-  double tracker_beta = 0.15;    ///< tracker velocity gain
-  double extrap_alpha = 1.0;     ///< tracker position gain when the prediction extrapolated
-  double extrap_beta = 0.3;      ///< tracker velocity gain when the prediction extrapolated
-  bool arbiter = true;           ///< fall back to extrapolation while memory predicts worse
-  double arbiter_rate = 0.05;    ///< arbiter's running-mean rate per sample
-  bool bend_scale = true;        ///< 9.4 scale the bend angle by s_j / |v_i|
-  double bend_scale_max = 1.5;   ///< the largest bend scale (near stops the ratio explodes)
-  bool sg_smoothing = true;      ///< quadratic (Savitzky-Golay) smoothing weights: no chord shrink
-  bool literal_match = false;    ///< the paper's literal query P'_{j-1} against outgoing velocity
+  bool tracker = true;              ///< 9.3 alpha-beta tracker as query and rollout start
+  double tracker_alpha = 0.5;       ///< tracker position gain
+  double tracker_beta = 0.15;       ///< tracker velocity gain
+  double extrap_alpha = 1.0;        ///< tracker position gain when the prediction extrapolated
+  double extrap_beta = 0.3;         ///< tracker velocity gain when the prediction extrapolated
+  bool arbiter = true;              ///< fall back to extrapolation while memory predicts worse
+  double arbiter_rate = 0.05;       ///< arbiter's running-mean rate per sample
+  bool bend_scale = true;           ///< 9.4 scale the bend angle by s_j / |v_i|
+  double bend_scale_max = 1.5;      ///< the largest bend scale (near stops the ratio explodes)
+  bool sg_smoothing = true;    ///< quadratic (Savitzky-Golay) smoothing weights: no chord shrink
+  bool literal_match = false;  ///< the paper's literal query P'_{j-1} against outgoing velocity
 
   /// Applies the preset of a variant: every improvement option at its paper or improved value
   /// (literal_match, which shapes the memory, is left alone).

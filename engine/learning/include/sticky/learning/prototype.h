@@ -19,10 +19,10 @@ inline constexpr double kMinStep = 1e-6;
 inline constexpr double kMaxCoordinate = 1e6;
 
 struct Prototype {
-  Vec3 p = Vec3::Zero();       ///< position p_i
-  Vec3 v = Vec3::Zero();       ///< outgoing velocity v_i = p_{i+1} - p_i (m per sample)
-  double a = 1.0;              ///< speed ratio |v_i| / |v_{i-1}|
-  Quat T = Quat::Identity();   ///< rotates the direction of v_{i-1} onto that of v_i
+  Vec3 p = Vec3::Zero();      ///< position p_i
+  Vec3 v = Vec3::Zero();      ///< outgoing velocity v_i = p_{i+1} - p_i (m per sample)
+  double a = 1.0;             ///< speed ratio |v_i| / |v_{i-1}|
+  Quat T = Quat::Identity();  ///< rotates the direction of v_{i-1} onto that of v_i
 
   /// The incoming velocity v_{i-1} = T^-1 v_i / a.
   Vec3 VIn() const { return (T.conjugate() * v) / a; }
@@ -49,8 +49,7 @@ std::optional<Prototype> FromVelocities(const Vec3& p, const Vec3& v_in, const V
 /// v = a T v_in). Otherwise the paper's component average: p, v and a arithmetically and T as a
 /// sign-aligned normalised quaternion sum. Returns nothing if the result is degenerate.
 std::optional<Prototype> AveragePrototypes(std::span<const Prototype> protos,
-                                           std::span<const double> weights,
-                                           bool vector_average);
+                                           std::span<const double> weights, bool vector_average);
 
 /// Weights of a cyclic smoothing buffer of n entries, oldest first: uniform, or the
 /// quadratic least-squares (Savitzky-Golay) smoother evaluated at the window's centre,

@@ -16,9 +16,9 @@ namespace sticky::scenarios {
 /// x = r cos(wt), y = r sin(wt), z = h sin(2wt + phase), about a centre.
 struct TorsionLoop {
   Eigen::Vector3d center{0.18, 0.28, 0.30};
-  double radius = 0.10;   ///< m
-  double height = 0.04;   ///< z amplitude, m
-  double period = 6.0;    ///< s per lap
+  double radius = 0.10;  ///< m
+  double height = 0.04;  ///< z amplitude, m
+  double period = 6.0;   ///< s per lap
   Eigen::Vector3d At(double t) const;
   /// The point of the loop nearest to p (dense sampling plus refinement), and its distance.
   double DistanceTo(const Eigen::Vector3d& p) const;
@@ -45,8 +45,8 @@ struct Wander {
 /// Samples path(t) at `rate` Hz for `seconds`, adding isotropic Gaussian noise of `noise` m
 /// (standard deviation per axis) from a generator seeded with `seed`.
 template <class Path>
-io::Trajectory Sample(const Path& path, double seconds, double rate, double noise,
-                      uint32_t seed, double t0 = 0.0) {
+io::Trajectory Sample(const Path& path, double seconds, double rate, double noise, uint32_t seed,
+                      double t0 = 0.0) {
   io::Trajectory tr;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
