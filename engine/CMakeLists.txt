@@ -1,3 +1,4 @@
 add_subdirectory(io)
 add_subdirectory(learning)
 add_subdirectory(scenarios)
+add_subdirectory(sim)

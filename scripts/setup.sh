@@ -6,7 +6,9 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make pkg-config python3
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-  nlohmann-json3-dev libtomlplusplus-dev libnanoflann-dev)
+  nlohmann-json3-dev libtomlplusplus-dev libnanoflann-dev
+  libbullet-dev libbullet-extras-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
+  liborocos-kdl-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -18,6 +18,7 @@ if(STICKY_BUILD_TESTS)
 
   add_subdirectory(learning)
   add_subdirectory(io)
+  add_subdirectory(sim)
   if(STICKY_BUILD_APP)
     add_subdirectory(app)
   endif()

@@ -1,0 +1,52 @@
+// Kinematics of a RobotModel: link frames from joint angles, the geometric Jacobian of any
+// point fixed on a link, and gravity-compensation torques. Plain Eigen: the Jacobian and the
+// torques take the link frames as input, whether they come from Forward() or from the Bullet
+// world (World::LinkFrames), so the controller can use what the simulator integrates.
+//
+// Frames: W is the world = robot frame (x left, y up, z forward, origin at the sacrum);
+// X_WL is the pose of link L in W (Drake's monogram notation).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "sticky/sim/robot_model.h"
+
+namespace sticky::sim {
+
+/// X_WL for every link, in the model's link order.
+using LinkFrames = std::vector<Eigen::Isometry3d>;
+
+/// 6 x NumDofs: rows 0-2 map qdot to the point's linear velocity, rows 3-5 to its link's
+/// angular velocity, both in W.
+using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+/// Forward kinematics and the quantities built on link frames. Holds a reference: the model
+/// must outlive it.
+class Kinematics {
+ public:
+  explicit Kinematics(const RobotModel& model) : model_(model) {}
+
+  const RobotModel& Model() const { return model_; }
+
+  /// Link frames at joint angles q (NumDofs values), the root at the identity.
+  void Forward(const Eigen::VectorXd& q, LinkFrames* X_WL) const;
+  LinkFrames Forward(const Eigen::VectorXd& q) const;
+
+  /// Jacobian of the point P fixed on `link` (p_LP in the link frame).
+  void PointJacobian(const LinkFrames& X_WL, int link, const Eigen::Vector3d& p_LP,
+                     Jacobian* J) const;
+  Jacobian PointJacobian(const LinkFrames& X_WL, int link, const Eigen::Vector3d& p_LP) const;
+
+  /// The joint torques that hold the robot still against gravity g_W (e.g. (0, -9.81, 0)):
+  /// tau = -sum_i J_i^T m_i g_W over links i, J_i the Jacobian of link i's centre of mass.
+  /// Computed by subtree sums, O(links).
+  Eigen::VectorXd GravityCompensation(const LinkFrames& X_WL, const Eigen::Vector3d& g_W) const;
+
+ private:
+  const RobotModel& model_;
+};
+
+}  // namespace sticky::sim

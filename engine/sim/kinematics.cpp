@@ -1,0 +1,76 @@
+#include "sticky/sim/kinematics.h"
+
+#include <cassert>
+
+namespace sticky::sim {
+
+void Kinematics::Forward(const Eigen::VectorXd& q, LinkFrames* X_WL) const {
+  assert(q.size() == model_.NumDofs());
+  const auto& links = model_.Links();
+  X_WL->resize(links.size());
+  (*X_WL)[0].setIdentity();
+  // parents come first in the model's order
+  for (size_t i = 1; i < links.size(); ++i) {
+    const Link& l = links[i];
+    Eigen::Isometry3d X_WJ = (*X_WL)[static_cast<size_t>(l.parent)] * l.X_PJ;
+    if (l.dof >= 0) X_WJ.rotate(Eigen::AngleAxisd(q(l.dof), l.axis));
+    (*X_WL)[i] = X_WJ;
+  }
+}
+
+LinkFrames Kinematics::Forward(const Eigen::VectorXd& q) const {
+  LinkFrames X_WL;
+  Forward(q, &X_WL);
+  return X_WL;
+}
+
+void Kinematics::PointJacobian(const LinkFrames& X_WL, int link, const Eigen::Vector3d& p_LP,
+                               Jacobian* J) const {
+  J->setZero(6, model_.NumDofs());
+  const Eigen::Vector3d p_WP = X_WL[static_cast<size_t>(link)] * p_LP;
+  // each joint on the way to the root: its axis and its origin (the child frame's origin)
+  for (int i = link; i >= 0; i = model_.GetLink(i).parent) {
+    const Link& l = model_.GetLink(i);
+    if (l.dof < 0) continue;
+    const Eigen::Isometry3d& X_WJ = X_WL[static_cast<size_t>(i)];
+    const Eigen::Vector3d a_W = X_WJ.linear() * l.axis;
+    J->col(l.dof).head<3>() = a_W.cross(p_WP - X_WJ.translation());
+    J->col(l.dof).tail<3>() = a_W;
+  }
+}
+
+Jacobian Kinematics::PointJacobian(const LinkFrames& X_WL, int link,
+                                   const Eigen::Vector3d& p_LP) const {
+  Jacobian J;
+  PointJacobian(X_WL, link, p_LP, &J);
+  return J;
+}
+
+Eigen::VectorXd Kinematics::GravityCompensation(const LinkFrames& X_WL,
+                                                const Eigen::Vector3d& g_W) const {
+  const auto& links = model_.Links();
+  const size_t n = links.size();
+  // mass and first moment (sum m c_W) of each subtree, leaves first
+  std::vector<double> m(n);
+  std::vector<Eigen::Vector3d> mc(n);
+  for (size_t i = 0; i < n; ++i) {
+    m[i] = links[i].mass;
+    mc[i] = links[i].mass * (X_WL[i] * links[i].p_LCm);
+  }
+  for (size_t i = n; i-- > 1;) {
+    const auto p = static_cast<size_t>(links[i].parent);
+    m[p] += m[i];
+    mc[p] += mc[i];
+  }
+  // joint k carries the subtree's weight: tau_k = a . ((sum m c - M o) x (-g))
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(model_.NumDofs());
+  for (size_t i = 1; i < n; ++i) {
+    if (links[i].dof < 0) continue;
+    const Eigen::Vector3d a_W = X_WL[i].linear() * links[i].axis;
+    const Eigen::Vector3d r = mc[i] - m[i] * X_WL[i].translation();
+    tau(links[i].dof) = a_W.dot(r.cross(-g_W));
+  }
+  return tau;
+}
+
+}  // namespace sticky::sim

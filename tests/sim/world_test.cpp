@@ -1,0 +1,237 @@
+// The Bullet world: the multibody's frames against our kinematics, Bullet's own
+// localPosToWorld / localDirToWorld and KDL; gravity compensation holding the arm still;
+// joint limits; the set-up the platform notes ask for (no damping, colliders everywhere).
+#include "sticky/sim/world.h"
+
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
+#include <gtest/gtest.h>
+
+#include "kdl_reference.h"
+
+namespace sticky::sim {
+namespace {
+
+const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
+
+Eigen::Vector3d Eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+// uniform within the limits pulled in by `margin`
+Eigen::VectorXd RandomConfig(const RobotModel& m, std::mt19937_64& rng, double margin = 0.0) {
+  Eigen::VectorXd q(m.NumDofs());
+  for (int k = 0; k < m.NumDofs(); ++k)
+    q(k) = std::uniform_real_distribution<double>(m.DofLink(k).lower + margin,
+                                                  m.DofLink(k).upper - margin)(rng);
+  return q;
+}
+
+// a sticky-hands posture: upper arm forward and out, elbow bent, palm turned forward
+Eigen::VectorXd Ready(const RobotModel& m) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(m.NumDofs());
+  q(m.DofIndex("neck_tilt")) = 0.3;
+  q(m.DofIndex("l_eye_pan")) = 0.2;
+  q(m.DofIndex("r_eye_pan")) = 0.25;
+  q(m.DofIndex("l_eye_tilt")) = 0.2;
+  q(m.DofIndex("r_eye_tilt")) = 0.2;
+  q(m.DofIndex("l_shoulder_flex")) = 0.6;
+  q(m.DofIndex("l_shoulder_abd")) = 0.3;
+  q(m.DofIndex("l_humeral_rot")) = 0.2;
+  q(m.DofIndex("l_elbow")) = 1.6;
+  q(m.DofIndex("l_wrist_rot")) = 0.3;
+  q(m.DofIndex("l_wrist_flex")) = -0.8;
+  return q;
+}
+
+class WorldTest : public ::testing::Test {
+ protected:
+  WorldTest() : model_(RobotModel::Load(kHumanoid)), kin_(model_) {}
+  RobotModel model_;
+  Kinematics kin_;
+};
+
+TEST_F(WorldTest, SetUpAsThePlatformNotesSay) {
+  World world(model_);
+  const btMultiBody& body = world.Body();
+  EXPECT_EQ(body.getNumLinks(), model_.NumLinks() - 1);
+  EXPECT_EQ(body.getNumDofs(), model_.NumDofs());
+  EXPECT_TRUE(body.hasFixedBase());
+  EXPECT_EQ(body.getLinearDamping(), 0.0);
+  EXPECT_EQ(body.getAngularDamping(), 0.0);
+  EXPECT_FALSE(body.hasSelfCollision());
+  EXPECT_FALSE(body.getCanSleep());
+  EXPECT_EQ(world.Params().dt, 1.0 / 500.0);
+  // every link has a collider; only the palm's collides with anything
+  for (int i = 0; i < model_.NumLinks(); ++i) {
+    const btMultiBodyLinkCollider* col =
+        i == 0 ? body.getBaseCollider() : body.getLink(World::BulletLink(i)).m_collider;
+    ASSERT_NE(col, nullptr) << model_.GetLink(i).name;
+    const int mask = col->getBroadphaseHandle()->m_collisionFilterMask;
+    if (model_.GetLink(i).name == "l_palm") {
+      EXPECT_NE(mask, 0);
+    } else {
+      EXPECT_EQ(mask, 0) << model_.GetLink(i).name;
+    }
+  }
+  // moving links are heavy enough to rotate for a PD loop at 500 Hz
+  for (int k = 0; k < model_.NumDofs(); ++k) {
+    const btVector3 I = body.getLinkInertia(World::BulletLink(model_.DofLinkIndex(k)));
+    EXPECT_GE(I.x(), 1e-3);
+    EXPECT_GE(I.y(), 1e-3);
+    EXPECT_GE(I.z(), 1e-3);
+    EXPECT_EQ(body.getLinkMass(World::BulletLink(model_.DofLinkIndex(k))), model_.DofLink(k).mass);
+  }
+}
+
+TEST_F(WorldTest, FramesMatchKinematicsBulletAndKdl) {
+  World world(model_);
+  const btMultiBody& body = world.Body();
+  auto urdf = urdf::parseURDFFile(kHumanoid);
+  std::vector<testing::KdlChain> chains;
+  for (const Link& l : model_.Links()) chains.push_back(testing::BuildKdlChain(*urdf, l.name));
+
+  std::mt19937_64 rng(4);
+  double worst_kin = 0.0, worst_bullet = 0.0, worst_kdl = 0.0, worst_collider = 0.0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::VectorXd q = RandomConfig(model_, rng);
+    world.SetJointState(q, Eigen::VectorXd::Zero(model_.NumDofs()));
+    EXPECT_EQ((world.JointPositions() - q).cwiseAbs().maxCoeff(), 0.0);
+    const LinkFrames X_WL = world.Frames();
+    const LinkFrames X_kin = kin_.Forward(q);
+    for (int i = 0; i < model_.NumLinks(); ++i) {
+      const Eigen::Isometry3d& X = X_WL[static_cast<size_t>(i)];
+      worst_kin = std::max(worst_kin, (X.matrix() - X_kin[static_cast<size_t>(i)].matrix()).cwiseAbs().maxCoeff());
+
+      // Bullet's own calls on its COM frame
+      const int b = World::BulletLink(i);
+      const Eigen::Isometry3d X_WC = X * world.X_LC(i);
+      Eigen::Matrix4d bt = Eigen::Matrix4d::Identity();
+      bt.block<3, 1>(0, 3) = Eig(body.localPosToWorld(b, btVector3(0, 0, 0)));
+      for (int c = 0; c < 3; ++c) {
+        btVector3 e(0, 0, 0);
+        e[c] = 1.0;
+        bt.block<3, 1>(0, c) = Eig(body.localDirToWorld(b, e));
+      }
+      worst_bullet = std::max(worst_bullet, (X_WC.matrix() - bt).cwiseAbs().maxCoeff());
+
+      // the collider is where the link is
+      const btMultiBodyLinkCollider* col = i == 0 ? body.getBaseCollider() : body.getLink(b).m_collider;
+      const btTransform& T = col->getWorldTransform();
+      Eigen::Matrix4d ct = Eigen::Matrix4d::Identity();
+      ct.block<3, 1>(0, 3) = Eig(T.getOrigin());
+      for (int c = 0; c < 3; ++c) ct.block<3, 1>(0, c) = Eig(T.getBasis().getColumn(c));
+      worst_collider = std::max(worst_collider, (X_WC.matrix() - ct).cwiseAbs().maxCoeff());
+
+      // KDL from the same URDF
+      const auto& ch = chains[static_cast<size_t>(i)];
+      KDL::JntArray qk(static_cast<unsigned>(ch.joints.size()));
+      for (size_t j = 0; j < ch.joints.size(); ++j) qk(static_cast<unsigned>(j)) = q(model_.DofIndex(ch.joints[j]));
+      KDL::Frame F;
+      KDL::ChainFkSolverPos_recursive(ch.chain).JntToCart(qk, F);
+      worst_kdl = std::max(worst_kdl, (X.matrix() - testing::ToEigen(F).matrix()).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst_kin, 1e-12);
+  EXPECT_LT(worst_bullet, 1e-12);
+  EXPECT_LT(worst_collider, 1e-12);
+  EXPECT_LT(worst_kdl, 1e-9);
+  std::printf("Bullet frames vs kinematics %.2e, vs localPosToWorld/localDirToWorld %.2e, "
+              "vs KDL %.2e, colliders %.2e\n", worst_kin, worst_bullet, worst_kdl, worst_collider);
+}
+
+// runs 2 s at 500 Hz from rest at q0 with gravity compensation from Bullet's frames (or
+// none) and returns the largest joint drift
+double Drift(const RobotModel& model, const Kinematics& kin, const Eigen::VectorXd& q0,
+             bool compensate, int steps = 1000) {
+  World world(model);
+  world.SetJointState(q0, Eigen::VectorXd::Zero(model.NumDofs()));
+  LinkFrames X_WL;
+  double drift = 0.0;
+  for (int s = 0; s < steps; ++s) {
+    if (compensate) {
+      world.Frames(&X_WL);
+      world.SetJointTorques(kin.GravityCompensation(X_WL, world.Params().gravity));
+    }
+    world.Step();
+    drift = std::max(drift, (world.JointPositions() - q0).cwiseAbs().maxCoeff());
+  }
+  EXPECT_NEAR(world.Time(), steps * world.Params().dt, 1e-12);
+  return drift;
+}
+
+TEST_F(WorldTest, GravityCompensationHoldsThePose) {
+  // 2 s at 500 Hz: under 1e-6 rad of drift on every joint
+  const double ready = Drift(model_, kin_, Ready(model_), true);
+  EXPECT_LT(ready, 1e-6);
+  std::mt19937_64 rng(5);
+  double worst = ready;
+  for (int trial = 0; trial < 5; ++trial) {
+    const double d = Drift(model_, kin_, RandomConfig(model_, rng, 0.1), true);
+    EXPECT_LT(d, 1e-6) << trial;
+    worst = std::max(worst, d);
+  }
+  // and without it the arm falls: the test can fail
+  const double falls = Drift(model_, kin_, Ready(model_), false, 250);
+  EXPECT_GT(falls, 0.1);
+  std::printf("drift over 2 s with gravity compensation: %.2e rad (without, in 0.5 s: %.2f)\n",
+              worst, falls);
+}
+
+TEST_F(WorldTest, JointLimitsHold) {
+  // the arm held forward, the forearm falls open: the elbow stops at its straight limit
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model_.NumDofs());
+  q0(model_.DofIndex("l_shoulder_flex")) = M_PI / 2;
+  q0(model_.DofIndex("l_elbow")) = 0.3;
+  const int elbow = model_.DofIndex("l_elbow");
+  for (bool limits : {true, false}) {
+    WorldParams p;
+    p.joint_limits = limits;
+    World world(model_, p);
+    world.SetJointState(q0, Eigen::VectorXd::Zero(model_.NumDofs()));
+    double lowest = q0(elbow);
+    LinkFrames X_WL;
+    for (int s = 0; s < 500; ++s) {
+      // hold everything but the elbow against gravity
+      world.Frames(&X_WL);
+      Eigen::VectorXd tau = kin_.GravityCompensation(X_WL, p.gravity);
+      tau(elbow) = 0.0;
+      world.SetJointTorques(tau);
+      world.Step();
+      lowest = std::min(lowest, world.JointPositions()(elbow));
+    }
+    if (limits) {
+      EXPECT_GT(lowest, -0.02);
+    } else {
+      EXPECT_LT(lowest, -0.2);
+    }
+  }
+}
+
+TEST_F(WorldTest, StepTiming) {
+  World world(model_);
+  world.SetJointState(Ready(model_), Eigen::VectorXd::Zero(model_.NumDofs()));
+  LinkFrames X_WL;
+  const int steps = 2000;
+  double control = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int s = 0; s < steps; ++s) {
+    const auto c0 = std::chrono::steady_clock::now();
+    world.Frames(&X_WL);
+    world.SetJointTorques(kin_.GravityCompensation(X_WL, world.Params().gravity));
+    control += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    world.Step();
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("one 500 Hz step: %.1f us (frames + gravity compensation %.1f us); %.0fx real time\n",
+              1e6 * (total - control) / steps, 1e6 * control / steps,
+              steps * world.Params().dt / total);
+  EXPECT_LT((world.JointPositions() - Ready(model_)).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+}  // namespace
+}  // namespace sticky::sim
