@@ -75,8 +75,7 @@ IkResult Ik::SolveLocal(const IkTarget& target, const Eigen::VectorXd& q_seed) c
   std::vector<bool> free(static_cast<size_t>(n));
 
   bool stationary = false;
-  for (r.iterations = 0; r.iterations < params_.max_iterations && !stationary;
-       ++r.iterations) {
+  for (r.iterations = 0; r.iterations < params_.max_iterations && !stationary; ++r.iterations) {
     if (e.head<3>().norm() < params_.tolerance &&
         (!with_normal || e.tail<3>().norm() < params_.tolerance))
       break;
@@ -137,10 +136,7 @@ IkResult Ik::SolveLocal(const IkTarget& target, const Eigen::VectorXd& q_seed) c
         if (lambda > params_.max_damping) break;  // no descent step left: stationary
       }
     }
-    if (!accepted) {
-      residual(r.q, &e);  // X_WL back at the current q
-      break;
-    }
+    if (!accepted) break;
   }
   r.position_error = e.head<3>().norm();
   if (with_normal) r.normal_error = e.tail<3>().norm() / w;

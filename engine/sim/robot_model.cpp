@@ -9,10 +9,10 @@
 #include <map>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
 
 namespace sticky::sim {
 namespace {
@@ -23,7 +23,8 @@ namespace {
   throw RobotModelError(where + ": " + what);
 }
 
-// urdfdom reports through console_bridge: collect its errors while it parses
+// urdfdom reports through console_bridge: collect its errors while it parses (the handler
+// is process-wide: parse from one thread at a time)
 class ErrorCapture : public console_bridge::OutputHandler {
  public:
   ErrorCapture() { console_bridge::useOutputHandler(this); }
@@ -47,7 +48,9 @@ struct XmlIndex {
   std::map<std::string, int> joint_order;
 };
 
-bool Finite(double v) { return std::isfinite(v); }
+bool Finite(double v) {
+  return std::isfinite(v);
+}
 
 // a double attribute; false when absent, Fail when present but not a finite number
 bool ReadDouble(const TiXmlElement* e, const char* attr, double* out, const std::string& source,
@@ -76,8 +79,7 @@ XmlIndex CheckXml(const std::string& xml, const std::string& source) {
   const TiXmlElement* robot = doc.RootElement();
   if (!robot || std::string(robot->Value()) != "robot")
     Fail(source, robot ? robot->Row() : 0,
-         "the root element is <" + std::string(robot ? robot->Value() : "") +
-             ">, not <robot>");
+         "the root element is <" + std::string(robot ? robot->Value() : "") + ">, not <robot>");
 
   XmlIndex index;
   int order = 0;
@@ -89,8 +91,8 @@ XmlIndex CheckXml(const std::string& xml, const std::string& source) {
     auto& lines = tag == "link" ? index.link_line : index.joint_line;
     if (lines.count(name))
       Fail(source, e->Row(),
-           tag + " '" + name + "' is defined twice (first on line " +
-               std::to_string(lines[name]) + ")");
+           tag + " '" + name + "' is defined twice (first on line " + std::to_string(lines[name]) +
+               ")");
     lines[name] = e->Row();
     if (tag == "link") continue;
 
@@ -137,8 +139,7 @@ XmlIndex CheckXml(const std::string& xml, const std::string& source) {
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                             pose.rotation.z);
+  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
   X.linear() = q.normalized().toRotationMatrix();
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
   return X;
@@ -246,14 +247,14 @@ RobotModel RobotModel::Parse(const std::string& xml, const std::string& source) 
       I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       if (!Finite(in.mass) || in.mass < 0.0 || !I.allFinite())
         Fail(source, l.line, owner + ": mass and inertia must be finite, mass not negative");
-      const Eigen::Vector3d principal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I)
-                                            .eigenvalues();
+      const Eigen::Vector3d principal =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
       const double tol = 1e-12 + 1e-9 * principal.cwiseAbs().maxCoeff();
-      if (principal.minCoeff() < -tol ||
-          principal(0) + principal(1) < principal(2) - tol)
+      if (principal.minCoeff() < -tol || principal(0) + principal(1) < principal(2) - tol)
         Fail(source, l.line,
-             owner + ": the inertia is not physical (negative, or one principal moment "
-                     "above the sum of the other two)");
+             owner +
+                 ": the inertia is not physical (negative, or one principal moment "
+                 "above the sum of the other two)");
       l.mass = in.mass;
       l.p_LCm = X_LI.translation();
       l.I_Cm = X_LI.linear() * I * X_LI.linear().transpose();
@@ -300,8 +301,7 @@ int RobotModel::FindLink(std::string_view name) const {
 
 int RobotModel::FindDof(std::string_view joint_name) const {
   for (size_t k = 0; k < dof_links_.size(); ++k)
-    if (links_[static_cast<size_t>(dof_links_[k])].joint == joint_name)
-      return static_cast<int>(k);
+    if (links_[static_cast<size_t>(dof_links_[k])].joint == joint_name) return static_cast<int>(k);
   return -1;
 }
 
@@ -345,7 +345,9 @@ Eigen::VectorXd RobotModel::UpperLimits() const {
   return v;
 }
 
-Eigen::VectorXd RobotModel::MidRange() const { return 0.5 * (LowerLimits() + UpperLimits()); }
+Eigen::VectorXd RobotModel::MidRange() const {
+  return 0.5 * (LowerLimits() + UpperLimits());
+}
 
 double RobotModel::TotalMass() const {
   double m = 0.0;

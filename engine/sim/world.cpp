@@ -3,13 +3,13 @@
 #include <cassert>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+#include <Eigen/Eigenvalues>
 
 static_assert(sizeof(btScalar) == sizeof(double),
               "sticky_sim needs Bullet in double precision (pkg-config bullet-float64)");
@@ -17,8 +17,12 @@ static_assert(sizeof(btScalar) == sizeof(double),
 namespace sticky::sim {
 namespace {
 
-btVector3 Bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d Eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btVector3 Bt(const Eigen::Vector3d& v) {
+  return btVector3(v.x(), v.y(), v.z());
+}
+Eigen::Vector3d Eig(const btVector3& v) {
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
+}
 btQuaternion BtQuat(const Eigen::Matrix3d& R) {
   const Eigen::Quaterniond q(R);
   return btQuaternion(q.x(), q.y(), q.z(), q.w());
@@ -82,7 +86,7 @@ struct World::Impl {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
 
-  std::vector<Eigen::Isometry3d> X_LC;  // per model link
+  std::vector<Eigen::Isometry3d> X_LC, X_CL;  // per model link, and the inverses
   Eigen::VectorXd tau;
   long steps = 0;
   btAlignedObjectArray<btQuaternion> scratch_q;
@@ -106,11 +110,12 @@ World::World(const RobotModel& model, const WorldParams& params)
   for (int i = 0; i < n; ++i)
     PrincipalFrame(model.GetLink(i), params.min_inertia, &s.X_LC[static_cast<size_t>(i)],
                    &inertia[static_cast<size_t>(i)]);
+  for (const auto& X : s.X_LC) s.X_CL.push_back(X.inverse());
 
   // fixed base at the root's centre of mass frame (the root link is at the identity)
   const Link& root = model.GetLink(0);
-  s.body = std::make_unique<btMultiBody>(n - 1, root.mass > 0.0 ? root.mass : 1.0,
-                                         Bt(inertia[0]), /*fixedBase=*/true,
+  s.body = std::make_unique<btMultiBody>(n - 1, root.mass > 0.0 ? root.mass : 1.0, Bt(inertia[0]),
+                                         /*fixedBase=*/true,
                                          /*canSleep=*/false);
   s.body->setBaseWorldTransform(BtTransform(s.X_LC[0]));
 
@@ -122,16 +127,16 @@ World::World(const RobotModel& model, const WorldParams& params)
     // parent COM in parent axes, and the child COM from the pivot in child axes
     const Eigen::Matrix3d R_CpC = X_PCp.linear().transpose() * l.X_PJ.linear() * X_LC.linear();
     const btQuaternion rot_parent_to_this = BtQuat(R_CpC.transpose());
-    const Eigen::Vector3d e = X_PCp.linear().transpose() * (l.X_PJ.translation() -
-                                                            X_PCp.translation());
+    const Eigen::Vector3d e =
+        X_PCp.linear().transpose() * (l.X_PJ.translation() - X_PCp.translation());
     const Eigen::Vector3d d = X_LC.linear().transpose() * X_LC.translation();
     const btVector3 I = Bt(inertia[static_cast<size_t>(i)]);
     if (l.joint_type == JointType::kRevolute) {
       s.body->setupRevolute(BulletLink(i), l.mass, I, BulletLink(l.parent), rot_parent_to_this,
                             Bt(X_LC.linear().transpose() * l.axis), Bt(e), Bt(d), true);
     } else {
-      s.body->setupFixed(BulletLink(i), l.mass, I, BulletLink(l.parent), rot_parent_to_this,
-                         Bt(e), Bt(d));
+      s.body->setupFixed(BulletLink(i), l.mass, I, BulletLink(l.parent), rot_parent_to_this, Bt(e),
+                         Bt(d));
     }
   }
   s.body->finalizeMultiDof();
@@ -151,15 +156,19 @@ World::World(const RobotModel& model, const WorldParams& params)
     btCollisionShape* shape = placeholder;
     if (!l.collisions.empty()) {
       auto compound = std::make_unique<btCompoundShape>();
-      const Eigen::Isometry3d X_CL = s.X_LC[static_cast<size_t>(i)].inverse();
+      const Eigen::Isometry3d& X_CL = s.X_CL[static_cast<size_t>(i)];
       for (const Shape& g : l.collisions) {
         std::unique_ptr<btCollisionShape> child;
         switch (g.type) {
-          case Shape::Type::kBox: child = std::make_unique<btBoxShape>(Bt(0.5 * g.size)); break;
-          case Shape::Type::kSphere: child = std::make_unique<btSphereShape>(g.radius); break;
+          case Shape::Type::kBox:
+            child = std::make_unique<btBoxShape>(Bt(0.5 * g.size));
+            break;
+          case Shape::Type::kSphere:
+            child = std::make_unique<btSphereShape>(g.radius);
+            break;
           case Shape::Type::kCylinder:
-            child = std::make_unique<btCylinderShapeZ>(
-                btVector3(g.radius, g.radius, 0.5 * g.length));
+            child =
+                std::make_unique<btCylinderShapeZ>(btVector3(g.radius, g.radius, 0.5 * g.length));
             break;
         }
         compound->addChildShape(BtTransform(X_CL * g.X_LG), child.get());
@@ -196,9 +205,15 @@ World::World(const RobotModel& model, const WorldParams& params)
 
 World::~World() = default;
 
-const RobotModel& World::Model() const { return impl_->model; }
-const WorldParams& World::Params() const { return impl_->params; }
-double World::Time() const { return static_cast<double>(impl_->steps) * impl_->params.dt; }
+const RobotModel& World::Model() const {
+  return impl_->model;
+}
+const WorldParams& World::Params() const {
+  return impl_->params;
+}
+double World::Time() const {
+  return static_cast<double>(impl_->steps) * impl_->params.dt;
+}
 
 Eigen::VectorXd World::JointPositions() const {
   const int n = impl_->model.NumDofs();
@@ -244,23 +259,24 @@ void World::Step() {
 
 void World::Frames(LinkFrames* X_WL) const {
   const Impl& s = *impl_;
-  const int n = s.model.NumLinks();
-  // Bullet's frames are the COM frames C: compose root to leaves from the cached
-  // parent-to-link rotations and COM-to-COM vectors, then move to the link frames
-  std::vector<Eigen::Isometry3d> X_WC(static_cast<size_t>(n));
-  X_WC[0].setIdentity();
-  X_WC[0].linear() = EigRot(s.body->getWorldToBaseRot()).transpose();
-  X_WC[0].translation() = Eig(s.body->getBasePos());
-  for (int i = 1; i < n; ++i) {
-    const int b = BulletLink(i);
-    const Eigen::Isometry3d& X_WCp = X_WC[static_cast<size_t>(s.model.GetLink(i).parent)];
-    Eigen::Isometry3d& X = X_WC[static_cast<size_t>(i)];
-    X.setIdentity();
-    X.linear() = X_WCp.linear() * EigRot(s.body->getParentToLocalRot(b)).transpose();
-    X.translation() = X_WCp.translation() + X.linear() * Eig(s.body->getRVector(b));
+  const size_t n = static_cast<size_t>(s.model.NumLinks());
+  // Bullet's frames are the COM frames C: compose them root to leaves from the cached
+  // parent-to-link rotations and COM-to-COM vectors (what localPosToWorld walks), then move
+  // each to its link frame
+  LinkFrames& X = *X_WL;
+  X.resize(n);
+  X[0].setIdentity();
+  X[0].linear() = EigRot(s.body->getWorldToBaseRot()).transpose();
+  X[0].translation() = Eig(s.body->getBasePos());
+  for (size_t i = 1; i < n; ++i) {
+    const int b = BulletLink(static_cast<int>(i));
+    const Eigen::Isometry3d& X_WCp =
+        X[static_cast<size_t>(s.model.GetLink(static_cast<int>(i)).parent)];
+    X[i].setIdentity();
+    X[i].linear() = X_WCp.linear() * EigRot(s.body->getParentToLocalRot(b)).transpose();
+    X[i].translation() = X_WCp.translation() + X[i].linear() * Eig(s.body->getRVector(b));
   }
-  X_WL->resize(static_cast<size_t>(n));
-  for (size_t i = 0; i < static_cast<size_t>(n); ++i) (*X_WL)[i] = X_WC[i] * s.X_LC[i].inverse();
+  for (size_t i = 0; i < n; ++i) X[i] = X[i] * s.X_CL[i];
 }
 
 LinkFrames World::Frames() const {
@@ -273,8 +289,14 @@ const Eigen::Isometry3d& World::X_LC(int link) const {
   return impl_->X_LC.at(static_cast<size_t>(link));
 }
 
-btMultiBodyDynamicsWorld& World::BulletWorld() { return *impl_->world; }
-btMultiBody& World::Body() { return *impl_->body; }
-const btMultiBody& World::Body() const { return *impl_->body; }
+btMultiBodyDynamicsWorld& World::BulletWorld() {
+  return *impl_->world;
+}
+btMultiBody& World::Body() {
+  return *impl_->body;
+}
+const btMultiBody& World::Body() const {
+  return *impl_->body;
+}
 
 }  // namespace sticky::sim

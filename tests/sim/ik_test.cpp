@@ -99,10 +99,11 @@ TEST_F(IkTest, ReachesRandomReachableTargets) {
       restarted += r.starts > 1;
     }
   }
-  std::printf("IK, %d reachable targets: worst error %.2e m, %.1f iterations on average (max %d), "
-              "%d needed restarts, %.1f us per solve\n", 2 * trials, worst,
-              iterations / (2.0 * trials), max_iterations, restarted,
-              1e6 * seconds / (2 * trials));
+  std::printf(
+      "IK, %d reachable targets: worst error %.2e m, %.1f iterations on average (max %d), "
+      "%d needed restarts, %.1f us per solve\n",
+      2 * trials, worst, iterations / (2.0 * trials), max_iterations, restarted,
+      1e6 * seconds / (2 * trials));
 }
 
 TEST_F(IkTest, UnreachableTargetsGiveTheNearestReachablePoint) {
@@ -112,7 +113,8 @@ TEST_F(IkTest, UnreachableTargetsGiveTheNearestReachablePoint) {
   for (int s = 0; s < 20000; ++s) cloud.push_back(Palm(RandomConfig(rng)));
 
   const Eigen::Vector3d shoulder =
-      kin_.Forward(Ready(model_))[static_cast<size_t>(model_.LinkIndex("l_upper_arm"))].translation();
+      kin_.Forward(Ready(model_))[static_cast<size_t>(model_.LinkIndex("l_upper_arm"))]
+          .translation();
   const std::vector<Eigen::Vector3d> directions = {
       {0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {1, 1, 1}, {-0.3, 0.2, 1}, {1, -1, 0.5}};
   double seconds = 0.0;

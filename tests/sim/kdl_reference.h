@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <urdf_parser/urdf_parser.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <kdl/chain.hpp>
@@ -15,7 +16,6 @@
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/tree.hpp>
 #include <kdl/treeidsolver_recursive_newton_euler.hpp>
-#include <urdf_parser/urdf_parser.h>
 
 namespace sticky::testing {
 

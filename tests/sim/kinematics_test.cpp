@@ -29,7 +29,8 @@ class KinematicsTest : public ::testing::Test {
   // KDL's joint array for the chain from our q
   KDL::JntArray ChainQ(const testing::KdlChain& c, const Eigen::VectorXd& q) const {
     KDL::JntArray out(static_cast<unsigned>(c.joints.size()));
-    for (size_t j = 0; j < c.joints.size(); ++j) out(static_cast<unsigned>(j)) = q(model_.DofIndex(c.joints[j]));
+    for (size_t j = 0; j < c.joints.size(); ++j)
+      out(static_cast<unsigned>(j)) = q(model_.DofIndex(c.joints[j]));
     return out;
   }
 
@@ -47,10 +48,11 @@ TEST_F(KinematicsTest, RobotFrameAndSigns) {
   };
   const LinkFrames X0 = kin_.Forward(q);
   const Eigen::Vector3d p0 = palm_at(q);
-  const Eigen::Vector3d shoulder = X0[static_cast<size_t>(model_.LinkIndex("l_upper_arm"))].translation();
-  EXPECT_GT(shoulder.x(), 0.1);   // the left shoulder is on the robot's left
-  EXPECT_GT(shoulder.y(), 0.4);   // above the sacrum
-  EXPECT_NEAR(shoulder.y() - p0.y(), 0.30 + 0.26 + 0.06, 1e-12);  // the hand hangs below it
+  const Eigen::Vector3d shoulder =
+      X0[static_cast<size_t>(model_.LinkIndex("l_upper_arm"))].translation();
+  EXPECT_GT(shoulder.x(), 0.1);  // the left shoulder is on the robot's left
+  EXPECT_GT(shoulder.y(), 0.4);  // above the sacrum
+  EXPECT_NEAR(shoulder.y() - p0.y(), 0.30 + 0.26 + 0.06, 1e-12);          // the hand hangs below it
   EXPECT_TRUE(X0[static_cast<size_t>(palm)].linear().isIdentity(1e-12));  // palm normal +z
   EXPECT_GT(X0[static_cast<size_t>(model_.LinkIndex("r_hand"))].translation().x(), -0.3);
   EXPECT_LT(X0[static_cast<size_t>(model_.LinkIndex("r_hand"))].translation().x(), -0.15);
@@ -70,7 +72,8 @@ TEST_F(KinematicsTest, RobotFrameAndSigns) {
     // pronation turns the palm normal toward the body (-x)
     Eigen::VectorXd qq = q;
     qq(model_.DofIndex("l_wrist_rot")) = 0.5;
-    EXPECT_LT((kin_.Forward(qq)[static_cast<size_t>(palm)].linear() * Eigen::Vector3d::UnitZ()).x(), -0.3);
+    EXPECT_LT((kin_.Forward(qq)[static_cast<size_t>(palm)].linear() * Eigen::Vector3d::UnitZ()).x(),
+              -0.3);
   }
   {
     // with the elbow at 90 degrees, internal rotation brings the hand toward the body
@@ -87,7 +90,8 @@ TEST_F(KinematicsTest, RobotFrameAndSigns) {
     qq(model_.DofIndex(side + "_eye_pan")) = 0.3;
     qq(model_.DofIndex(side + "_eye_tilt")) = 0.3;
     const Eigen::Vector3d gaze =
-        kin_.Forward(qq)[static_cast<size_t>(model_.LinkIndex(eye))].linear() * Eigen::Vector3d::UnitZ();
+        kin_.Forward(qq)[static_cast<size_t>(model_.LinkIndex(eye))].linear() *
+        Eigen::Vector3d::UnitZ();
     EXPECT_GT(gaze.x(), 0.2) << eye;
     EXPECT_LT(gaze.y(), -0.2) << eye;
   }
@@ -108,8 +112,10 @@ TEST_F(KinematicsTest, EveryLinkFrameMatchesKdl) {
       KDL::Frame F;
       ASSERT_GE(fk.JntToCart(ChainQ(c, q), F), 0);
       const Eigen::Isometry3d X_kdl = testing::ToEigen(F);
-      worst_p = std::max(worst_p, (X_kdl.translation() - X_WL[static_cast<size_t>(i)].translation()).norm());
-      worst_r = std::max(worst_r, (X_kdl.linear() - X_WL[static_cast<size_t>(i)].linear()).cwiseAbs().maxCoeff());
+      worst_p = std::max(worst_p,
+                         (X_kdl.translation() - X_WL[static_cast<size_t>(i)].translation()).norm());
+      worst_r = std::max(
+          worst_r, (X_kdl.linear() - X_WL[static_cast<size_t>(i)].linear()).cwiseAbs().maxCoeff());
     }
   }
   EXPECT_LT(worst_p, 1e-9);
@@ -150,7 +156,9 @@ TEST_F(KinematicsTest, JacobianMatchesKdlAndFiniteDifferences) {
         for (size_t j = 0; j < c.joints.size(); ++j) {
           const int k = model_.DofIndex(c.joints[j]);
           for (int r = 0; r < 6; ++r)
-            worst_kdl = std::max(worst_kdl, std::abs(jk(static_cast<unsigned>(r), static_cast<unsigned>(j)) - J(r, k)));
+            worst_kdl = std::max(
+                worst_kdl,
+                std::abs(jk(static_cast<unsigned>(r), static_cast<unsigned>(j)) - J(r, k)));
         }
       }
       // columns of joints not on the chain are zero
@@ -214,7 +222,8 @@ TEST_F(KinematicsTest, GravityCompensationIsTheSumOfComJacobiansAndMatchesKdl) {
     for (int k = 0; k < model_.NumDofs(); ++k) qk(kdl_index[static_cast<size_t>(k)]) = q(k);
     ASSERT_GE(rne.CartToJnt(qk, zero, zero, KDL::WrenchMap(), torques), 0);
     for (int k = 0; k < model_.NumDofs(); ++k)
-      worst_kdl = std::max(worst_kdl, std::abs(torques(kdl_index[static_cast<size_t>(k)]) - tau(k)));
+      worst_kdl =
+          std::max(worst_kdl, std::abs(torques(kdl_index[static_cast<size_t>(k)]) - tau(k)));
     biggest = std::max(biggest, tau.cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst_sum, 1e-12);

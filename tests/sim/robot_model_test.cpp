@@ -19,9 +19,9 @@ TEST(HumanoidModel, ThirteenJointsInOrder) {
   EXPECT_EQ(m.GetLink(0).name, "pelvis");
   // torso and right arm are fixed: neck 2 + eyes 4 + left arm 7
   const std::vector<std::string> expected = {
-      "neck_pan",      "neck_tilt",      "l_eye_pan",     "l_eye_tilt",   "r_eye_pan",
-      "r_eye_tilt",    "l_shoulder_flex", "l_shoulder_abd", "l_humeral_rot", "l_elbow",
-      "l_wrist_rot",   "l_wrist_flex",   "l_wrist_dev"};
+      "neck_pan",    "neck_tilt",       "l_eye_pan",      "l_eye_tilt",    "r_eye_pan",
+      "r_eye_tilt",  "l_shoulder_flex", "l_shoulder_abd", "l_humeral_rot", "l_elbow",
+      "l_wrist_rot", "l_wrist_flex",    "l_wrist_dev"};
   ASSERT_EQ(m.NumDofs(), 13);
   for (int k = 0; k < m.NumDofs(); ++k) {
     EXPECT_EQ(m.DofLink(k).joint, expected[static_cast<size_t>(k)]) << k;
@@ -78,7 +78,7 @@ TEST(HumanoidModel, LimitsAndMassesAreHuman) {
                         "l_wrist_rot_link", "l_wrist_flex_link", "l_palm"})
     left += mass(n);
   for (const char* n : {"r_upper_arm", "r_forearm", "r_hand"}) right += mass(n);
-  EXPECT_NEAR(left, right, 1e-9);  // the arms weigh the same
+  EXPECT_NEAR(left, right, 1e-9);       // the arms weigh the same
   EXPECT_NEAR(left, 0.05 * 75.0, 0.5);  // an arm is about 5% of the body
 
   // segment lengths: upper arm 0.30 m, forearm 0.26 m
@@ -105,15 +105,17 @@ std::string Robot(const std::string& joint_body, const std::string& joint_type =
                   const std::string& arm_inertial =
                       "<inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" "
                       "izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>") {
-  return "<robot name=\"t\">\n"                                          // 1
-         "  <link name=\"base\"/>\n"                                     // 2
-         "  <joint name=\"j\" type=\"" + joint_type + "\">\n"            // 3
-         "    <parent link=\"base\"/>\n"                                 // 4
-         "    <child link=\"arm\"/>\n"                                   // 5
-         + joint_body +                                                  // 6...
+  // clang-format off
+  return "<robot name=\"t\">\n"                                // 1
+         "  <link name=\"base\"/>\n"                           // 2
+         "  <joint name=\"j\" type=\"" + joint_type + "\">\n"  // 3
+         "    <parent link=\"base\"/>\n"                       // 4
+         "    <child link=\"arm\"/>\n"                         // 5
+         + joint_body +                                        // 6...
          "  </joint>\n"
          "  <link name=\"arm\">" + arm_inertial + "</link>\n"
          "</robot>\n";
+  // clang-format on
 }
 const std::string kLimit = "    <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n";
 
@@ -127,11 +129,11 @@ std::string ErrorOf(const std::string& xml) {
   return "(no error)";
 }
 
-#define EXPECT_MESSAGE(xml, prefix, part)                            \
-  do {                                                               \
-    const std::string msg_ = ErrorOf(xml);                           \
-    EXPECT_EQ(msg_.rfind(prefix, 0), 0u) << msg_;                    \
-    EXPECT_NE(msg_.find(part), std::string::npos) << msg_;           \
+#define EXPECT_MESSAGE(xml, prefix, part)                  \
+  do {                                                     \
+    const std::string msg_ = ErrorOf(xml);                 \
+    EXPECT_EQ(msg_.rfind(prefix, 0), 0u) << msg_;          \
+    EXPECT_NE(msg_.find(part), std::string::npos) << msg_; \
   } while (0)
 
 TEST(MalformedUrdf, TheValidBaselineParses) {
@@ -160,8 +162,8 @@ TEST(MalformedUrdf, BadXmlNamesTheLine) {
 
 TEST(MalformedUrdf, JointWithoutLimits) {
   EXPECT_MESSAGE(Robot(""), "test.urdf:3: ", "joint 'j' is revolute but has no <limit");
-  EXPECT_MESSAGE(Robot("    <limit upper=\"1\" effort=\"1\" velocity=\"1\"/>\n"), "test.urdf:6: ",
-                 "needs both lower and upper");
+  EXPECT_MESSAGE(Robot("    <limit upper=\"1\" effort=\"1\" velocity=\"1\"/>\n"),
+                 "test.urdf:6: ", "needs both lower and upper");
   EXPECT_MESSAGE(Robot("    <limit lower=\"1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n"),
                  "test.urdf:6: ", "is not below upper");
   EXPECT_MESSAGE(Robot("    <limit lower=\"-1\" upper=\"x\" effort=\"1\" velocity=\"1\"/>\n"),
@@ -174,8 +176,8 @@ TEST(MalformedUrdf, JointWithoutLimits) {
 }
 
 TEST(MalformedUrdf, MovingLinkWithoutMass) {
-  EXPECT_MESSAGE(Robot(kLimit, "revolute", ""), "test.urdf:8: ",
-                 "link 'arm' moves (joint 'j') but has no mass");
+  EXPECT_MESSAGE(Robot(kLimit, "revolute", ""),
+                 "test.urdf:8: ", "link 'arm' moves (joint 'j') but has no mass");
   EXPECT_MESSAGE(Robot(kLimit, "revolute",
                        "<inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"3\" "
                        "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"),
@@ -187,9 +189,8 @@ TEST(MalformedUrdf, UrdfdomErrorsNameTheFile) {
   std::string xml = Robot(kLimit);
   xml.replace(xml.find("link=\"base\"/>"), 13, "link=\"nowhere\"/>");
   EXPECT_MESSAGE(xml, "test.urdf: urdfdom: ", "nowhere");
-  EXPECT_MESSAGE(
-      "<robot name=\"t\">\n  <link name=\"a\"/>\n  <link name=\"a\"/>\n</robot>\n",
-      "test.urdf:3: ", "link 'a' is defined twice (first on line 2)");
+  EXPECT_MESSAGE("<robot name=\"t\">\n  <link name=\"a\"/>\n  <link name=\"a\"/>\n</robot>\n",
+                 "test.urdf:3: ", "link 'a' is defined twice (first on line 2)");
 }
 
 TEST(MalformedUrdf, MeshesAreRejected) {

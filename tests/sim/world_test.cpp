@@ -8,9 +8,11 @@
 #include <random>
 #include <string>
 
-#include <BulletDynamics/Featherstone/btMultiBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
 #include <gtest/gtest.h>
 
 #include "kdl_reference.h"
@@ -20,7 +22,9 @@ namespace {
 
 const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
 
-Eigen::Vector3d Eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+Eigen::Vector3d Eig(const btVector3& v) {
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
+}
 
 // uniform within the limits pulled in by `margin`
 Eigen::VectorXd RandomConfig(const RobotModel& m, std::mt19937_64& rng, double margin = 0.0) {
@@ -105,7 +109,8 @@ TEST_F(WorldTest, FramesMatchKinematicsBulletAndKdl) {
     const LinkFrames X_kin = kin_.Forward(q);
     for (int i = 0; i < model_.NumLinks(); ++i) {
       const Eigen::Isometry3d& X = X_WL[static_cast<size_t>(i)];
-      worst_kin = std::max(worst_kin, (X.matrix() - X_kin[static_cast<size_t>(i)].matrix()).cwiseAbs().maxCoeff());
+      worst_kin = std::max(
+          worst_kin, (X.matrix() - X_kin[static_cast<size_t>(i)].matrix()).cwiseAbs().maxCoeff());
 
       // Bullet's own calls on its COM frame
       const int b = World::BulletLink(i);
@@ -120,7 +125,8 @@ TEST_F(WorldTest, FramesMatchKinematicsBulletAndKdl) {
       worst_bullet = std::max(worst_bullet, (X_WC.matrix() - bt).cwiseAbs().maxCoeff());
 
       // the collider is where the link is
-      const btMultiBodyLinkCollider* col = i == 0 ? body.getBaseCollider() : body.getLink(b).m_collider;
+      const btMultiBodyLinkCollider* col =
+          i == 0 ? body.getBaseCollider() : body.getLink(b).m_collider;
       const btTransform& T = col->getWorldTransform();
       Eigen::Matrix4d ct = Eigen::Matrix4d::Identity();
       ct.block<3, 1>(0, 3) = Eig(T.getOrigin());
@@ -130,18 +136,22 @@ TEST_F(WorldTest, FramesMatchKinematicsBulletAndKdl) {
       // KDL from the same URDF
       const auto& ch = chains[static_cast<size_t>(i)];
       KDL::JntArray qk(static_cast<unsigned>(ch.joints.size()));
-      for (size_t j = 0; j < ch.joints.size(); ++j) qk(static_cast<unsigned>(j)) = q(model_.DofIndex(ch.joints[j]));
+      for (size_t j = 0; j < ch.joints.size(); ++j)
+        qk(static_cast<unsigned>(j)) = q(model_.DofIndex(ch.joints[j]));
       KDL::Frame F;
       KDL::ChainFkSolverPos_recursive(ch.chain).JntToCart(qk, F);
-      worst_kdl = std::max(worst_kdl, (X.matrix() - testing::ToEigen(F).matrix()).cwiseAbs().maxCoeff());
+      worst_kdl =
+          std::max(worst_kdl, (X.matrix() - testing::ToEigen(F).matrix()).cwiseAbs().maxCoeff());
     }
   }
   EXPECT_LT(worst_kin, 1e-12);
   EXPECT_LT(worst_bullet, 1e-12);
   EXPECT_LT(worst_collider, 1e-12);
   EXPECT_LT(worst_kdl, 1e-9);
-  std::printf("Bullet frames vs kinematics %.2e, vs localPosToWorld/localDirToWorld %.2e, "
-              "vs KDL %.2e, colliders %.2e\n", worst_kin, worst_bullet, worst_kdl, worst_collider);
+  std::printf(
+      "Bullet frames vs kinematics %.2e, vs localPosToWorld/localDirToWorld %.2e, "
+      "vs KDL %.2e, colliders %.2e\n",
+      worst_kin, worst_bullet, worst_kdl, worst_collider);
 }
 
 // runs 2 s at 500 Hz from rest at q0 with gravity compensation from Bullet's frames (or
@@ -210,6 +220,66 @@ TEST_F(WorldTest, JointLimitsHold) {
       EXPECT_LT(lowest, -0.2);
     }
   }
+}
+
+TEST_F(WorldTest, ThePalmTouchesABodyAndNothingElseDoes) {
+  // the arm hangs (q = 0), the palm faces forward; two light spheres drift backward, one
+  // onto the palm, one through the forearm
+  World world(model_);
+  btMultiBodyDynamicsWorld& bw = world.BulletWorld();
+  const LinkFrames X = world.Frames();
+  const Eigen::Isometry3d& X_WPc = X[static_cast<size_t>(model_.LinkIndex("l_palm_center"))];
+  const Eigen::Vector3d forearm =
+      X[static_cast<size_t>(model_.LinkIndex("l_forearm"))] * Eigen::Vector3d(0, -0.1, 0);
+  const double r = 0.03;
+  btSphereShape sphere(r);
+  std::vector<std::unique_ptr<btRigidBody>> balls;
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(X_WPc.translation() + Eigen::Vector3d(0, 0, r + 0.005)),
+        Eigen::Vector3d(forearm + Eigen::Vector3d(0, 0, r + 0.005))}) {
+    btRigidBody::btRigidBodyConstructionInfo info(0.3, nullptr, &sphere,
+                                                  btVector3(1e-4, 1e-4, 1e-4));
+    info.m_startWorldTransform.setOrigin(btVector3(p.x(), p.y(), p.z()));
+    auto ball = std::make_unique<btRigidBody>(info);
+    ball->setFlags(ball->getFlags() | BT_DISABLE_WORLD_GRAVITY);
+    bw.addRigidBody(ball.get());
+    ball->setGravity(btVector3(0, 0, 0));
+    ball->setActivationState(DISABLE_DEACTIVATION);
+    ball->setLinearVelocity(btVector3(0, 0, -0.1));
+    balls.push_back(std::move(ball));
+  }
+  const btCollisionObject* palm =
+      world.Body().getLink(World::BulletLink(model_.LinkIndex("l_palm"))).m_collider;
+  bool palm_touched = false;
+  int other_contacts = 0;
+  for (int s = 0; s < 50; ++s) {
+    world.Step();
+    btDispatcher* d = bw.getDispatcher();
+    for (int m = 0; m < d->getNumManifolds(); ++m) {
+      const btPersistentManifold* pm = d->getManifoldByIndexInternal(m);
+      if (pm->getNumContacts() == 0) continue;
+      const bool with_palm = pm->getBody0() == palm || pm->getBody1() == palm;
+      const bool with_ball0 = pm->getBody0() == balls[0].get() || pm->getBody1() == balls[0].get();
+      if (with_palm && with_ball0) {
+        palm_touched = true;
+        // on the palm surface, near its centre, pushing along the palm normal
+        const btManifoldPoint& c = pm->getContactPoint(0);
+        const Eigen::Vector3d p =
+            Eig(pm->getBody0() == palm ? c.getPositionWorldOnA() : c.getPositionWorldOnB());
+        const Eigen::Vector3d p_PcP = X_WPc.inverse() * p;
+        EXPECT_LT(std::abs(p_PcP.z()), 2e-3);
+        EXPECT_LT(p_PcP.head<2>().norm(), 0.01);
+        EXPECT_GT(std::abs(Eig(c.m_normalWorldOnB).z()), 0.99);
+      } else {
+        ++other_contacts;
+      }
+    }
+  }
+  EXPECT_TRUE(palm_touched);
+  EXPECT_EQ(other_contacts, 0);
+  // the second ball went through the forearm unhindered
+  EXPECT_NEAR(balls[1]->getLinearVelocity().z(), -0.1, 1e-9);
+  for (auto& b : balls) bw.removeRigidBody(b.get());
 }
 
 TEST_F(WorldTest, StepTiming) {

@@ -14,12 +14,12 @@ struct IkParams {
   /// Distance (rad) kept from every joint limit: a joint resting on its limit makes the
   /// contact force spike (PLATFORM.md).
   double limit_margin = 0.05;
-  double damping = 0.05;         ///< initial DLS damping lambda (m); adapted per iteration
-  double min_damping = 1e-4;     ///< floor of the adapted damping
-  double max_damping = 10.0;     ///< a step is given up when the damping needed passes this
-  double max_step = 0.3;         ///< largest joint change per iteration (rad)
-  double tolerance = 1e-5;       ///< position error (m) counted as reached
-  int max_iterations = 500;      ///< per start; far targets converge slowly (large residual)
+  double damping = 0.05;      ///< initial DLS damping lambda (m); adapted per iteration
+  double min_damping = 1e-4;  ///< floor of the adapted damping
+  double max_damping = 10.0;  ///< a step is given up when the damping needed passes this
+  double max_step = 0.3;      ///< largest joint change per iteration (rad)
+  double tolerance = 1e-5;    ///< position error (m) counted as reached
+  int max_iterations = 500;   ///< per start; far targets converge slowly (large residual)
   /// Joint limits make local minima: when the warm start does not reach the target, up to
   /// this many further starts, uniform in the box (a fixed random sequence, so results are
   /// reproducible), and the best answer wins. 0 for a purely local, continuous solver.
@@ -39,11 +39,11 @@ struct IkTarget {
 };
 
 struct IkResult {
-  Eigen::VectorXd q;         ///< the solution, always within limits minus the margin
-  double position_error = 0; ///< |p_WT - p_WP| at q (m)
-  double normal_error = 0;   ///< |n_WT - n_W| at q, when the direction task is on
-  int iterations = 0;        ///< over all starts
-  int starts = 0;            ///< local solves run (1 + restarts used)
+  Eigen::VectorXd q;          ///< the solution, always within limits minus the margin
+  double position_error = 0;  ///< |p_WT - p_WP| at q (m)
+  double normal_error = 0;    ///< |n_WT - n_W| at q, when the direction task is on
+  int iterations = 0;         ///< over all starts
+  int starts = 0;             ///< local solves run (1 + restarts used)
   /// The position is within tolerance. When false, q is the nearest the point could get:
   /// the iteration stopped where no step within the limits reduces the error.
   bool reached = false;

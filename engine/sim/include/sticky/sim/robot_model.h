@@ -25,11 +25,11 @@ enum class JointType { kFixed, kRevolute };
 struct Shape {
   enum class Type { kBox, kSphere, kCylinder };
   Type type = Type::kSphere;
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full extents (m)
-  double radius = 0.0;                             ///< sphere, cylinder (m)
-  double length = 0.0;                             ///< cylinder, along z of X_LG (m)
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();          ///< box: full extents (m)
+  double radius = 0.0;                                     ///< sphere, cylinder (m)
+  double length = 0.0;                                     ///< cylinder, along z of X_LG (m)
   Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();  ///< the shape's pose in the link
-  Eigen::Vector4d rgba{0.7, 0.7, 0.7, 1.0};        ///< visuals only
+  Eigen::Vector4d rgba{0.7, 0.7, 0.7, 1.0};                ///< visuals only
 };
 
 /// One link and the joint that attaches it to its parent (none for the root).
@@ -39,18 +39,18 @@ struct Link {
   int line = 0;     ///< line of <link> in the URDF (0: unknown), for messages
 
   // the joint from the parent: the child frame L is X_PJ * Rot(axis, q)
-  std::string joint;                                     ///< joint name ("" for the root)
+  std::string joint;  ///< joint name ("" for the root)
   JointType joint_type = JointType::kFixed;
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< joint frame J in the parent
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();       ///< unit axis in J (= in L)
-  double lower = 0.0, upper = 0.0;      ///< position limits (rad), revolute only
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();         ///< unit axis in J (= in L)
+  double lower = 0.0, upper = 0.0;                         ///< position limits (rad), revolute only
   double effort = 0.0, velocity = 0.0;  ///< URDF actuator limits (N m, rad/s), not enforced
   int dof = -1;                         ///< index into q for a revolute joint, else -1
 
   // mass properties (zero for a massless frame link)
-  double mass = 0.0;                                       ///< kg
-  Eigen::Vector3d p_LCm = Eigen::Vector3d::Zero();         ///< centre of mass in L
-  Eigen::Matrix3d I_Cm = Eigen::Matrix3d::Zero();          ///< inertia about Cm, L axes
+  double mass = 0.0;                                ///< kg
+  Eigen::Vector3d p_LCm = Eigen::Vector3d::Zero();  ///< centre of mass in L
+  Eigen::Matrix3d I_Cm = Eigen::Matrix3d::Zero();   ///< inertia about Cm, L axes
 
   std::vector<Shape> collisions;  ///< empty: the link never touches anything
   std::vector<Shape> visuals;
@@ -61,6 +61,7 @@ struct Link {
 class RobotModel {
  public:
   /// Reads and checks a URDF file; throws RobotModelError naming the file and the problem.
+  /// Not thread-safe (urdfdom's messages go through a process-wide console_bridge handler).
   static RobotModel Load(const std::string& path);
   /// The same for URDF text; `source` names it in messages.
   static RobotModel Parse(const std::string& xml, const std::string& source);
