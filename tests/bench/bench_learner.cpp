@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -25,6 +26,7 @@
 #include "sticky/learning/learner.h"
 #include "sticky/learning/memory.h"
 #include "sticky/learning/params.h"
+#include "sticky/learning/prototype.h"
 
 // defined in bench_common.cpp
 namespace sticky::bench {
@@ -186,22 +188,15 @@ void BM_Sample(benchmark::State& state) {
                  (spread == 2 ? ", wide" : ", compact"));
 }
 
-// Bytes per stored prototype: the static per-slot figure, and the real one of a full memory
+// Bytes per stored prototype: the static per-prototype figure, and the real one of a full memory
 // (everything MemoryBytes() counts beyond the grid heads and the occupancy bitmap, per live
 // prototype; the vectors' spare capacity included), as grown by the learner and as copied.
-void BM_Bytes(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const Filled* f = GetFilled(n, Variant::kImproved, 1);
-  if (!f) {
-    state.SkipWithError("the session ended before the memory was full");
-    return;
-  }
-  const PrototypeMemory& m = f->learner.memory();
+void CountBytes(benchmark::State& state, const PrototypeMemory& m, const LearnerParams& params) {
   for (auto _ : state) benchmark::DoNotOptimize(m.MemoryBytes());
   const double heads = static_cast<double>(m.GridHeads() * sizeof(uint32_t));
   const double bitmap = static_cast<double>((m.GridHeads() + 63) / 64 * sizeof(uint64_t));
   // an empty memory holds only heads, bitmap and the two offset lists
-  const PrototypeMemory empty(f->learner.params());
+  const PrototypeMemory empty(params);
   const double size = static_cast<double>(m.Size());
   state.counters["static_B"] = static_cast<double>(PrototypeMemory::BytesPerPrototype());
   state.counters["real_B"] = (static_cast<double>(m.MemoryBytes()) - heads - bitmap) / size;
@@ -217,7 +212,56 @@ void BM_Bytes(benchmark::State& state) {
   state.counters["slots"] = static_cast<double>(m.SlotCount());
   state.counters["size"] = size;
   state.counters["total_kB"] = static_cast<double>(m.MemoryBytes()) / 1024.0;
+  // occupied voxels (the sparser, the more partly filled chunks)
+  std::map<int64_t, int> per_voxel;
+  const double half = 0.5 * params.grid * params.voxel;
+  const double lo[3] = {params.center_x - half, params.center_y - half, params.center_z - half};
+  for (const auto& r : m.ExportSlots()) {
+    if (!r.alive) continue;
+    int64_t key = 0;
+    for (int k = 0; k < 3; ++k)
+      key = key * params.grid +
+            std::clamp<int64_t>(static_cast<int64_t>(std::floor((r.f[k] - lo[k]) / params.voxel)),
+                                0, params.grid - 1);
+    ++per_voxel[key];
+  }
+  state.counters["voxels"] = static_cast<double>(per_voxel.size());
+}
+
+// Args: N, spread (1 compact, 2 wide, 0 sparse: N prototypes inserted straight into the memory,
+// one per voxel, in every sixth voxel of the grid)
+void BM_Bytes(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int spread = static_cast<int>(state.range(1));
+  if (spread == 0) {
+    LearnerParams p;
+    p.max_prototypes = n;
+    PrototypeMemory m(p);
+    const double half = 0.5 * p.grid * p.voxel;
+    for (int k = 0; k < n; ++k) {
+      const int v = 6 * k, x = v % p.grid, y = v / p.grid % p.grid, z = v / (p.grid * p.grid);
+      const Eigen::Vector3d c(p.center_x - half + (x + 0.5) * p.voxel,
+                              p.center_y - half + (y + 0.5) * p.voxel,
+                              p.center_z - half + (z + 0.5) * p.voxel);
+      const auto proto = sticky::learning::FromVelocities(c, Eigen::Vector3d(0.01, 0.0, 0.0),
+                                                          Eigen::Vector3d(0.01, 0.001, 0.0));
+      if (!proto || m.Insert(*proto, static_cast<uint64_t>(k)) == sticky::learning::kNone) {
+        state.SkipWithError("could not fill the sparse memory");
+        return;
+      }
+    }
+    CountBytes(state, m, p);
+    state.SetLabel("sparse, one prototype per voxel");
+    return;
+  }
+  const Filled* f = GetFilled(n, Variant::kImproved, spread);
+  if (!f) {
+    state.SkipWithError("the session ended before the memory was full");
+    return;
+  }
+  CountBytes(state, f->learner.memory(), f->learner.params());
   state.counters["learner_kB"] = static_cast<double>(f->learner.MemoryBytes()) / 1024.0;
+  state.SetLabel(spread == 2 ? "improved, wide" : "improved, compact");
 }
 
 void BM_ClockOverhead(benchmark::State& state) {
@@ -234,7 +278,9 @@ BENCHMARK(BM_Sample)
     ->UseManualTime()
     ->Iterations(kBlocks)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Bytes)->ArgName("N")->Arg(1000)->Arg(5000)->Arg(20000)->Iterations(1);
+BENCHMARK(BM_Bytes)->ArgNames({"N", "spread"})
+    ->Args({1000, 1})->Args({5000, 1})->Args({20000, 1})->Args({20000, 2})->Args({20000, 0})
+    ->Iterations(1);
 
 }  // namespace
 

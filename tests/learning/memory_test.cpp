@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -599,6 +600,76 @@ TEST(Memory, UpdateMovesAPrototypeBetweenVoxels) {
   EXPECT_EQ(m.Get(s).blends, 3u);
   EXPECT_EQ(m.Get(s).deletion, 700u);
   EXPECT_EQ(m.Size(), 1u);
+}
+
+// Many prototypes in few voxels (chains of several chunks, heads growing and shrinking
+// through half and whole chunks, entries moving between voxels), duplicates (ties on d): the
+// layout stays consistent after every operation, the search returns what brute force returns,
+// and a saved and loaded copy equals the original.
+TEST(Memory, DenseVoxelsUnderRandomOperations) {
+  LearnerParams params;
+  params.max_prototypes = 160;
+  PrototypeMemory m(params);
+  std::mt19937_64 rng(91);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  // a 4 cm voxel corner of the default grid, and a 12 cm and a 4 cm region from it
+  const Vec3 corner(0.0, 0.4, 0.6);
+  auto random_in = [&](double side) {
+    Vec3 p;
+    for (int k = 0; k < 3; ++k) p[k] = corner[k] - 0.5 * side + side * u01(rng);
+    return *FromVelocities(p, 0.01 * RandomUnit(rng), 0.012 * RandomUnit(rng));
+  };
+  std::vector<uint32_t> live;
+  size_t full = 0, queries = 0;  // operations on a full memory, queries compared
+  for (int i = 0; i < 12000; ++i) {
+    const double op = u01(rng);
+    if (op < 0.45 || live.empty()) {
+      Prototype P = random_in(u01(rng) < 0.5 ? 0.04 : 0.12);
+      if (!live.empty() && u01(rng) < 0.2)
+        P = m.Get(live[static_cast<size_t>(u01(rng) * live.size())]).proto;
+      ASSERT_NE(m.Insert(P, static_cast<uint64_t>(u01(rng) * 50)), kNone);
+    } else {
+      const uint32_t slot = live[static_cast<size_t>(u01(rng) * live.size())];
+      Prototype P = m.Get(slot).proto;
+      if (op < 0.75) {
+        P.p += 0.01 * RandomUnit(rng);  // a blend: often the same voxel, sometimes the next
+      } else {
+        P = random_in(0.12);
+      }
+      m.Update(slot, P, m.Get(slot).blends + 1, static_cast<uint64_t>(i));
+    }
+    ASSERT_TRUE(m.CheckInvariants()) << "operation " << i;
+    live.clear();
+    for (uint32_t s = 0; s < m.SlotCount(); ++s)
+      if (m.Alive(s)) live.push_back(s);
+    if (i % 40 == 0) {
+      for (int q = 0; q < 10; ++q) {
+        const Prototype P = m.Get(live[static_cast<size_t>(u01(rng) * live.size())]).proto;
+        const Vec3 p = q % 2 ? P.p : random_in(0.16).p;
+        const Vec3 u = q % 3 ? Vec3(P.VIn().normalized()) : RandomUnit(rng);
+        for (const Bounds b : {Bounds::kPredict, Bounds::kMerge}) {
+          const SearchResult fast = m.Search(p, u, b, 0), brute = m.BruteForce(p, u, b);
+          ASSERT_EQ(fast.slot, brute.slot) << "operation " << i;
+          ASSERT_EQ(fast.d, brute.d) << "operation " << i;
+          ASSERT_EQ(brute.compared, static_cast<int>(m.Size()));
+          ++queries;
+        }
+      }
+    }
+    if (i % 1000 == 999) {
+      PrototypeMemory copy(params);
+      std::string why;
+      ASSERT_TRUE(copy.Import(m.ExportSlots(), m.HeapArray(), m.FreeSlots(), m.Deletions(), &why))
+          << why;
+      EXPECT_TRUE(copy == m);
+      EXPECT_TRUE(copy.CheckInvariants());
+    }
+    full += m.Size() == 160u;
+  }
+  EXPECT_EQ(m.Size(), 160u);
+  EXPECT_GT(m.Deletions(), 1000u);
+  EXPECT_GT(queries, 5000u);
+  EXPECT_GT(full, 10000u);
 }
 
 }  // namespace

@@ -154,9 +154,12 @@ class PrototypeMemory {
   const std::vector<VoxelOffset>& MergeOffsets() const { return merge_offsets_; }
   /// Bytes allocated by the memory (grid heads, bitmap, prototypes, heap, offset lists).
   size_t MemoryBytes() const;
-  /// Bytes per stored prototype beyond the grid heads and offset lists (capacity included).
+  /// Bytes per stored prototype beyond the grid heads and offset lists, by layout: its cold
+  /// record, its heap entry and a quarter of a full chunk (with its links). An empty lane in
+  /// some voxels' heads (at most one per occupied voxel) and spare capacity come on top
+  /// (MemoryBytes counts them).
   static constexpr size_t BytesPerPrototype() {
-    return sizeof(Hot) + sizeof(Cold) + sizeof(uint32_t);
+    return sizeof(Cold) + sizeof(uint32_t) + (sizeof(Chunk) + 2 * sizeof(uint32_t)) / kLanes;
   }
 
   /// A slot exactly as stored (single precision), for saving and loading.
@@ -176,29 +179,66 @@ class PrototypeMemory {
   bool operator==(const PrototypeMemory& o) const;
 
  private:
-  // search-hot part: position and the direction compared by the metric, and the voxel link
-  struct Hot {
-    float p[3];
-    float u[3];
-    uint32_t next;
+  // Each voxel's prototypes lie in a short chain of chunks, structure of arrays, so that the
+  // search compares four at a time: the position p and the direction u the metric compares,
+  // and the slot of each lane. The chain's first element, the voxel's head, holds n mod 4 of
+  // the voxel's n prototypes (4 if that is 0): 3 or 4 in a whole chunk, 1 or 2 in half a chunk
+  // (lanes 0-1 or 2-3; the other half belongs to another voxel or is free). Every further
+  // element is a full chunk. So at most one lane per voxel is empty, and the search treats a
+  // head, half or whole, as a chunk and a mask of its lanes. Empty lanes hold zeros and slot
+  // kNone (but a free half keeps its backward link in the slot of its second lane).
+  static constexpr uint32_t kLanes = 4;
+  struct alignas(16) Chunk {
+    float x[4], y[4], z[4];
+    float ux[4], uy[4], uz[4];
+    uint32_t slot[4];
   };
-  // the rest of the prototype
+  // A voxel's head in heads_: chunk << 4 | half << 3 | high << 2 | (count - 1), where half says
+  // that the head is half a chunk and high which half; kNone for an empty voxel. (Chunks number
+  // fewer than the prototypes, and max_prototypes <= 10^7 < 2^28.)
+  static constexpr uint32_t kHalfBit = 8;
+  // the rest of a prototype, per slot; the deletion index in two halves keeps the record at
+  // 4-byte alignment (52 B)
   struct Cold {
     float v[3];
     float a;
     float q[4];  // w, x, y, z
     uint32_t blends;
     uint32_t heap_pos;  // kNone for a free slot
-    uint64_t deletion;
+    uint32_t loc;       // chunk << 2 | lane; kNone for a free slot
+    uint32_t deletion_lo, deletion_hi;
+    uint64_t deletion() const { return uint64_t{deletion_hi} << 32 | deletion_lo; }
+    void set_deletion(uint64_t d) {
+      deletion_lo = static_cast<uint32_t>(d);
+      deletion_hi = static_cast<uint32_t>(d >> 32);
+    }
   };
 
   template <int K>
   SearchResult SearchImpl(const Vec3& p, const Vec3& u, Bounds bounds, int budget) const;
   uint32_t VoxelOf(const float p[3]) const;
   void VoxelCoords(const Vec3& p, int c[3]) const;
-  void Link(uint32_t slot);
-  void Unlink(uint32_t slot);
-  void Encode(uint32_t slot, const Prototype& proto);
+  // stores (p, u) of slot in the head of p's voxel, recording where in cold_[slot].loc
+  void Place(uint32_t slot, const float pu[6]);
+  // takes slot out of its voxel's chain: the head's last entry moves into its lane
+  void Unplace(uint32_t slot);
+  // chunks whole (c) and halves (e = c << 1 | high) from the pool
+  uint32_t NewChunk();
+  void FreeChunk(uint32_t c);
+  uint32_t NewHalf();
+  void FreeHalf(uint32_t e);
+  bool HalfIsFree(uint32_t e) const;
+  uint32_t& HalfPrev(uint32_t e);
+  void PushFreeHalf(uint32_t e);
+  void UnlinkFreeHalf(uint32_t e);
+  // the lane at loc (chunk << 2 | lane): read (p, u, slot), write (and point the slot's loc
+  // at it), clear
+  uint32_t ReadLane(uint32_t loc, float pu[6]) const;
+  void WriteLane(uint32_t loc, const float pu[6], uint32_t slot);
+  void ClearLane(uint32_t loc);
+  void MoveLane(uint32_t from, uint32_t to);
+  void EncodeCold(uint32_t slot, const Prototype& proto);
+  void EncodeHot(const Prototype& proto, float pu[6]) const;
   Vec3 MatchDirection(const Prototype& proto) const;
   void Remove(uint32_t slot);
   // heap on (deletion, slot)
@@ -217,16 +257,22 @@ class PrototypeMemory {
   std::vector<VoxelOffset> predict_offsets_, merge_offsets_;
   // the offset lists as the search walks them: linear index step and d_k / M_p
   struct Step {
-    int dx, dy, dz;
-    int64_t delta;
+    int32_t delta;  // |delta| < grid^3 <= 2^24
     float dk_scaled;
+    int8_t dx, dy, dz;  // |d| <= kMaxReach
   };
   std::vector<Step> predict_steps_, merge_steps_;
   static constexpr int kMaxReach = 40;  // LearnerParams::Validate keeps mp / voxel below this
   int predict_reach_ = 0, merge_reach_ = 0;
-  std::vector<uint32_t> heads_;
+  std::vector<uint32_t> heads_;     // per voxel (see kHalfBit)
   std::vector<uint64_t> occupied_;  // one bit per voxel
-  std::vector<Hot> hot_;
+  std::vector<Chunk> chunks_;
+  // two per chunk, one per half e: the next (full) chunk of the chain after half e, or after
+  // the whole chunk c at 2c (2c + 1 then unused); in the free lists, the next free one
+  std::vector<uint32_t> next_;
+  // free whole chunks (through next_[2c]); free halves, doubly linked (through next_[e] and
+  // HalfPrev), each the half of a chunk whose other half is in use
+  uint32_t free_chunks_ = kNone, free_halves_ = kNone;
   std::vector<Cold> cold_;
   std::vector<uint32_t> heap_;
   std::vector<uint32_t> free_;
