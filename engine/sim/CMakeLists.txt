@@ -4,7 +4,9 @@ add_library(sticky_sim
   robot_model.cpp
   kinematics.cpp
   world.cpp
-  ik.cpp)
+  ik.cpp
+  partner.cpp
+  contact.cpp)
 target_include_directories(sticky_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Bullet is public so that whoever includes its headers through World gets
 # BT_USE_DOUBLE_PRECISION (without it the headers describe the float layout)

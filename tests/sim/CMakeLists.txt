@@ -7,3 +7,4 @@ sticky_add_test(kinematics_test SOURCES kinematics_test.cpp
 sticky_add_test(world_test SOURCES world_test.cpp
   LIBS sticky_sim PkgConfig::OROCOS_KDL PkgConfig::URDFDOM LABELS sim)
 sticky_add_test(ik_test SOURCES ik_test.cpp LIBS sticky_sim LABELS sim)
+sticky_add_test(partner_test SOURCES partner_test.cpp LIBS sticky_sim LABELS sim)
