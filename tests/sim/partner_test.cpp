@@ -78,12 +78,16 @@ struct PushResult {
   double point_off = 0.0;  // contact point from the palm centre, last step
   double normal_dot = 0.0;  // contact normal . palm normal, last step
   bool always_in_contact = true;  // over the last second
+  double balance = 0.0;  // worst |m dv/dt - coupling - contact| along the normal, every step
+  double deflection = 0.0;  // how far the palm centre moved along its normal, last step
   std::vector<double> trace;      // sphere positions, for determinism
 };
 
-// the target `depth` inside the palm along its normal (re-evaluated from the palm's frame
-// each step), the sphere starting just touching; 3 s at 500 Hz
-PushResult Push(const RobotModel& model, int palm, int center, double depth) {
+// the target `depth` inside the palm along its normal, the sphere starting just touching;
+// 3 s at 500 Hz. follow_palm: the target is re-evaluated from the palm's frame each step
+// (depth inside the palm as it is), else fixed in W (depth inside the palm as it was)
+PushResult Push(const RobotModel& model, int palm, int center, double depth,
+                bool follow_palm = true) {
   World world(model);
   const Eigen::VectorXd q0 = Ready(model);
   world.SetJointState(q0, Eigen::VectorXd::Zero(model.NumDofs()));
@@ -99,13 +103,19 @@ PushResult Push(const RobotModel& model, int palm, int center, double depth) {
   for (int s = 0; s < steps; ++s) {
     const Eigen::Isometry3d X = world.Frames()[static_cast<size_t>(center)];
     const Eigen::Vector3d n = X.linear().col(2);
-    hand.SetTarget(X.translation() + (pp.radius - depth) * n);
-    const double spring = -hand.CouplingForce().dot(n);  // pushing into the palm
+    hand.SetTarget(follow_palm ? Eigen::Vector3d(X.translation() + (pp.radius - depth) * n)
+                               : Eigen::Vector3d(X0.translation() + (pp.radius - depth) * n0));
+    const Eigen::Vector3d coupling = hand.CouplingForce(), v0 = hand.Velocity();
+    const double spring = -coupling.dot(n);  // pushing into the palm
     hold.Apply(world);
     hand.ApplyCoupling();
     world.Step();
     const ContactReading c = MeasureContact(world, palm, hand);
     const Eigen::Vector3d p = hand.Position();
+    // the sphere feels only the coupling and the palm: the impulses Bullet reports are the
+    // ones that changed its momentum
+    const Eigen::Vector3d dp = pp.mass * (hand.Velocity() - v0) / world.Params().dt;
+    r.balance = std::max(r.balance, std::abs((dp - coupling - c.Force()).dot(n)));
     r.trace.insert(r.trace.end(), {p.x(), p.y(), p.z()});
     EXPECT_TRUE(std::isfinite(c.normal_force) && p.allFinite());
     if (s >= steps - last) {
@@ -115,6 +125,7 @@ PushResult Push(const RobotModel& model, int palm, int center, double depth) {
       r.jitter = std::max(r.jitter, std::abs(c.normal_force - prev));
       r.point_off = (c.point_W - X.translation()).norm();
       r.normal_dot = c.normal_W.dot(n);
+      r.deflection = (X0.translation() - X.translation()).dot(n0);
     }
     prev = c.normal_force;
   }
@@ -127,14 +138,36 @@ TEST_F(PartnerTest, SteadyPushGivesTheSpringForce) {
     const PushResult r = Push(model_, palm_, center_, depth);
     std::printf(
         "depth %.0f cm: k*depth %.3f N, spring %.4f N, measured %.4f N (jitter %.1e N), "
-        "point %.1f mm from the palm centre, normal . palm normal %.6f\n",
-        100 * depth, k * depth, r.spring, r.force, r.jitter, 1e3 * r.point_off, r.normal_dot);
+        "point %.1f mm from the palm centre, normal . palm normal %.6f, momentum balance "
+        "%.1e N, palm deflection %.2f mm\n",
+        100 * depth, k * depth, r.spring, r.force, r.jitter, 1e3 * r.point_off, r.normal_dot,
+        r.balance, 1e3 * r.deflection);
     EXPECT_TRUE(r.always_in_contact);
     EXPECT_NEAR(r.force, r.spring, 0.01 * r.spring);
     EXPECT_NEAR(r.force, k * depth, 0.03 * k * depth);
     EXPECT_LT(r.jitter, 0.05 * k * depth);
     EXPECT_LT(r.point_off, 0.01);
     EXPECT_GT(r.normal_dot, 0.999);
+    EXPECT_LT(r.balance, 1e-4);  // N, against pushes of 2-10 N
+  }
+}
+
+TEST_F(PartnerTest, PushAgainstATargetFixedInTheWorld) {
+  // the palm, held by a finite joint PD, gives a little under the push: the spring force
+  // drops by k times the palm's deflection, and the contact reads what the spring gives
+  const double k = PartnerParams{}.stiffness;
+  for (double depth : {0.01, 0.03, 0.05}) {
+    const PushResult r = Push(model_, palm_, center_, depth, false);
+    std::printf(
+        "fixed target %.0f cm: k*depth %.3f N, spring %.4f N, measured %.4f N, palm deflection "
+        "%.2f mm, k*(depth - deflection) %.4f N, momentum balance %.1e N\n",
+        100 * depth, k * depth, r.spring, r.force, 1e3 * r.deflection,
+        k * (depth - r.deflection), r.balance);
+    EXPECT_TRUE(r.always_in_contact);
+    EXPECT_NEAR(r.force, r.spring, 0.01 * r.spring);
+    EXPECT_NEAR(r.force, k * (depth - r.deflection), 0.01 * k * depth);
+    EXPECT_NEAR(r.force, k * depth, 0.05 * k * depth);
+    EXPECT_LT(r.balance, 1e-4);  // N, against pushes of 2-10 N
   }
 }
 
