@@ -4,6 +4,7 @@
 // runs are bit-identical.
 #include "sticky/sim/partner.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -51,8 +52,8 @@ class Hold {
   void Apply(World& w) {
     w.Frames(&X_);
     const Eigen::VectorXd q = w.JointPositions(), v = w.JointVelocities();
-    w.SetJointTorques(kin_.GravityCompensation(X_, w.Params().gravity) +
-                      kp_.cwiseProduct(q0_ - q) - kd_.cwiseProduct(v));
+    w.SetJointTorques(kin_.GravityCompensation(X_, w.Params().gravity) + kp_.cwiseProduct(q0_ - q) -
+                      kd_.cwiseProduct(v));
   }
 
  private:
@@ -72,15 +73,15 @@ class PartnerTest : public ::testing::Test {
 };
 
 struct PushResult {
-  double force = 0.0;   // measured normal force, mean over the last second
-  double spring = 0.0;  // the coupling force along the palm normal, same
-  double jitter = 0.0;  // largest step-to-step change of the measured force, last second
-  double point_off = 0.0;  // contact point from the palm centre, last step
-  double normal_dot = 0.0;  // contact normal . palm normal, last step
+  double force = 0.0;             // measured normal force, mean over the last second
+  double spring = 0.0;            // the coupling force along the palm normal, same
+  double jitter = 0.0;            // largest step-to-step change of the measured force, last second
+  double point_off = 0.0;         // contact point from the palm centre, last step
+  double normal_dot = 0.0;        // contact normal . palm normal, last step
   bool always_in_contact = true;  // over the last second
-  double balance = 0.0;  // worst |m dv/dt - coupling - contact| along the normal, every step
-  double deflection = 0.0;  // how far the palm centre moved along its normal, last step
-  std::vector<double> trace;      // sphere positions, for determinism
+  double balance = 0.0;       // worst |m dv/dt - coupling - contact| along the normal, every step
+  double deflection = 0.0;    // how far the palm centre moved along its normal, last step
+  std::vector<double> trace;  // sphere positions, for determinism
 };
 
 // the target `depth` inside the palm along its normal, the sphere starting just touching;
@@ -161,8 +162,8 @@ TEST_F(PartnerTest, PushAgainstATargetFixedInTheWorld) {
     std::printf(
         "fixed target %.0f cm: k*depth %.3f N, spring %.4f N, measured %.4f N, palm deflection "
         "%.2f mm, k*(depth - deflection) %.4f N, momentum balance %.1e N\n",
-        100 * depth, k * depth, r.spring, r.force, 1e3 * r.deflection,
-        k * (depth - r.deflection), r.balance);
+        100 * depth, k * depth, r.spring, r.force, 1e3 * r.deflection, k * (depth - r.deflection),
+        r.balance);
     EXPECT_TRUE(r.always_in_contact);
     EXPECT_NEAR(r.force, r.spring, 0.01 * r.spring);
     EXPECT_NEAR(r.force, k * (depth - r.deflection), 0.01 * k * depth);
@@ -191,6 +192,52 @@ TEST_F(PartnerTest, NoContactReadsZero) {
   // no gravity on the hand: it stays exactly where it was put
   EXPECT_EQ((hand.Position() - p).norm(), 0.0);
   EXPECT_EQ(hand.Velocity().norm(), 0.0);
+}
+
+TEST_F(PartnerTest, ObliquePushSlidesOffAndContactEnds) {
+  // the target 3 cm inside the palm and 20 cm across it (toward the fingers): the sideways
+  // pull (about 40 N) is far outside the friction cone (0.25 x 6 N), the sphere slides off the
+  // palm's edge and the contact ends; the momentum balance holds throughout
+  World world(model_);
+  const Eigen::VectorXd q0 = Ready(model_);
+  world.SetJointState(q0, Eigen::VectorXd::Zero(model_.NumDofs()));
+  Hold hold(model_, q0);
+  PartnerParams pp;
+  const Eigen::Isometry3d X0 = world.Frames()[static_cast<size_t>(center_)];
+  const Eigen::Vector3d n0 = X0.linear().col(2), fingers = -X0.linear().col(1);
+  PartnerHand hand(world, X0.translation() + (pp.radius + 1e-4) * n0, pp);
+  int first = -1, last = -1;
+  double balance = 0.0, peak = 0.0;
+  for (int s = 0; s < 1500; ++s) {
+    // in contact first, then pulled across from 0.2 s on
+    const double across = s < 100 ? 0.0 : 0.2;
+    hand.SetTarget(X0.translation() + (pp.radius - 0.03) * n0 + across * fingers);
+    const Eigen::Vector3d coupling = hand.CouplingForce(), v0 = hand.Velocity();
+    hold.Apply(world);
+    hand.ApplyCoupling();
+    world.Step();
+    const ContactReading c = MeasureContact(world, palm_, hand);
+    ASSERT_TRUE(std::isfinite(c.normal_force) && hand.Position().allFinite());
+    if (c.in_contact) {
+      if (first < 0) first = s;
+      last = s;
+      EXPECT_GT(c.normal_force, 0.0);
+      EXPECT_NEAR(c.normal_W.norm(), 1.0, 1e-12);
+      peak = std::max(peak, c.normal_force);
+      const Eigen::Vector3d dp = pp.mass * (hand.Velocity() - v0) / world.Params().dt;
+      balance = std::max(balance, std::abs((dp - coupling - c.Force()).dot(c.normal_W)));
+    } else {
+      EXPECT_EQ(c.normal_force, 0.0);
+    }
+  }
+  std::printf("oblique push: contact from step %d to %d, peak %.2f N, momentum balance %.1e N\n",
+              first, last, peak, balance);
+  EXPECT_GE(first, 0);
+  EXPECT_GT(last, 100);   // held on while pulled across for a while
+  EXPECT_LT(last, 1000);  // and then gone for good
+  EXPECT_LT(balance, 1e-4);
+  // off the palm it settles at the target (nothing else touches it)
+  EXPECT_LT((hand.Position() - hand.Target()).norm(), 1e-3);
 }
 
 struct Tracking {
@@ -243,6 +290,35 @@ TEST_F(PartnerTest, TracksAMovingTargetInFreeSpace) {
 TEST_F(PartnerTest, Deterministic) {
   EXPECT_EQ(Push(model_, palm_, center_, 0.03).trace, Push(model_, palm_, center_, 0.03).trace);
   EXPECT_EQ(Circle(model_, palm_, true).trace, Circle(model_, palm_, true).trace);
+}
+
+TEST_F(PartnerTest, StepTimingWithContact) {
+  // 3 cm push, 2000 steps: the Bullet step with the contact, and the measurement
+  World world(model_);
+  const Eigen::VectorXd q0 = Ready(model_);
+  world.SetJointState(q0, Eigen::VectorXd::Zero(model_.NumDofs()));
+  Hold hold(model_, q0);
+  PartnerParams pp;
+  const Eigen::Isometry3d X0 = world.Frames()[static_cast<size_t>(center_)];
+  const Eigen::Vector3d n0 = X0.linear().col(2);
+  PartnerHand hand(world, X0.translation() + (pp.radius + 1e-4) * n0, pp);
+  hand.SetTarget(X0.translation() + (pp.radius - 0.03) * n0);
+  const int steps = 2000;
+  double step = 0.0, measure = 0.0, force = 0.0;
+  for (int s = 0; s < steps; ++s) {
+    hold.Apply(world);
+    hand.ApplyCoupling();
+    const auto t0 = std::chrono::steady_clock::now();
+    world.Step();
+    const auto t1 = std::chrono::steady_clock::now();
+    force = MeasureContact(world, palm_, hand).normal_force;
+    const auto t2 = std::chrono::steady_clock::now();
+    step += std::chrono::duration<double>(t1 - t0).count();
+    measure += std::chrono::duration<double>(t2 - t1).count();
+  }
+  std::printf("one 500 Hz step with the contact: %.1f us, contact measurement %.2f us\n",
+              1e6 * step / steps, 1e6 * measure / steps);
+  EXPECT_GT(force, 5.0);
 }
 
 }  // namespace
