@@ -192,6 +192,17 @@ TEST_F(PartnerTest, NoContactReadsZero) {
   // no gravity on the hand: it stays exactly where it was put
   EXPECT_EQ((hand.Position() - p).norm(), 0.0);
   EXPECT_EQ(hand.Velocity().norm(), 0.0);
+  // a teleport with a velocity: without a coupling force the sphere coasts straight on
+  const Eigen::Vector3d p1 = p + Eigen::Vector3d(0, 0, 0.2), v1(0.1, 0, 0.05);
+  hand.SetState(p1, v1);
+  EXPECT_EQ(hand.Position(), p1);
+  EXPECT_EQ(hand.Velocity(), v1);
+  for (int s = 0; s < 100; ++s) {
+    hold.Apply(world);
+    world.Step();
+  }
+  EXPECT_NEAR((hand.Position() - (p1 + world.Params().dt * 100 * v1)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((hand.Velocity() - v1).norm(), 0.0, 1e-15);
 }
 
 TEST_F(PartnerTest, ObliquePushSlidesOffAndContactEnds) {
