@@ -24,6 +24,7 @@ ContactReading MeasureContact(World& world, const btCollisionObject& a,
   double impulse = 0.0;
   Eigen::Vector3d weighted_n = Eigen::Vector3d::Zero();
   Eigen::Vector3d sum_p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum_f = Eigen::Vector3d::Zero();
   for (int m = 0; m < d->getNumManifolds(); ++m) {
     const btPersistentManifold* pm = d->getManifoldByIndexInternal(m);
     const bool a_is_0 = pm->getBody0() == &a && pm->getBody1() == &b;
@@ -37,6 +38,10 @@ ContactReading MeasureContact(World& world, const btCollisionObject& a,
       const Eigen::Vector3d n = Eig(pt.m_normalWorldOnB);
       weighted_n += j * (a_is_1 ? n : Eigen::Vector3d(-n));
       sum_p += Eig(a_is_0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+      // the lateral impulses act on body 0 along the friction directions
+      const Eigen::Vector3d lateral = pt.m_appliedImpulseLateral1 * Eig(pt.m_lateralFrictionDir1) +
+                                      pt.m_appliedImpulseLateral2 * Eig(pt.m_lateralFrictionDir2);
+      sum_f += a_is_1 ? lateral : Eigen::Vector3d(-lateral);
       impulse += j;
       ++r.points;
     }
@@ -46,6 +51,7 @@ ContactReading MeasureContact(World& world, const btCollisionObject& a,
     r.normal_force = impulse / dt;
     r.normal_W = weighted_n.normalized();
     r.point_W = sum_p / r.points;
+    r.friction_W = sum_f / dt;
   }
   return r;
 }

@@ -79,9 +79,9 @@ struct PushResult {
   double point_off = 0.0;         // contact point from the palm centre, last step
   double normal_dot = 0.0;        // contact normal . palm normal, last step
   bool always_in_contact = true;  // over the last second
-  double balance = 0.0;       // worst |m dv/dt - coupling - contact| along the normal, every step
-  double deflection = 0.0;    // how far the palm centre moved along its normal, last step
-  std::vector<double> trace;  // sphere positions, for determinism
+  double balance = 0.0;           // worst |m dv/dt - coupling - contact force| (N), every step
+  double deflection = 0.0;        // how far the palm centre moved along its normal, last step
+  std::vector<double> trace;      // sphere positions, for determinism
 };
 
 // the target `depth` inside the palm along its normal, the sphere starting just touching;
@@ -116,7 +116,7 @@ PushResult Push(const RobotModel& model, int palm, int center, double depth,
     // the sphere feels only the coupling and the palm: the impulses Bullet reports are the
     // ones that changed its momentum
     const Eigen::Vector3d dp = pp.mass * (hand.Velocity() - v0) / world.Params().dt;
-    r.balance = std::max(r.balance, std::abs((dp - coupling - c.Force()).dot(n)));
+    r.balance = std::max(r.balance, (dp - coupling - c.Force()).norm());
     r.trace.insert(r.trace.end(), {p.x(), p.y(), p.z()});
     EXPECT_TRUE(std::isfinite(c.normal_force) && p.allFinite());
     if (s >= steps - last) {
@@ -149,7 +149,7 @@ TEST_F(PartnerTest, SteadyPushGivesTheSpringForce) {
     EXPECT_LT(r.jitter, 0.05 * k * depth);
     EXPECT_LT(r.point_off, 0.01);
     EXPECT_GT(r.normal_dot, 0.999);
-    EXPECT_LT(r.balance, 1e-4);  // N, against pushes of 2-10 N
+    EXPECT_LT(r.balance, 1e-8);  // N, against pushes of 2-10 N
   }
 }
 
@@ -168,7 +168,7 @@ TEST_F(PartnerTest, PushAgainstATargetFixedInTheWorld) {
     EXPECT_NEAR(r.force, r.spring, 0.01 * r.spring);
     EXPECT_NEAR(r.force, k * (depth - r.deflection), 0.01 * k * depth);
     EXPECT_NEAR(r.force, k * depth, 0.05 * k * depth);
-    EXPECT_LT(r.balance, 1e-4);  // N, against pushes of 2-10 N
+    EXPECT_LT(r.balance, 1e-8);  // N, against pushes of 2-10 N
   }
 }
 
@@ -218,7 +218,7 @@ TEST_F(PartnerTest, ObliquePushSlidesOffAndContactEnds) {
   const Eigen::Vector3d n0 = X0.linear().col(2), fingers = -X0.linear().col(1);
   PartnerHand hand(world, X0.translation() + (pp.radius + 1e-4) * n0, pp);
   int first = -1, last = -1;
-  double balance = 0.0, peak = 0.0;
+  double balance = 0.0, peak = 0.0, max_ratio = 0.0;
   for (int s = 0; s < 1500; ++s) {
     // in contact first, then pulled across from 0.2 s on
     const double across = s < 100 ? 0.0 : 0.2;
@@ -236,17 +236,25 @@ TEST_F(PartnerTest, ObliquePushSlidesOffAndContactEnds) {
       EXPECT_NEAR(c.normal_W.norm(), 1.0, 1e-12);
       peak = std::max(peak, c.normal_force);
       const Eigen::Vector3d dp = pp.mass * (hand.Velocity() - v0) / world.Params().dt;
-      balance = std::max(balance, std::abs((dp - coupling - c.Force()).dot(c.normal_W)));
+      balance = std::max(balance, (dp - coupling - c.Force()).norm());
+      // friction: tangent, inside the cone of 0.5 x 0.5 = 0.25, on its edge while sliding
+      EXPECT_LT(std::abs(c.friction_W.dot(c.normal_W)), 1e-9 * (1.0 + c.normal_force));
+      const double ratio = c.friction_W.norm() / c.normal_force;
+      EXPECT_LT(ratio, 0.25 + 1e-9);
+      if (s > 100) max_ratio = std::max(max_ratio, ratio);
     } else {
       EXPECT_EQ(c.normal_force, 0.0);
     }
   }
-  std::printf("oblique push: contact from step %d to %d, peak %.2f N, momentum balance %.1e N\n",
-              first, last, peak, balance);
+  std::printf(
+      "oblique push: contact from step %d to %d, peak %.2f N, friction/normal up to %.4f, "
+      "momentum balance %.1e N\n",
+      first, last, peak, max_ratio, balance);
+  EXPECT_GT(max_ratio, 0.24);
   EXPECT_GE(first, 0);
   EXPECT_GT(last, 100);   // held on while pulled across for a while
   EXPECT_LT(last, 1000);  // and then gone for good
-  EXPECT_LT(balance, 1e-4);
+  EXPECT_LT(balance, 1e-8);
   // off the palm it settles at the target (nothing else touches it)
   EXPECT_LT((hand.Position() - hand.Target()).norm(), 1e-3);
 }

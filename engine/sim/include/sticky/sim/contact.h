@@ -26,8 +26,13 @@ struct ContactReading {
   /// The mean of the pushing contact points, on body a's surface (m, W). Zero without contact.
   Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
   int points = 0;  ///< contact points that carried a normal impulse
-  /// normal_force * normal_W: the normal force on b (N, W).
-  Eigen::Vector3d Force() const { return normal_force * normal_W; }
+  /// The friction force on b from a (N, W): the points' lateral impulses along their friction
+  /// directions, over dt; tangent to the contact.
+  Eigen::Vector3d friction_W = Eigen::Vector3d::Zero();
+  /// The normal force on b (N, W): normal_force * normal_W.
+  Eigen::Vector3d NormalForce() const { return normal_force * normal_W; }
+  /// The whole force of a on b (N, W): normal plus friction.
+  Eigen::Vector3d Force() const { return NormalForce() + friction_W; }
 };
 
 /// The contact between a and b over the last step of dt seconds, from every manifold
