@@ -1,6 +1,7 @@
 // The true contact force between two bodies of the World (the partner's hand and the robot's
-// palm) from Bullet's contact manifolds: the normal impulses the solver applied in the last
-// step, divided by dt. For metrics and display only: the robot's controller must not see it.
+// palm) from Bullet's contact manifolds: the normal and friction impulses the solver applied
+// in the last step, divided by dt. For metrics and display only: the robot's controller must
+// not see it.
 //
 // Call after World::Step(): the manifolds then hold the impulses of that step.
 #pragma once
