@@ -6,13 +6,12 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "sticky/sim/partner.h"
+#include "bullet_convert.h"
 
 namespace sticky::sim {
 namespace {
 
-Eigen::Vector3d Eig(const btVector3& v) {
-  return Eigen::Vector3d(v.x(), v.y(), v.z());
-}
+using detail::Eig;
 
 }  // namespace
 

@@ -1,17 +1,15 @@
 #include "sticky/sim/partner.h"
 
+#include "bullet_convert.h"
+
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <btBulletDynamicsCommon.h>
 
 namespace sticky::sim {
 namespace {
 
-btVector3 Bt(const Eigen::Vector3d& v) {
-  return btVector3(v.x(), v.y(), v.z());
-}
-Eigen::Vector3d Eig(const btVector3& v) {
-  return Eigen::Vector3d(v.x(), v.y(), v.z());
-}
+using detail::Bt;
+using detail::Eig;
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include "sticky/sim/world.h"
 
+#include "bullet_convert.h"
+
 #include <cassert>
 #include <vector>
 
@@ -17,12 +19,8 @@ static_assert(sizeof(btScalar) == sizeof(double),
 namespace sticky::sim {
 namespace {
 
-btVector3 Bt(const Eigen::Vector3d& v) {
-  return btVector3(v.x(), v.y(), v.z());
-}
-Eigen::Vector3d Eig(const btVector3& v) {
-  return Eigen::Vector3d(v.x(), v.y(), v.z());
-}
+using detail::Bt;
+using detail::Eig;
 btQuaternion BtQuat(const Eigen::Matrix3d& R) {
   const Eigen::Quaterniond q(R);
   return btQuaternion(q.x(), q.y(), q.z(), q.w());

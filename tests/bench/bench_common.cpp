@@ -1,5 +1,6 @@
-// What bench_learner and bench_search share: a long hand-like session and filling a learner's
-// memory from it. The declarations are repeated (identically) at the top of each benchmark.
+// What bench_learner and bench_search share (declared in bench_common.h).
+#include "bench_common.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -17,11 +18,6 @@
 #include "sticky/scenarios/paths.h"
 
 namespace sticky::bench {
-
-std::vector<Eigen::Vector3d> DriftingSession(size_t count, uint32_t seed, double spread);
-bool FillTo(learning::Learner& learner, const std::vector<Eigen::Vector3d>& session,
-            size_t target, size_t* next);
-std::string Describe(const learning::PrototypeMemory& memory, const learning::LearnerParams& p);
 
 namespace {
 constexpr double kTwoPi = 6.28318530717958647692;

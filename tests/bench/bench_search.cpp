@@ -39,13 +39,7 @@
 #include "sticky/learning/memory.h"
 #include "sticky/learning/params.h"
 
-// defined in bench_common.cpp
-namespace sticky::bench {
-std::vector<Eigen::Vector3d> DriftingSession(size_t count, uint32_t seed, double spread);
-bool FillTo(learning::Learner& learner, const std::vector<Eigen::Vector3d>& session,
-            size_t target, size_t* next);
-std::string Describe(const learning::PrototypeMemory& memory, const learning::LearnerParams& p);
-}  // namespace sticky::bench
+#include "bench_common.h"
 
 namespace {
 
