@@ -132,6 +132,14 @@ std::vector<Prediction> Learner::Predict(int horizon) {
   return out;
 }
 
+void Learner::Restart() {
+  raw_ = TrajectoryState{};
+  x_ = v_ = v_prev_ = Vec3::Zero();
+  tracked_ = 0;
+  smoothing_.clear();
+  next_.reset();
+}
+
 bool Learner::Observe(const Vec3& z) {
   if (!z.allFinite() || z.cwiseAbs().maxCoeff() > kMaxCoordinate) {
     ++stats_.rejected;

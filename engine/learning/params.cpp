@@ -6,21 +6,14 @@
 
 #include <toml++/toml.h>
 
+#include "sticky/learning/param_fields.h"
+
 namespace sticky::learning {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct Entry {
-  const char* name;
-  const char* kind;
-  double lo, hi;
-  bool lo_open;
-  const char* doc;
-  double LearnerParams::*real = nullptr;
-  int LearnerParams::*integer = nullptr;
-  bool LearnerParams::*flag = nullptr;
-};
+using Entry = ParamField<LearnerParams>;
 
 const std::vector<Entry>& Entries() {
   using P = LearnerParams;
@@ -77,37 +70,7 @@ const std::vector<Entry>& Entries() {
   return entries;
 }
 
-std::string RangeText(const Entry& e) {
-  std::ostringstream os;
-  if (std::string(e.kind) == "bool") return "0 or 1";
-  os << (e.lo_open ? "(" : "[") << e.lo << ", " << e.hi << "]";
-  return os.str();
-}
-
-const Entry* Find(std::string_view name) {
-  for (const auto& e : Entries())
-    if (name == e.name) return &e;
-  return nullptr;
-}
-
-bool ParseDouble(std::string_view s, double& out) {
-  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-  if (s.empty()) return false;
-  const char* b = s.data();
-  if (*b == '+' && s.size() > 1 && s[1] != '-') ++b;
-  auto [ptr, ec] = std::from_chars(b, s.data() + s.size(), out);
-  return ec == std::errc() && ptr == s.data() + s.size();
-}
-
-void CheckRange(const Entry& e, double v) {
-  const bool ok = std::isfinite(v) && (e.lo_open ? v > e.lo : v >= e.lo) && v <= e.hi;
-  if (!ok) {
-    std::ostringstream os;
-    os << "parameter " << e.name << " = " << v << " is out of range " << RangeText(e);
-    throw ParamError(os.str());
-  }
-}
+const Entry* Find(std::string_view name) { return param_fields::Find(Entries(), name); }
 
 }  // namespace
 
@@ -137,49 +100,18 @@ void LearnerParams::Set(std::string_view name, std::string_view value) {
   }
   const Entry* e = Find(name);
   if (!e) throw ParamError("unknown parameter '" + std::string(name) + "'");
-  if (e->flag) {
-    if (value == "1" || value == "true" || value == "on") {
-      this->*(e->flag) = true;
-    } else if (value == "0" || value == "false" || value == "off") {
-      this->*(e->flag) = false;
-    } else {
-      throw ParamError("parameter " + std::string(name) + " = " + std::string(value) +
-                       " must be 0 or 1");
-    }
-    return;
-  }
-  double v = 0;
-  if (!ParseDouble(value, v))
-    throw ParamError("parameter " + std::string(name) + " = '" + std::string(value) +
-                     "' is not a number");
-  CheckRange(*e, v);
-  if (e->integer) {
-    if (v != std::floor(v))
-      throw ParamError("parameter " + std::string(name) + " = " + std::string(value) +
-                       " must be an integer");
-    this->*(e->integer) = static_cast<int>(v);
-  } else {
-    this->*(e->real) = v;
-  }
+  param_fields::Set(*e, *this, value);
 }
 
 std::string LearnerParams::Get(std::string_view name) const {
   if (name == "variant") return variant == Variant::kPaper ? "paper" : "improved";
   const Entry* e = Find(name);
   if (!e) throw ParamError("unknown parameter '" + std::string(name) + "'");
-  if (e->flag) return this->*(e->flag) ? "1" : "0";
-  if (e->integer) return std::to_string(this->*(e->integer));
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, this->*(e->real));
-  (void)ec;
-  return std::string(buf, ptr);
+  return param_fields::Get(*e, *this);
 }
 
 void LearnerParams::Validate() const {
-  for (const auto& e : Entries()) {
-    if (e.real) CheckRange(e, this->*(e.real));
-    if (e.integer) CheckRange(e, this->*(e.integer));
-  }
+  param_fields::Validate(Entries(), *this);
   // the sorted offset list grows with (mp / voxel)^3: keep it to a sane size
   const double reach = std::ceil(std::max(mp, mp_merge) / voxel) + 1;
   if (reach > 40)
@@ -192,7 +124,7 @@ const std::vector<ParamInfo>& ParamTable() {
     std::vector<ParamInfo> t;
     t.push_back({"variant", "enum", "paper or improved",
                  "preset of all improvement options (applied first)"});
-    for (const auto& e : Entries()) t.push_back({e.name, e.kind, RangeText(e), e.doc});
+    param_fields::AppendInfo(Entries(), &t);
     return t;
   }();
   return table;

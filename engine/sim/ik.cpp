@@ -17,6 +17,44 @@ Ik::Ik(const RobotModel& model, const IkParams& params)
     if (lower_(k) > upper_(k)) lower_(k) = upper_(k) = 0.5 * (lower_(k) + upper_(k));
 }
 
+double Ik::Clearance(int link, const Eigen::VectorXd& q) const {
+  const Eigen::VectorXd lo = model_.LowerLimits(), hi = model_.UpperLimits();
+  double c = 0.5;
+  for (int k : model_.ChainDofs(link)) {
+    const double range = hi(k) - lo(k);
+    if (range <= 0) continue;
+    c = std::min(c, std::min(q(k) - lo(k), hi(k) - q(k)) / range);
+  }
+  return c;
+}
+
+IkResult Ik::SolveComfortable(const IkTarget& target, const Eigen::VectorXd& q_seed, int starts,
+                              double normal_tolerance) const {
+  const std::vector<int> chain = model_.ChainDofs(target.link);
+  std::mt19937_64 rng(0xc0f7);
+  IkResult best;
+  double best_clearance = -1.0;
+  int iterations = 0;
+  for (int s = 0; s <= starts; ++s) {
+    Eigen::VectorXd q0 = q_seed;
+    if (s > 0)
+      for (int k : chain) q0(k) = std::uniform_real_distribution<double>(lower_(k), upper_(k))(rng);
+    IkResult r = SolveLocal(target, q0);
+    iterations += r.iterations;
+    const bool ok = r.reached && (target.normal_weight <= 0 || r.normal_error <= normal_tolerance);
+    if (!ok) continue;
+    const double c = Clearance(target.link, r.q);
+    if (c > best_clearance) {
+      best_clearance = c;
+      best = r;
+    }
+  }
+  if (best_clearance < 0) return Solve(target, q_seed);
+  best.iterations = iterations;
+  best.starts = starts + 1;
+  return best;
+}
+
 IkResult Ik::Solve(const IkTarget& target, const Eigen::VectorXd& q_seed) const {
   IkResult best = SolveLocal(target, q_seed);
   best.starts = 1;

@@ -42,6 +42,9 @@ PartnerHand::PartnerHand(World& world, const Eigen::Vector3d& p_W0, const Partne
   world_.BulletWorld().addRigidBody(&b);
   b.setGravity(btVector3(0, 0, 0));
   b.setActivationState(DISABLE_DEACTIVATION);
+  // a hand held by its arm slides on the palm, it does not roll: a free sphere would roll
+  // along the palm and pass no friction force to it
+  b.setAngularFactor(0.0);
 }
 
 PartnerHand::~PartnerHand() {

@@ -207,13 +207,14 @@ TEST_F(PartnerTest, NoContactReadsZero) {
 
 TEST_F(PartnerTest, ObliquePushSlidesOffAndContactEnds) {
   // the target 3 cm inside the palm and 20 cm across it (toward the fingers): the sideways
-  // pull (about 40 N) is far outside the friction cone (0.25 x 6 N), the sphere slides off the
+  // pull (about 40 N) is far outside the friction cone (1.0 x 6 N), the sphere slides off the
   // palm's edge and the contact ends; the momentum balance holds throughout
   World world(model_);
   const Eigen::VectorXd q0 = Ready(model_);
   world.SetJointState(q0, Eigen::VectorXd::Zero(model_.NumDofs()));
   Hold hold(model_, q0);
   PartnerParams pp;
+  const double mu = pp.friction * 0.5;  // the palm's coefficient is 0.5
   const Eigen::Isometry3d X0 = world.Frames()[static_cast<size_t>(center_)];
   const Eigen::Vector3d n0 = X0.linear().col(2), fingers = -X0.linear().col(1);
   PartnerHand hand(world, X0.translation() + (pp.radius + 1e-4) * n0, pp);
@@ -237,10 +238,11 @@ TEST_F(PartnerTest, ObliquePushSlidesOffAndContactEnds) {
       peak = std::max(peak, c.normal_force);
       const Eigen::Vector3d dp = pp.mass * (hand.Velocity() - v0) / world.Params().dt;
       balance = std::max(balance, (dp - coupling - c.Force()).norm());
-      // friction: tangent, inside the cone of 0.5 x 0.5 = 0.25, on its edge while sliding
+      // friction: tangent, inside the cone of the coefficients' product, on its edge while
+      // sliding
       EXPECT_LT(std::abs(c.friction_W.dot(c.normal_W)), 1e-9 * (1.0 + c.normal_force));
       const double ratio = c.friction_W.norm() / c.normal_force;
-      EXPECT_LT(ratio, 0.25 + 1e-9);
+      EXPECT_LT(ratio, mu + 1e-9);
       if (s > 100) max_ratio = std::max(max_ratio, ratio);
     } else {
       EXPECT_EQ(c.normal_force, 0.0);
@@ -250,7 +252,7 @@ TEST_F(PartnerTest, ObliquePushSlidesOffAndContactEnds) {
       "oblique push: contact from step %d to %d, peak %.2f N, friction/normal up to %.4f, "
       "momentum balance %.1e N\n",
       first, last, peak, max_ratio, balance);
-  EXPECT_GT(max_ratio, 0.24);
+  EXPECT_GT(max_ratio, 0.96 * mu);
   EXPECT_GE(first, 0);
   EXPECT_GT(last, 100);   // held on while pulled across for a while
   EXPECT_LT(last, 1000);  // and then gone for good

@@ -61,6 +61,11 @@ class Learner {
   /// One prediction step of eqs 6-7 (or extrapolation) from an arbitrary state.
   Prediction Step(const TrajectoryState& s);
 
+  /// A gap in the trajectory (the hand was held, frozen or handed over): the smoothing
+  /// buffer, the tracker and the cached prediction start again from the next sample, so no
+  /// prototype spans the gap. Memory, the delay buffer, the arbiter and the clock are kept.
+  void Restart();
+
   /// True while the arbiter prefers extrapolation because memory has predicted worse.
   bool MemoryVetoed() const { return veto_; }
   /// Where the rollout starts: the tracker's filtered state, or the last raw samples.

@@ -69,6 +69,16 @@ class Ik {
   /// error is retried with more damping; joints at the box that the step would push out are
   /// frozen. Ends within tolerance, or where no step within the box reduces the error.
   IkResult SolveLocal(const IkTarget& target, const Eigen::VectorXd& q_seed) const;
+  /// For rest postures and resets, where continuity does not matter: local solves from
+  /// q_seed and `starts` further starts (a fixed sequence), and of the answers that reach
+  /// the target (position within tolerance, direction within normal_tolerance) the one
+  /// whose joints keep farthest from their limits, as a fraction of each joint's range.
+  /// None reached: Solve()'s answer.
+  IkResult SolveComfortable(const IkTarget& target, const Eigen::VectorXd& q_seed, int starts,
+                            double normal_tolerance = 0.01) const;
+  /// The smallest distance of the link's chain joints from their limits, as a fraction of
+  /// each joint's range (0 on a limit, 0.5 at mid-range).
+  double Clearance(int link, const Eigen::VectorXd& q) const;
 
  private:
   const RobotModel& model_;

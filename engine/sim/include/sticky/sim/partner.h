@@ -21,9 +21,11 @@ struct PartnerParams {
   double radius = 0.04;      ///< m
   double stiffness = 200.0;  ///< N/m, the coupling spring
   double damping = 10.0;     ///< N s/m, on the velocity relative to the target's
-  /// Bullet multiplies the two bodies' coefficients: 0.5 against the palm's 0.5 gives 0.25
-  /// (PLATFORM.md).
-  double friction = 0.5;
+  /// Bullet multiplies the two bodies' coefficients: 2.0 against the palm's 0.5 gives 1.0,
+  /// skin on skin. At 0.25 (0.5 x 0.5) a 5 N push passes 1.25 N sideways, less than the
+  /// 2 N the hand's 100 N/m impedance needs for a 2 cm displacement: the partner's lead slid
+  /// over the palm instead of moving it (measured).
+  double friction = 2.0;
 };
 
 /// The partner's hand in a World. Holds a reference: the world must outlive it. Adds itself

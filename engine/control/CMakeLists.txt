@@ -1,0 +1,10 @@
+# The motor controller (the paper's section 1.2): the learner's knots, the compliant hand,
+# gaze, safety. Uses engine/sim's kinematics (Eigen) and the learner; never the Bullet world.
+add_library(sticky_control
+  params.cpp
+  knots.cpp
+  gaze.cpp
+  controller.cpp)
+target_include_directories(sticky_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sticky_control PUBLIC sticky_learning sticky_sim Eigen3::Eigen
+  PRIVATE sticky_warnings)

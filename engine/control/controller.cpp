@@ -1,0 +1,329 @@
+#include "sticky/control/controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Cholesky>
+
+namespace sticky::control {
+namespace {
+
+double Smoothstep(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return u * u * (3.0 - 2.0 * u);
+}
+
+// damping of the pseudo-inverses: the null-space projector (nearly exact) and the joint
+// step that the first safety limit measures (damped, so it stays finite near singularities)
+constexpr double kProjectorDamping = 1e-3;
+constexpr double kStepDamping = 0.1;
+
+}  // namespace
+
+std::string_view ModeName(Mode m) {
+  switch (m) {
+    case Mode::kPlaying: return "playing";
+    case Mode::kLost: return "lost";
+    case Mode::kFrozen: return "frozen";
+  }
+  return "?";
+}
+
+std::string_view LimitName(SafetyLimit l) {
+  switch (l) {
+    case SafetyLimit::kNone: return "none";
+    case SafetyLimit::kJointError: return "joint_error";
+    case SafetyLimit::kHandError: return "hand_error";
+    case SafetyLimit::kJointSpeed: return "joint_speed";
+    case SafetyLimit::kHandSpeed: return "hand_speed";
+  }
+  return "?";
+}
+
+std::string FreezeEvent::Describe() const {
+  std::ostringstream os;
+  os << "t=" << t << " s: " << LimitName(limit) << " " << value << " > " << threshold;
+  if (!joint.empty()) os << " (" << joint << ")";
+  return os.str();
+}
+
+Controller::Controller(const sim::RobotModel& model, const ControlParams& params,
+                       const learning::LearnerParams& learner_params,
+                       const Eigen::VectorXd& q_rest, double dt, const Eigen::Vector3d& gravity_W)
+    : model_(model),
+      kin_(model),
+      gaze_(model),
+      params_((params.Validate(), params)),
+      learner_(learner_params),
+      knots_(params.shift_threshold, params.shift_decay, dt),
+      dt_(dt),
+      gravity_(gravity_W),
+      palm_link_(model.LinkIndex("l_palm")),
+      center_link_(model.LinkIndex("l_palm_center")),
+      shoulder_link_(model.DofLinkIndex(model.DofIndex("l_shoulder_flex"))),
+      arm_(model.ChainDofs(model.LinkIndex("l_palm_center"))),
+      q_rest_(q_rest),
+      q_hold_(q_rest),
+      gaze_q_(Eigen::VectorXd::Zero(model.NumDofs())),
+      tau_(Eigen::VectorXd::Zero(model.NumDofs())),
+      lower_(model.LowerLimits()),
+      upper_(model.UpperLimits()) {
+  if (q_rest.size() != model.NumDofs())
+    throw ParamError("the rest posture has " + std::to_string(q_rest.size()) +
+                     " joint angles, the robot " + std::to_string(model.NumDofs()));
+  period_cycles_ = std::max(1, static_cast<int>(std::lround(1.0 / (params_.learn_rate * dt_))));
+  knots_.SetOutward(Forward(), params_.chase_outward);
+}
+
+void Controller::SetParams(const ControlParams& p) {
+  p.Validate();
+  params_ = p;
+  knots_.SetThreshold(p.shift_threshold);
+  knots_.SetDecay(p.shift_decay);
+  knots_.SetOutward(Forward(), p.chase_outward);
+  period_cycles_ = std::max(1, static_cast<int>(std::lround(1.0 / (params_.learn_rate * dt_))));
+}
+
+void Controller::Start(double t, const Eigen::Vector3d& hand) {
+  started_ = true;
+  t_start_ = t;
+  status_.mode = Mode::kPlaying;
+  knots_.Reset(hand);
+  learner_.Restart();
+  cycle_ = 0;
+  sum_.setZero();
+  unpushed_ = pushed_ = 0.0;
+}
+
+void Controller::Resume() {
+  if (status_.mode != Mode::kFrozen) return;
+  started_ = false;  // the next Update starts from the hand where it is
+}
+
+void Controller::Freeze(double t) {
+  if (status_.mode == Mode::kFrozen) return;
+  FreezeEvent e;
+  e.t = t;
+  EnterFreeze(t, e);
+}
+
+void Controller::EnterFreeze(double t, const FreezeEvent& e) {
+  status_.mode = Mode::kFrozen;
+  status_.freeze = e;
+  status_.freeze.t = t;
+  ++status_.freezes;
+  hold_ = status_.hand;
+  knots_.Reset(hold_);  // the knots are cleared
+  saccade_until_ = -1.0;
+}
+
+void Controller::Learn(double t, const Eigen::Vector3d& hand) {
+  (void)hand;
+  const Eigen::Vector3d mean = sum_ / static_cast<double>(period_cycles_);
+  sum_.setZero();
+  cycle_ = 0;
+  if (status_.mode != Mode::kPlaying) return;
+  if (!learner_.Observe(mean)) return;
+  const std::vector<learning::Prediction> pred = learner_.Predict(params_.horizon);
+  status_.learned = true;
+  ++status_.learner_steps;
+  // the mean stands for the middle of its period; the knots follow one period apart
+  const double period = period_cycles_ * dt_;
+  const double t_mean = t - 0.5 * (period_cycles_ - 1) * dt_;
+  std::vector<double> kt{t_mean};
+  std::vector<Eigen::Vector3d> kp{mean};
+  for (size_t h = 0; h < pred.size(); ++h) {
+    kt.push_back(t_mean + static_cast<double>(h + 1) * period);
+    kp.push_back(pred[h].p);
+  }
+  knots_.SetKnots(kt, kp, t);
+  status_.matched = !pred.empty() && pred.front().matched;
+  if (status_.matched) ++status_.matched_steps;
+}
+
+bool Controller::CheckSafety(double t) {
+  if (!params_.safety) return false;
+  FreezeEvent e;
+  // !(value <= limit) also trips on NaN
+  auto trip = [&](SafetyLimit l, double value, double limit, int dof) {
+    if (value <= limit) return false;
+    e.limit = l;
+    e.value = value;
+    e.threshold = limit;
+    e.dof = dof;
+    if (dof >= 0) e.joint = model_.DofLink(dof).joint;
+    EnterFreeze(t, e);
+    return true;
+  };
+  return trip(SafetyLimit::kJointError, status_.joint_error, params_.max_joint_error,
+              joint_error_dof_) ||
+         trip(SafetyLimit::kHandError, status_.hand_error, params_.max_hand_error, -1) ||
+         trip(SafetyLimit::kJointSpeed, status_.joint_speed, params_.max_joint_speed,
+              joint_speed_dof_) ||
+         trip(SafetyLimit::kHandSpeed, status_.hand_speed, params_.max_hand_speed, -1);
+}
+
+const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
+                                          const Eigen::VectorXd& qd, const sim::LinkFrames& X_WL,
+                                          const Eigen::Vector3d& face_W) {
+  const Eigen::Vector3d f = Forward();
+  const Eigen::Isometry3d& X_WC = X_WL[static_cast<size_t>(center_link_)];
+  kin_.PointJacobian(X_WL, center_link_, Eigen::Vector3d::Zero(), &J_);
+  const Eigen::Vector3d x = X_WC.translation();
+  const Eigen::Vector3d v = J_.topRows<3>() * qd;
+  const Eigen::Vector3d w = J_.bottomRows<3>() * qd;
+  const Eigen::Vector3d n_W = X_WC.linear().col(2);
+
+  status_.t = t;
+  status_.hand = x;
+  status_.hand_v = v;
+  status_.shifted = false;
+  status_.learned = false;
+  if (!started_) Start(t, x);
+
+  // the learner's period: the mean of the hand over it
+  sum_ += x;
+  if (++cycle_ >= period_cycles_) Learn(t, x);
+
+  // the suggested point and the hand's target
+  Suggestion s;
+  double ramp = 0.0;
+  if (status_.mode == Mode::kFrozen) {
+    s.p = hold_;
+  } else {
+    s = knots_.Update(t, x, status_.mode == Mode::kPlaying);
+    ramp = params_.offset_ramp > 0 ? Smoothstep((t - t_start_) / params_.offset_ramp) : 1.0;
+  }
+  Eigen::Vector3d target = s.p + ramp * params_.offset * f;
+  const Eigen::Vector3d shoulder = X_WL[static_cast<size_t>(shoulder_link_)].translation();
+  const Eigen::Vector3d reach = target - shoulder;
+  if (reach.norm() > params_.max_reach) target = shoulder + reach * (params_.max_reach / reach.norm());
+  status_.suggested = s.p;
+  status_.target = target;
+  status_.push = params_.stiffness * (target - x).dot(f);
+  if (s.shifted) {
+    status_.shifted = true;
+    ++status_.shifts;
+    saccade_until_ = t + params_.saccade_dwell;
+  }
+
+  // losing the partner, finding it again
+  if (status_.mode == Mode::kPlaying && params_.lost_detection && ramp >= 1.0) {
+    if (status_.push < params_.lost_push) {
+      if (unpushed_ == 0.0) unpushed_from_ = s.p;
+      unpushed_ += dt_;
+      if (unpushed_ >= params_.lost_seconds) {
+        status_.mode = Mode::kLost;
+        ++status_.losses;
+        hold_ = unpushed_from_;
+        knots_.SetKnots({t}, {hold_}, t);  // glide back to where the game was
+        pushed_ = 0.0;
+      }
+    } else {
+      unpushed_ = 0.0;
+    }
+  } else if (status_.mode == Mode::kLost) {
+    if (status_.push > params_.resume_push) {
+      pushed_ += dt_;
+      if (pushed_ >= params_.resume_seconds) {
+        status_.mode = Mode::kPlaying;
+        learner_.Restart();
+        knots_.SetKnots({t}, {x}, t);
+        cycle_ = 0;
+        sum_.setZero();
+        unpushed_ = 0.0;
+      }
+    } else {
+      pushed_ = 0.0;
+    }
+  }
+
+  // the arm's part of the Jacobian, and the damped pseudo-inverses
+  const int na = static_cast<int>(arm_.size());
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jv(3, na);
+  Eigen::VectorXd qa(na), qda(na), qr(na);
+  const Eigen::VectorXd& q_ref = status_.mode == Mode::kFrozen ? q_hold_ : q_rest_;
+  for (int i = 0; i < na; ++i) {
+    const int k = arm_[static_cast<size_t>(i)];
+    Jv.col(i) = J_.col(k).head<3>();
+    qa(i) = q(k);
+    qda(i) = qd(k);
+    qr(i) = q_ref(k);
+  }
+  const Eigen::Matrix3d JJt = Jv * Jv.transpose();
+
+  // the safety quantities
+  if (status_.mode != Mode::kFrozen) {
+    const Eigen::VectorXd dq =
+        Jv.transpose() *
+        (JJt + kStepDamping * kStepDamping * Eigen::Matrix3d::Identity()).ldlt().solve(target - x);
+    status_.joint_error = 0.0;
+    status_.joint_speed = 0.0;
+    joint_error_dof_ = joint_speed_dof_ = arm_.front();
+    for (int i = 0; i < na; ++i) {
+      const int k = arm_[static_cast<size_t>(i)];
+      if (!(std::abs(dq(i)) <= status_.joint_error)) {
+        status_.joint_error = std::abs(dq(i));
+        joint_error_dof_ = k;
+      }
+      if (!(std::abs(qda(i)) <= status_.joint_speed)) {
+        status_.joint_speed = std::abs(qda(i));
+        joint_speed_dof_ = k;
+      }
+    }
+    status_.hand_error = (target - x).norm();
+    status_.hand_speed = v.norm();
+    if (CheckSafety(t)) {
+      q_hold_ = q;
+      target = hold_;
+      s.v.setZero();
+      status_.target = target;
+      qr = qa;
+    }
+  }
+  const bool frozen = status_.mode == Mode::kFrozen;
+
+  // the torques: gravity, the hand's impedance, the palm's orientation
+  tau_ = kin_.GravityCompensation(X_WL, gravity_);
+  const Eigen::Vector3d F = params_.stiffness * (target - x) + params_.damping * (s.v - v);
+  const Eigen::Vector3d M = params_.palm_stiffness * n_W.cross(f) - params_.palm_damping * w;
+  tau_ += J_.topRows<3>().transpose() * F + J_.bottomRows<3>().transpose() * M;
+
+  // the null space of the hand's position: toward the rest (or frozen) posture, damped
+  const Eigen::MatrixXd Jpinv =
+      Jv.transpose() *
+      (JJt + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity()).inverse();
+  const Eigen::MatrixXd Nt =
+      Eigen::MatrixXd::Identity(na, na) - (Jpinv * Jv).transpose();
+  const Eigen::VectorXd pull =
+      Nt * (params_.posture_stiffness * (qr - qa) - params_.posture_damping * qda);
+  for (int i = 0; i < na; ++i) {
+    const int k = arm_[static_cast<size_t>(i)];
+    double t_k = pull(i);
+    // soft springs inside the zone near each limit
+    const double lo = lower_(k) + params_.limit_zone, hi = upper_(k) - params_.limit_zone;
+    if (qa(i) < lo) t_k += params_.limit_stiffness * (lo - qa(i));
+    if (qa(i) > hi) t_k -= params_.limit_stiffness * (qa(i) - hi);
+    tau_(k) += t_k;
+  }
+
+  // gaze: the hand, or the partner's face during a saccade and while the partner is lost
+  if (!frozen) {
+    const bool face = t < saccade_until_ || status_.mode == Mode::kLost;
+    status_.gaze = face ? GazeTarget::kFace : GazeTarget::kHand;
+    status_.gaze_point = face ? face_W : x;
+    gaze_.Targets(X_WL, status_.gaze_point, params_.gaze_head_share, &gaze_q_);
+  }
+  for (int k = 0; k < model_.NumDofs(); ++k) {
+    if (!gaze_.IsGazeDof(k)) continue;
+    const bool neck = k == gaze_.Neck().pan_dof || k == gaze_.Neck().tilt_dof;
+    const double kp = neck ? params_.neck_kp : params_.eye_kp;
+    const double kd = neck ? params_.neck_kd : params_.eye_kd;
+    tau_(k) += kp * (gaze_q_(k) - q(k)) - kd * qd(k);
+  }
+  if (!tau_.allFinite()) tau_.setZero();  // never hand Bullet a NaN (the state was bad)
+  return tau_;
+}
+
+}  // namespace sticky::control

@@ -1,0 +1,150 @@
+// The robot's motor controller (the paper's section 1.2), one call per 500 Hz cycle:
+//
+//  - the learner runs at learn_rate Hz on the hand positions averaged over each period; its
+//    predictions are the knots of a piecewise-linear spline, the suggested point;
+//  - the hand aims `offset` forward of the suggested point: the partner's push holds it back
+//    there; displaced more than shift_threshold, the knots are translated (KnotPath);
+//  - the hand is a Cartesian impedance (K, D) on that target, the palm normal is turned
+//    forward, a weak null-space pull keeps the arm near its rest posture, soft springs keep
+//    the joints off their limits, gravity is compensated (the inverse-dynamics hold torque);
+//  - the neck and eyes point at the hand, with a saccade to the partner's face when the
+//    knots are translated;
+//  - the four safety limits freeze the robot (it holds its posture) until Resume();
+//  - a hand that nobody pushes back (the push estimated from the offset stays below
+//    lost_push) is not chased: the hand holds where the game was until the push returns.
+//
+// The controller sees only the robot's own state (joint angles, rates, link frames) and
+// where the partner's face is; the partner's force is estimated from the position offset.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sticky/control/gaze.h"
+#include "sticky/control/knots.h"
+#include "sticky/control/params.h"
+#include "sticky/learning/learner.h"
+#include "sticky/sim/kinematics.h"
+#include "sticky/sim/robot_model.h"
+
+namespace sticky::control {
+
+enum class Mode {
+  kPlaying,  ///< following the suggested point
+  kLost,     ///< nobody pushes: holding where the game was until the push returns
+  kFrozen,   ///< a safety limit tripped: holding the posture until Resume()
+};
+std::string_view ModeName(Mode m);
+
+enum class SafetyLimit { kNone, kJointError, kHandError, kJointSpeed, kHandSpeed };
+std::string_view LimitName(SafetyLimit l);
+
+/// Which safety limit froze the robot, when and by how much.
+struct FreezeEvent {
+  SafetyLimit limit = SafetyLimit::kNone;
+  double t = 0.0;          ///< s
+  double value = 0.0;      ///< the measured quantity (rad, m, rad/s or m/s)
+  double threshold = 0.0;  ///< its limit
+  int dof = -1;            ///< the joint, for the joint limits
+  std::string joint;       ///< its name
+  std::string Describe() const;
+};
+
+enum class GazeTarget { kHand, kFace };
+
+/// What the controller did in the last cycle, for logs, tests and display.
+struct ControlStatus {
+  double t = 0.0;
+  Mode mode = Mode::kPlaying;
+  Eigen::Vector3d hand = Eigen::Vector3d::Zero();       ///< palm centre (m, W)
+  Eigen::Vector3d hand_v = Eigen::Vector3d::Zero();     ///< its velocity
+  Eigen::Vector3d suggested = Eigen::Vector3d::Zero();  ///< the suggested point
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();     ///< suggested + offset (clamped)
+  double push = 0.0;       ///< the partner's push estimated from the offset (N)
+  bool shifted = false;    ///< the knots were translated this cycle
+  int shifts = 0;          ///< translations so far
+  bool learned = false;    ///< the learner ran this cycle
+  bool matched = false;    ///< the latest learner prediction came from memory
+  int learner_steps = 0;   ///< learner steps so far
+  int matched_steps = 0;   ///< of which matched
+  GazeTarget gaze = GazeTarget::kHand;
+  Eigen::Vector3d gaze_point = Eigen::Vector3d::Zero();
+  int freezes = 0;
+  int losses = 0;          ///< times the partner was lost
+  FreezeEvent freeze;      ///< the latest freeze
+  // the safety quantities of this cycle (the largest over the arm's joints)
+  double joint_error = 0.0, hand_error = 0.0, joint_speed = 0.0, hand_speed = 0.0;
+};
+
+class Controller {
+ public:
+  /// q_rest: the arm's rest posture (the null-space pull's target; from the posture IK).
+  /// The model must outlive the controller. Throws ParamError for bad parameters.
+  Controller(const sim::RobotModel& model, const ControlParams& params,
+             const learning::LearnerParams& learner_params, const Eigen::VectorXd& q_rest,
+             double dt, const Eigen::Vector3d& gravity_W = Eigen::Vector3d(0, -9.81, 0));
+
+  /// One cycle at time t from the robot's state (q, qd: NumDofs; X_WL: its link frames):
+  /// the joint torques for the next step. face_W: where the partner's face is (saccades).
+  /// The first call (re)starts the game from the hand where it is.
+  const Eigen::VectorXd& Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                const sim::LinkFrames& X_WL, const Eigen::Vector3d& face_W);
+
+  /// Leaves a freeze: the game starts again from the hand where it is (offset ramped in).
+  void Resume();
+  /// Freezes by hand (the app's stop button): holds the posture like a safety freeze.
+  void Freeze(double t);
+
+  const ControlStatus& Status() const { return status_; }
+  const ControlParams& Params() const { return params_; }
+  /// Live tuning; throws ParamError (and changes nothing) for bad values.
+  void SetParams(const ControlParams& p);
+  learning::Learner& GetLearner() { return learner_; }
+  const learning::Learner& GetLearner() const { return learner_; }
+  const KnotPath& Knots() const { return knots_; }
+  /// The degrees of freedom of the arm (those that move the palm), in q's order.
+  const std::vector<int>& ArmDofs() const { return arm_; }
+  /// The forward direction (toward the partner) in W: ControlParams::Forward().
+  Eigen::Vector3d Forward() const { return params_.Forward(); }
+
+ private:
+  void Start(double t, const Eigen::Vector3d& hand);
+  void Learn(double t, const Eigen::Vector3d& hand);
+  bool CheckSafety(double t);
+  void EnterFreeze(double t, const FreezeEvent& e);
+
+  const sim::RobotModel& model_;
+  sim::Kinematics kin_;
+  Gaze gaze_;
+  ControlParams params_;
+  learning::Learner learner_;
+  KnotPath knots_;
+  double dt_;
+  Eigen::Vector3d gravity_;
+  int palm_link_, center_link_, shoulder_link_;
+  Eigen::Vector3d p_LP_ = Eigen::Vector3d::Zero();  // palm centre in the palm link
+  Eigen::Vector3d n_L_ = Eigen::Vector3d::UnitZ();  // palm normal in the palm link
+  std::vector<int> arm_;
+  Eigen::VectorXd q_rest_, q_hold_, gaze_q_, tau_;
+  Eigen::VectorXd lower_, upper_;
+
+  bool started_ = false;
+  double t_start_ = 0.0;      // when the offset ramp began
+  int cycle_ = 0;             // cycles since the start of the current learner period
+  int period_cycles_ = 50;    // cycles per learner period
+  Eigen::Vector3d sum_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();  // where a lost or frozen hand holds
+  double unpushed_ = 0.0, pushed_ = 0.0;           // lost detection timers
+  Eigen::Vector3d unpushed_from_ = Eigen::Vector3d::Zero();
+  double saccade_until_ = -1.0;
+  int joint_error_dof_ = -1, joint_speed_dof_ = -1;  // where this cycle's largest values are
+  ControlStatus status_;
+
+  // scratch, reused every cycle
+  sim::Jacobian J_;
+};
+
+}  // namespace sticky::control
