@@ -1,3 +1,5 @@
-add_library(sticky_scenarios paths.cpp)
+# partner paths and scenario files: Eigen and toml++ only, no Bullet, no GL
+add_library(sticky_scenarios paths.cpp scenario.cpp partner_script.cpp)
 target_include_directories(sticky_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sticky_scenarios PUBLIC sticky_io Eigen3::Eigen PRIVATE sticky_warnings)
+target_link_libraries(sticky_scenarios PUBLIC sticky_io Eigen3::Eigen
+  PRIVATE PkgConfig::TOMLPP sticky_warnings)

@@ -1,0 +1,111 @@
+// The virtual partner's behaviour: every step, from what the person sees and feels, where the
+// coupling spring pulls its hand (a sphere of radius r on a spring of stiffness k).
+//
+// lead    the intended contact point c(t) goes round the segment's path; the hand target is
+//         p_T = c + n (r - push / k) + recenter_gain * (palm - hand, tangential to the palm),
+//         so the sphere presses with about `push` N when the palm is at c; v_T = dc/dt.
+// follow  p_T = palm + n (r - push / k), v_T = the palm's velocity: pushing lightly along the
+//         normal, yielding otherwise.
+// away    p_T = palm0 + n0 (r + away_distance), v_T = 0 (palm0, n0: at the segment's start).
+// shove   p_T = palm0 - n0 (shove_distance - r) for shove_seconds (about k shove_distance N),
+//         then following, the release smoothed over 0.2 s.
+//
+// The phase (laps) is one closed-form function of time, the integral of a rate that each lead
+// segment ramps (smoothstep, over its blend) from the rate before to direction * speed /
+// period: a speed, period or direction change moves the path point without a jump, at a
+// continuous speed. Other modes keep the last lead rate, so the partner's rhythm goes on while
+// it follows and a later lead segment picks it up. A switch to segment j blends with smoothstep
+// over its `blend` seconds from segment j-1's command, still evaluated live (itself blending if its
+// own blend had not ended), to j's; position and velocity stay continuous. Shove segments switch at
+// once. The first segment blends from holding the hand where it was at the first step.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sticky/scenarios/scenario.h"
+
+namespace sticky::scenarios {
+
+/// What the person sees and feels (the true state, as a person would).
+struct PartnerSense {
+  double t = 0;                                         ///< s since the start
+  Eigen::Vector3d palm_W = Eigen::Vector3d::Zero();     ///< the palm centre, on its surface
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ();  ///< the palm's outward normal
+  Eigen::Vector3d palm_v_W = Eigen::Vector3d::Zero();   ///< the palm centre's velocity
+  Eigen::Vector3d hand_W = Eigen::Vector3d::Zero();     ///< the partner's sphere centre
+  Eigen::Vector3d hand_v_W = Eigen::Vector3d::Zero();
+  bool in_contact = false;
+};
+
+struct PartnerCommand {
+  Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();  ///< where the spring pulls the sphere centre
+  Eigen::Vector3d v_WT = Eigen::Vector3d::Zero();  ///< that point's velocity
+  PartnerMode mode = PartnerMode::kLead;
+  int segment = 0;
+  /// lead: the contact point the partner intends (for logs and drawing); otherwise the palm.
+  Eigen::Vector3d path_point = Eigen::Vector3d::Zero();
+};
+
+class PartnerScript {
+ public:
+  /// Loads the recordings (csv_override stands in for an empty csv field; GetScenario() shows
+  /// the file used) and plans the phase. Throws ScenarioError "scenario:line: ..." for a recording
+  /// that is missing, malformed (the CSV's own file:line follows), too short or out of reach, and
+  /// std::invalid_argument for a radius or stiffness that is not positive and finite.
+  PartnerScript(const Scenario& s, double hand_radius, double stiffness,
+                const std::string& csv_override = "");
+
+  /// The command for the step at sense.t; deterministic, no randomness. A sense with a
+  /// non-finite value or a zero normal returns the last command again; a non-finite sense.t
+  /// is replaced by the last time plus dt. Time is expected to go forward: the palm at each
+  /// segment's start is taken at the first step that reaches it.
+  PartnerCommand Step(const PartnerSense& sense, double dt);
+
+  /// The contact-point path of lead segment `segment` at time t (drift applied), for tests
+  /// and drawing; std::invalid_argument for another segment.
+  Eigen::Vector3d PathPoint(int segment, double t) const;
+  /// The partner's phase at time t, in laps.
+  double Phase(double t) const;
+
+  const Scenario& GetScenario() const { return scenario_; }
+
+ private:
+  struct Recording {
+    std::vector<double> t;  // from 0
+    std::vector<Eigen::Vector3d> p;
+    Eigen::Vector3d mean;
+    double join = 0.5;  // s of the end bent toward the start when looping
+  };
+  struct Plan {
+    double rate0 = 0;   // laps per second at the segment's start
+    double rate = 0;    // laps per second once its blend is over
+    double phase0 = 0;  // laps at the segment's start
+    int recording = -1;
+    bool started = false;
+    Eigen::Vector3d palm0 = Eigen::Vector3d::Zero(), n0 = Eigen::Vector3d::UnitZ();
+  };
+  struct Target {
+    Eigen::Vector3d p, v, path_point;
+  };
+
+  // the rate and the phase `tau` seconds into segment k
+  double RateIn(size_t k, double tau) const;
+  double PhaseIn(size_t k, double tau) const;
+  Eigen::Vector3d RecordingAt(const Recording& rec, const PathSpec& path, double phase) const;
+  Target Raw(int k, const PartnerSense& s, const Eigen::Vector3d& n, double t) const;
+  Target Blended(int k, const PartnerSense& s, const Eigen::Vector3d& n, double t) const;
+
+  Scenario scenario_;
+  double radius_, stiffness_;
+  std::vector<Recording> recordings_;
+  std::vector<Plan> plan_;
+  Eigen::Vector3d hand0_ = Eigen::Vector3d::Zero();
+  bool have_hand0_ = false;
+  double last_t_ = 0;
+  PartnerCommand last_;
+};
+
+}  // namespace sticky::scenarios
