@@ -20,6 +20,7 @@
 // once. The first segment blends from holding the hand where it was at the first step.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
