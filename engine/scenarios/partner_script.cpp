@@ -216,7 +216,14 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
   const Segment& seg = scenario_.segments[static_cast<size_t>(k)];
   const Plan& plan = plan_[static_cast<size_t>(k)];
   const Eigen::Vector3d press = n * (radius_ - scenario_.PushOf(k) / stiffness_);
-  const Target follow{s.palm_W + press, s.palm_v_W, s.palm_W};
+  // follow: press lightly along the normal and yield sideways, the hand's target beside it
+  // where it is. A target fixed to the palm would pull the hand toward the palm's centre; with
+  // the friction sticking, that pull drags the palm along, the target with it: a runaway
+  // (measured). v_T: sideways the hand's own velocity, along the normal the palm's.
+  const Eigen::Vector3d off = s.hand_W - s.palm_W;
+  const Eigen::Vector3d side = off - n * n.dot(off);
+  const Eigen::Vector3d v_side = s.hand_v_W - n * n.dot(s.hand_v_W);
+  const Target follow{s.palm_W + side + press, v_side + n * n.dot(s.palm_v_W), s.palm_W};
   switch (seg.mode) {
     case PartnerMode::kLead: {
       const Eigen::Vector3d c = PathPoint(k, t);

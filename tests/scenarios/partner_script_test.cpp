@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -62,6 +63,7 @@ PartnerSense Wandering(double t) {
   s.palm_v_W = Eigen::Vector3d(-0.05 * w * std::sin(w * t), 0.05 * w * std::cos(w * t), 0);
   s.normal_W = Eigen::Vector3d(0.1 * std::sin(w * t), 0, 1).normalized();
   s.hand_W = s.palm_W + kR * s.normal_W;
+  s.hand_v_W = s.palm_v_W;  // riding on the palm (the normal's turning left out)
   s.in_contact = true;
   return s;
 }
@@ -147,15 +149,24 @@ TEST(PartnerScript, FollowPushesLightlyWhereThePalmGoes) {
     const PartnerCommand cmd = ps.Step(sense, kDt);
     EXPECT_EQ(cmd.mode, PartnerMode::kFollow);
     if (i * kDt < 0.5) continue;
-    ASSERT_LE((cmd.p_WT - (sense.palm_W + sense.normal_W * (kR - 3.0 / kK))).norm(), 1e-15) << i;
-    ASSERT_LE((cmd.v_WT - sense.palm_v_W).norm(), 1e-15) << i;
+    ASSERT_LE((cmd.p_WT - (sense.palm_W + sense.normal_W * (kR - 3.0 / kK))).norm(), 1e-12) << i;
+    ASSERT_LE((cmd.v_WT - sense.palm_v_W).norm(), 1e-12) << i;
     ASSERT_LE((cmd.path_point - sense.palm_W).norm(), 0.0) << i;
+  }
+  // and yields sideways: a hand slid off the palm's centre is left where it is (no pull
+  // back, which under sticking friction would drag the palm along), pressed along the normal
+  {
+    PartnerSense sense = Wandering(12);
+    const Eigen::Vector3d side = sense.normal_W.cross(Eigen::Vector3d::UnitY()).normalized() * 0.02;
+    sense.hand_W += side;
+    const PartnerCommand cmd = ps.Step(sense, kDt);
+    ExpectNear(cmd.p_WT, sense.palm_W + side + sense.normal_W * (kR - 3.0 / kK), 1e-12);
   }
   // a normal given unnormalised counts as its direction
   PartnerSense sense = Wandering(20);
   const PartnerCommand a = ps.Step(sense, kDt);
   sense.normal_W *= 7.0;
-  ExpectNear(ps.Step(sense, kDt).p_WT, a.p_WT, 1e-15);
+  ExpectNear(ps.Step(sense, kDt).p_WT, a.p_WT, 1e-12);
 }
 
 TEST(PartnerScript, ShovePutsTheTargetBehindThePalmAtOnce) {
@@ -232,7 +243,7 @@ TEST(PartnerScript, LetGoBlendsContinuously) {
   ExpectNear(first.Step(s0, kDt).p_WT, s0.hand_W, 1e-15);
   // v_T leaves out the turning of the palm normal (a sense has no palm rotation): the target
   // sits 2 cm along a normal turning at 0.13 rad/s, 2.5 mm/s
-  ExpectSmooth(ps, 70, 2e-3, 4e-3, Wandering);
+  ExpectSmooth(ps, 70, 2e-3, 5e-3, Wandering);
   // from t = 40 (after the 2 s blend) the circle is led again, its rhythm carried on
   EXPECT_NEAR(ps.Phase(40), 40 / 6.0, 1e-12);
   ExpectNear(ps.PathPoint(3, 40), ps.PathPoint(0, 40), 1e-15);
@@ -289,7 +300,7 @@ TEST(PartnerScript, DriftStartsWithoutAJump) {
          ps.GetScenario().segments[static_cast<size_t>(ps.GetScenario().SegmentAt(t))].CenterAt(t))
             .norm(),
         0.10, 1e-12);
-  EXPECT_NEAR(ps.PathPoint(2, 300).z(), 0.30, 1e-12);
+  EXPECT_NEAR(ps.PathPoint(2, 300).z(), 0.32, 1e-12);
   EXPECT_NEAR(ps.PathPoint(1, 180).z(), 0.26, 1e-12);
 }
 

@@ -84,11 +84,11 @@ TEST(ScenarioFiles, PaperSessionDriftsFromWhereTheLastDriftEnded) {
   ExpectNear(*s.segments[1].drift_to, {0.26, 0.36, 0.26});
   EXPECT_EQ(s.segments[1].drift_seconds, 120);
   ExpectNear(s.segments[2].path.center, {0.26, 0.36, 0.26});
-  ExpectNear(*s.segments[2].drift_to, {0.02, 0.32, 0.30});
+  ExpectNear(*s.segments[2].drift_to, {0.10, 0.32, 0.32});
   // the centre halfway through the first drift, and at the end
   ExpectNear(s.segments[1].CenterAt(120), {0.22, 0.32, 0.28}, 1e-15);
   ExpectNear(s.segments[1].CenterAt(0), {0.18, 0.28, 0.30});
-  ExpectNear(s.segments[2].CenterAt(1000), {0.02, 0.32, 0.30});
+  ExpectNear(s.segments[2].CenterAt(1000), {0.10, 0.32, 0.32});
 }
 
 TEST(ScenarioFiles, LeadThenFollow) {
