@@ -7,6 +7,7 @@
 #include "cli_common.h"
 #include "demo_command.h"
 #include "learn_command.h"
+#include "play_command.h"
 #include "trajectory_command.h"
 
 int main(int argc, char** argv) {
@@ -18,6 +19,8 @@ int main(int argc, char** argv) {
   DemoOptions demo;
   AddLearnCommand(app, learn);
   AddDemoCommand(app, demo);
+  PlayOptions play;
+  AddPlayCommand(app, play);
   auto* params = app.add_subcommand("params", "List the learner parameters, ranges and defaults");
   TrajectoryOptions traj;
   AddTrajectoryCommand(app, traj);
@@ -35,6 +38,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("learn")) return RunLearn(learn);
     if (app.got_subcommand("demo")) return RunDemo(demo);
     if (app.got_subcommand("trajectory")) return RunTrajectory(traj);
+    if (app.got_subcommand("play")) return RunPlay(play);
     if (params->parsed()) {
       std::cout << ParamHelp();
       return 0;

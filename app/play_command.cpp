@@ -1,0 +1,256 @@
+#include "play_command.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.h"
+#include "sticky/control/params.h"
+#include "sticky/game/session.h"
+#include "sticky/io/trajectory.h"
+#include "sticky/scenarios/scenario.h"
+#include "sticky/sim/robot_model.h"
+
+namespace sticky::app {
+namespace {
+
+std::string ControlHelp() {
+  std::ostringstream os;
+  os << "Controller parameters (--set NAME=VALUE, or a scenario's [set] table):\n";
+  const control::ControlParams defaults;
+  for (const auto& p : control::ControlParamTable()) {
+    os << "  " << p.name << std::string(p.name.size() < 20 ? 20 - p.name.size() : 1, ' ') << p.doc
+       << "; " << p.range << ", default " << defaults.Get(p.name) << "\n";
+  }
+  os << "The learner's parameters are those of `sticky-hands params`; in the game the learner "
+        "runs the improved variant with arbiter = 0 (when the robot leads, the arbiter would "
+        "score the learner against its own predictions).\n";
+  return os.str();
+}
+
+// one NAME=VALUE to the learner or the controller; `variant` first is the caller's job
+void SetOne(const std::string& name, const std::string& value, learning::LearnerParams& lp,
+            control::ControlParams& cp) {
+  if (control::IsControlParam(name)) {
+    cp.Set(name, value);
+  } else {
+    lp.Set(name, value);
+  }
+}
+
+void ApplySets(const std::vector<std::pair<std::string, std::string>>& pairs,
+               const std::vector<std::string>& where, learning::LearnerParams& lp,
+               control::ControlParams& cp) {
+  for (int pass = 0; pass < 2; ++pass) {
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const auto& [n, v] = pairs[i];
+      if ((n == "variant") != (pass == 0)) continue;
+      try {
+        SetOne(n, v, lp, cp);
+      } catch (const learning::ParamError& e) {
+        throw UsageError(where[i] + e.what());
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::string AssetsDir() {
+  if (const char* env = std::getenv("STICKY_ASSETS"); env && *env) return env;
+  return STICKY_ASSETS_DIR;
+}
+
+void AddPlayCommand(CLI::App& app, PlayOptions& opt) {
+  auto* cmd = app.add_subcommand(
+      "play", "Play a whole game headless: the robot, its controller and a scripted partner");
+  std::string names;
+  for (const auto& n : scenarios::ScenarioNames(AssetsDir() + "/scenarios")) names += " " + n;
+  cmd->add_option("--scenario", opt.scenario,
+                  "a scenario name (" + names.substr(names.empty() ? 0 : 1) + ") or a TOML file")
+      ->required();
+  cmd->add_option("--seconds", opt.seconds, "simulated seconds (default: the scenario's)")
+      ->check(CLI::Range(0.0, 86400.0));
+  cmd->add_option("--out", opt.out, "folder for log.csv and summary.json")->capture_default_str();
+  cmd->add_option("--seed", opt.seed, "the partner's tremor seed (default: the scenario's)")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 62));
+  cmd->add_option("--set", opt.sets, "NAME=VALUE, a learner or controller parameter (repeatable)");
+  cmd->add_option("--partner-csv", opt.partner_csv,
+                  "the recording (t,x,y,z) a csv path with no file of its own leads along");
+  cmd->add_flag("--realtime", opt.realtime, "pace the simulation to the wall clock");
+  cmd->add_option("--load-memory", opt.load_memory, "start the learner from a saved state")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--save-memory", opt.save_memory, "save the learner's state at the end");
+  cmd->add_option("--urdf", opt.urdf, "the robot (default: assets/robots/humanoid.urdf)");
+  cmd->add_flag("--quiet", opt.quiet, "no progress line");
+  cmd->footer(ControlHelp());
+}
+
+int RunPlay(const PlayOptions& opt) {
+  const std::string assets = AssetsDir();
+  // the scenario, the robot
+  scenarios::Scenario scenario;
+  try {
+    scenario = scenarios::LoadScenario(
+        scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
+  } catch (const scenarios::ScenarioError& e) {
+    throw UsageError(e.what());
+  }
+  const std::string urdf = opt.urdf.empty() ? assets + "/robots/humanoid.urdf" : opt.urdf;
+  std::optional<sim::RobotModel> model;
+  try {
+    model.emplace(sim::RobotModel::Load(urdf));
+  } catch (const sim::RobotModelError& e) {
+    throw UsageError(e.what());
+  }
+
+  // the parameters: the game's defaults, the scenario's [set], then --set
+  game::SessionConfig cfg;
+  cfg.scenario = scenario;
+  cfg.seed = opt.seed >= 0 ? static_cast<uint64_t>(opt.seed) : scenario.seed;
+  cfg.partner_csv = opt.partner_csv;
+  {
+    std::vector<std::string> where;
+    for (size_t i = 0; i < scenario.set.size(); ++i)
+      where.push_back(scenario.source + ":" +
+                      std::to_string(i < scenario.set_lines.size() ? scenario.set_lines[i] : 0) +
+                      ": ");
+    ApplySets(scenario.set, where, cfg.learner, cfg.control);
+    std::vector<std::pair<std::string, std::string>> pairs;
+    for (const auto& s : opt.sets) {
+      const auto eq = s.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw UsageError("--set " + s + ": expected NAME=VALUE");
+      pairs.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+    }
+    ApplySets(pairs, std::vector<std::string>(pairs.size(), "--set: "), cfg.learner, cfg.control);
+    try {
+      cfg.learner.Validate();
+      cfg.control.Validate();
+    } catch (const learning::ParamError& e) {
+      throw UsageError(e.what());
+    }
+  }
+  const double seconds = opt.seconds > 0 ? opt.seconds : scenario.seconds;
+
+  std::unique_ptr<game::Session> session;
+  try {
+    session = std::make_unique<game::Session>(*model, cfg);
+  } catch (const scenarios::ScenarioError& e) {
+    throw UsageError(e.what());
+  } catch (const io::InputError& e) {
+    throw UsageError(e.what());
+  } catch (const learning::ParamError& e) {
+    throw UsageError(e.what());
+  }
+  if (!opt.load_memory.empty()) {
+    learning::Learner& learner = session->Controller().GetLearner();
+    try {
+      learner.Load(opt.load_memory);
+      learner.SetParams(cfg.learner);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(opt.load_memory + ": " + e.what());
+    }
+  }
+
+  // the outputs: opened first (a bad folder fails before the run), renamed into place at the
+  // end, so a failed run leaves what was there before
+  std::error_code ec;
+  std::filesystem::create_directories(opt.out, ec);
+  if (ec) throw UsageError(opt.out + ": cannot create the folder: " + ec.message());
+  io::AtomicFile log(opt.out + "/log.csv");
+  io::AtomicFile summary_file(opt.out + "/summary.json");
+  if (!opt.save_memory.empty()) {
+    // the folder must exist before a long run
+    const auto parent = std::filesystem::path(opt.save_memory).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent))
+      throw UsageError(opt.save_memory + ": no such folder");
+  }
+  log.Write(game::Session::CsvHeader());
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_progress = wall0;
+  const uint64_t steps =
+      static_cast<uint64_t>(std::llround(seconds / session->World().Params().dt));
+  std::string chunk;
+  for (uint64_t k = 0; k < steps; ++k) {
+    if (session->Step()) {
+      chunk += game::Session::CsvRow(session->LastRow());
+      if (chunk.size() > (1 << 16)) {
+        log.Write(chunk);
+        chunk.clear();
+      }
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (opt.realtime) {
+      const auto due = wall0 + std::chrono::duration<double>(session->Time());
+      if (due > now) std::this_thread::sleep_until(due);
+    }
+    if (!opt.quiet && (now - last_progress > std::chrono::milliseconds(500) || k + 1 == steps)) {
+      last_progress = now;
+      const double wall = std::chrono::duration<double>(now - wall0).count();
+      std::fprintf(stderr, "\r%s: t = %7.1f s of %.1f (%3.0f%%), %.0fx real time   ",
+                   scenario.name.c_str(), session->Time(), seconds,
+                   100.0 * session->Time() / seconds, wall > 0 ? session->Time() / wall : 0.0);
+      std::fflush(stderr);
+    }
+  }
+  if (!opt.quiet) std::fprintf(stderr, "\n");
+  log.Write(chunk);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  const game::Summary& s = session->GetSummary();
+  nlohmann::ordered_json j;
+  j["scenario"] = scenario.name;
+  j["scenario_file"] = scenario.source;
+  j["seed"] = cfg.seed;
+  j["seconds"] = s.seconds;
+  j["steps"] = s.steps;
+  j["wall_seconds"] = wall;
+  j["realtime_factor"] = wall > 0 ? s.seconds / wall : 0.0;
+  j["contact_fraction"] = s.contact_fraction;
+  j["force_mean_n"] = s.force_mean_n;
+  j["force_rms_n"] = s.force_rms_n;
+  j["force_max_n"] = s.force_max_n;
+  j["knot_shifts"] = s.knot_shifts;
+  j["freezes"] = s.freezes;
+  nlohmann::ordered_json events = nlohmann::ordered_json::array();
+  for (const auto& e : s.freeze_events) {
+    nlohmann::ordered_json ev;
+    ev["t"] = e.t;
+    ev["limit"] = std::string(control::LimitName(e.limit));
+    ev["value"] = e.value;
+    ev["threshold"] = e.threshold;
+    if (!e.joint.empty()) ev["joint"] = e.joint;
+    events.push_back(ev);
+  }
+  j["freeze_events"] = events;
+  j["partner_lost"] = s.losses;
+  j["prototypes"] = s.prototypes;
+  j["matched_fraction"] = s.matched_fraction;
+  j["finite"] = s.finite;
+  j["memory_bytes"] = session->Controller().GetLearner().MemoryBytes();
+  const std::string text = j.dump(2) + "\n";
+  if (!opt.save_memory.empty()) {
+    try {
+      session->Controller().GetLearner().Save(opt.save_memory);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+  }
+  summary_file.Write(text);
+  log.Commit();
+  summary_file.Commit();
+  std::cout << text;
+  return s.finite ? 0 : 1;
+}
+
+}  // namespace sticky::app

@@ -1,0 +1,33 @@
+// `sticky-hands play`: a whole game, headless, faster than real time.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace sticky::app {
+
+struct PlayOptions {
+  std::string scenario;
+  double seconds = 0;  ///< 0: the scenario's
+  std::string out = "play-out";
+  int64_t seed = -1;  ///< -1: the scenario's
+  std::vector<std::string> sets;
+  std::string partner_csv;
+  bool realtime = false;
+  std::string load_memory, save_memory;
+  std::string urdf;  ///< "": assets/robots/humanoid.urdf
+  bool quiet = false;
+};
+
+void AddPlayCommand(CLI::App& app, PlayOptions& opt);
+/// Runs the game; returns the exit code. Writes DIR/log.csv and DIR/summary.json, prints the
+/// summary on stdout.
+int RunPlay(const PlayOptions& opt);
+
+/// The folder of the shipped assets: $STICKY_ASSETS, else the source tree's assets/.
+std::string AssetsDir();
+
+}  // namespace sticky::app

@@ -1,0 +1,140 @@
+// One game of sticky hands: the robot in the Bullet world, its controller, the partner's hand
+// driven by a scenario's script. The same loop serves `sticky-hands play`, the tests and the
+// app; no GL, no window.
+//
+// Per 2 ms step: the controller reads the robot's state and sets its torques; the partner's
+// script reads the palm and sets the coupling's target (plus a seeded tremor); Bullet steps;
+// the true contact force is read from the manifolds. Every log_every steps (10 Hz) a LogRow
+// sums up the window.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sticky/control/controller.h"
+#include "sticky/scenarios/partner_script.h"
+#include "sticky/scenarios/scenario.h"
+#include "sticky/sim/contact.h"
+#include "sticky/sim/partner.h"
+#include "sticky/sim/robot_model.h"
+#include "sticky/sim/world.h"
+
+namespace sticky::game {
+
+struct SessionConfig {
+  scenarios::Scenario scenario;
+  control::ControlParams control;
+  learning::LearnerParams learner = GameLearnerParams();
+  sim::PartnerParams partner;
+  std::string partner_csv;  ///< stands in for a scenario's empty csv field
+  uint64_t seed = 1;
+  /// The partner's tremor (m, per axis, standard deviation): a first-order low-passed
+  /// Gaussian noise (time constant 0.2 s) on its hand's target, from `seed`.
+  double tremor = 0.001;
+  int log_every = 50;  ///< steps per log row (50: 10 Hz)
+
+  /// The learner's parameters for the game: the improved variant without its arbiter. The
+  /// arbiter scores memory against extrapolation on what comes next; when the robot leads,
+  /// what comes next is its own prediction, so the arbiter locks in whichever predictor it
+  /// used last (measured: a perturbation at the switch to following vetoed memory for good).
+  static learning::LearnerParams GameLearnerParams();
+};
+
+/// One log row: the window of log_every steps that ends at t.
+struct LogRow {
+  double t = 0;
+  Eigen::Vector3d hand = Eigen::Vector3d::Zero();       ///< palm centre at t
+  Eigen::Vector3d partner = Eigen::Vector3d::Zero();    ///< the partner's hand (sphere centre)
+  Eigen::Vector3d suggested = Eigen::Vector3d::Zero();  ///< the controller's suggested point
+  double force_n = 0;  ///< mean true contact force over the window (N)
+  double contact = 0;  ///< fraction of the window's steps in contact
+  scenarios::PartnerMode partner_mode = scenarios::PartnerMode::kLead;
+  bool matched = false;  ///< the latest learner prediction came from memory
+  int knot_shift = 0;    ///< knot translations in the window
+  control::GazeTarget gaze = control::GazeTarget::kHand;
+  control::Mode mode = control::Mode::kPlaying;
+  size_t prototypes = 0;
+  double push = 0;  ///< the push the controller estimates from the offset (N)
+};
+
+/// The whole run so far.
+struct Summary {
+  double seconds = 0;  ///< simulated
+  uint64_t steps = 0;
+  double contact_fraction = 0;  ///< of all steps
+  double force_mean_n = 0;      ///< over the steps in contact
+  double force_rms_n = 0;       ///< over the steps in contact
+  double force_max_n = 0;
+  int knot_shifts = 0;
+  int freezes = 0;
+  int losses = 0;  ///< times the partner was lost
+  size_t prototypes = 0;
+  double matched_fraction = 0;  ///< learner steps whose prediction came from memory
+  bool finite = true;           ///< no NaN or infinity in the state, ever
+  std::vector<control::FreezeEvent> freeze_events;
+};
+
+class Session {
+ public:
+  /// Builds the world, places the robot at its rest posture (the posture IK: the palm at the
+  /// first segment's centre, facing forward, far from the joint limits) and the partner's
+  /// hand on the palm. Throws ScenarioError / io::InputError for a bad recording,
+  /// learning::ParamError for bad parameters. The model must outlive the session.
+  Session(const sim::RobotModel& model, const SessionConfig& config);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  /// One step of the world's dt; true when it completed a log row (LastRow()).
+  bool Step();
+  double Time() const;
+  const LogRow& LastRow() const { return row_; }
+  const Summary& GetSummary() const { return summary_; }
+
+  const SessionConfig& Config() const { return config_; }
+  control::Controller& Controller() { return *controller_; }
+  const control::Controller& Controller() const { return *controller_; }
+  sim::World& World() { return *world_; }
+  const sim::World& World() const { return *world_; }
+  sim::PartnerHand& Hand() { return *hand_; }
+  const scenarios::PartnerCommand& Partner() const { return command_; }
+  const sim::ContactReading& Contact() const { return contact_; }
+  const Eigen::VectorXd& RestPosture() const { return q_rest_; }
+
+  /// The log's CSV header and one row in it (fixed decimals: the same run gives the same
+  /// bytes).
+  static std::string CsvHeader();
+  static std::string CsvRow(const LogRow& row);
+
+ private:
+  const sim::RobotModel& model_;
+  SessionConfig config_;
+  std::unique_ptr<sim::World> world_;
+  std::unique_ptr<sim::PartnerHand> hand_;
+  std::unique_ptr<scenarios::PartnerScript> script_;
+  std::unique_ptr<control::Controller> controller_;
+  Eigen::VectorXd q_rest_;
+  int palm_link_, center_link_;
+  sim::LinkFrames X_;
+  scenarios::PartnerCommand command_;
+  sim::ContactReading contact_;
+  // the tremor
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+  Eigen::Vector3d tremor_ = Eigen::Vector3d::Zero();
+  // the window and the totals
+  int window_steps_ = 0, window_contact_ = 0, window_shifts_ = 0;
+  double window_force_ = 0;
+  uint64_t contact_steps_ = 0;
+  double force_sum_ = 0, force_sq_ = 0;
+  int freezes_seen_ = 0;
+  LogRow row_;
+  Summary summary_;
+};
+
+}  // namespace sticky::game
