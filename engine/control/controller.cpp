@@ -131,8 +131,13 @@ void Controller::Learn(double t, const Eigen::Vector3d& hand) {
   // the mean stands for the middle of its period; the knots follow one period apart
   const double period = period_cycles_ * dt_;
   const double t_mean = t - 0.5 * (period_cycles_ - 1) * dt_;
-  std::vector<double> kt{t_mean};
-  std::vector<Eigen::Vector3d> kp{mean};
+  // the spline starts where the suggestion is now, not at the hand's mean: anchored at the
+  // hand, every lag of the hand behind the suggestion would be fed back into it, and a loop
+  // the robot leads alone would slow down lap after lap (measured: to a third of its speed
+  // within 20 s of following); the learner sees the hand, so its knots still go where the
+  // partner takes the hand
+  std::vector<double> kt{t};
+  std::vector<Eigen::Vector3d> kp{knots_.Spline(t) + knots_.Smoothing()};
   for (size_t h = 0; h < pred.size(); ++h) {
     kt.push_back(t_mean + static_cast<double>(h + 1) * period);
     kp.push_back(pred[h].p);
@@ -286,7 +291,20 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
 
   // the torques: gravity, the hand's impedance, the palm's orientation
   tau_ = kin_.GravityCompensation(X_WL, gravity_);
-  const Eigen::Vector3d F = params_.stiffness * (target - x) + params_.damping * (s.v - v);
+  // integral action on the sideways tracking error: the palm's orientation servo and the
+  // arm's dynamics leave the hand a few millimetres behind a suggestion it leads alone, and
+  // the learner, seeing that hand, would slow down lap after lap
+  if (!frozen && params_.integral_gain > 0) {
+    Eigen::Vector3d e = s.p - x;
+    e -= e.dot(f) * f;
+    integral_ = (1.0 - dt_ / params_.integral_leak) * integral_ + dt_ * e;
+    const double cap = params_.integral_max / (params_.integral_gain);
+    if (integral_.norm() > cap) integral_ *= cap / integral_.norm();
+  } else {
+    integral_.setZero();
+  }
+  const Eigen::Vector3d F = params_.stiffness * (target - x) + params_.damping * (s.v - v) +
+                            params_.integral_gain * integral_;
   const Eigen::Vector3d M = params_.palm_stiffness * n_W.cross(f) - params_.palm_damping * w;
   tau_ += J_.topRows<3>().transpose() * F + J_.bottomRows<3>().transpose() * M;
 

@@ -15,6 +15,11 @@ const std::vector<Field>& Fields() {
   static const std::vector<Field> fields = {
       {"stiffness", "real", 0, 2000, true, "hand impedance K, N/m", &P::stiffness},
       {"damping", "real", 0, 200, false, "hand impedance D, N s/m", &P::damping},
+      {"integral_gain", "real", 0, 5000, false,
+       "integral action on the sideways error to the suggestion, N/(m s)", &P::integral_gain},
+      {"integral_leak", "real", 0.01, 100, false, "the integral's forgetting time, s",
+       &P::integral_leak},
+      {"integral_max", "real", 0, 50, false, "the most the integral pushes, N", &P::integral_max},
       {"palm_stiffness", "real", 0, 200, false, "palm normal toward forward, N m/rad",
        &P::palm_stiffness},
       {"palm_damping", "real", 0, 5, false, "palm angular damping, N m s/rad", &P::palm_damping},

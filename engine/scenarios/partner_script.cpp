@@ -12,6 +12,11 @@
 namespace sticky::scenarios {
 namespace {
 
+// the running mean of the palm while leading (s)
+constexpr double kStanceSeconds = 6.0;
+// the low-pass of how much nearer the palm has come, following (s)
+constexpr double kNearerSeconds = 3.0;
+
 constexpr double kTwoPi = 6.28318530717958647692;
 constexpr double kRelease = 0.2;    // s, a shove's release back to following
 constexpr double kJoin = 0.5;       // s of a looping recording bent toward its start
@@ -220,10 +225,15 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
   // where it is. A target fixed to the palm would pull the hand toward the palm's centre; with
   // the friction sticking, that pull drags the palm along, the target with it: a runaway
   // (measured). v_T: sideways the hand's own velocity, along the normal the palm's.
+  const double push = scenario_.PushOf(k);
+  const double nearer = nearer_;
+  const double push_f =
+      std::clamp(push + scenario_.stance_stiffness * nearer, 0.0, 3.0 * push + 5.0);
+  const Eigen::Vector3d press_f = n * (radius_ - push_f / stiffness_);
   const Eigen::Vector3d off = s.hand_W - s.palm_W;
   const Eigen::Vector3d side = off - n * n.dot(off);
   const Eigen::Vector3d v_side = s.hand_v_W - n * n.dot(s.hand_v_W);
-  const Target follow{s.palm_W + side + press, v_side + n * n.dot(s.palm_v_W), s.palm_W};
+  const Target follow{s.palm_W + side + press_f, v_side + n * n.dot(s.palm_v_W), s.palm_W};
   switch (seg.mode) {
     case PartnerMode::kLead: {
       const Eigen::Vector3d c = PathPoint(k, t);
@@ -286,6 +296,24 @@ PartnerCommand PartnerScript::Step(const PartnerSense& sense, double dt) {
     p.started = true;
     p.palm0 = sense.palm_W;
     p.n0 = n;
+  }
+  // the palm's mean while leading: where the game is, for following
+  if (!have_stance_) {
+    stance_ = sense.palm_W;
+    have_stance_ = true;
+  } else if (scenario_.segments[static_cast<size_t>(k)].mode == PartnerMode::kLead) {
+    const double a = std::clamp((std::isfinite(dt) && dt > 0 ? dt : 0.0) / kStanceSeconds, 0.0, 1.0);
+    stance_ += a * (sense.palm_W - stance_);
+  }
+  // how much nearer than the game's place the palm has come, low-passed so that the partner
+  // answers a drift of the pair, not the loop's own motion along the normal
+  {
+    const double a = std::clamp((std::isfinite(dt) && dt > 0 ? dt : 0.0) / kNearerSeconds, 0.0, 1.0);
+    if (scenario_.segments[static_cast<size_t>(k)].mode == PartnerMode::kLead) {
+      nearer_ = 0.0;
+    } else {
+      nearer_ += a * (n.dot(sense.palm_W - stance_) - nearer_);
+    }
   }
   const Target tg = Blended(k, sense, n, t);
   if (!Finite(tg.p) || !Finite(tg.v) || !Finite(tg.path_point)) return last_;

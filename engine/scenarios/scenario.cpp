@@ -20,7 +20,8 @@ constexpr double kMaxTime = 86400;  // s
 // the keys each table allows, in the order the messages list them
 constexpr const char* kTopKeys[] = {"name",    "description", "seconds", "seed",
                                     "partner", "set",         "segment"};
-constexpr const char* kPartnerKeys[] = {"push", "recenter_gain", "face", "shoulder"};
+constexpr const char* kPartnerKeys[] = {"push", "recenter_gain", "stance_stiffness", "face",
+                                        "shoulder"};
 constexpr const char* kCommonKeys[] = {"at", "mode", "blend", "push"};
 constexpr const char* kLeadKeys[] = {
     "path",     "center",        "radius", "height",   "period", "speed",      "direction",
@@ -177,6 +178,8 @@ void ReadPartner(const Reader& rd, const toml::node& node, Scenario& s) {
   rd.CheckKeys(*t, kPartnerKeys, "[partner]");
   if (auto* n = t->get("push")) s.push = rd.Real(*n, "push", {0, 30});
   if (auto* n = t->get("recenter_gain")) s.recenter_gain = rd.Real(*n, "recenter_gain", {0, 1});
+  if (auto* n = t->get("stance_stiffness"))
+    s.stance_stiffness = rd.Real(*n, "stance_stiffness", {0, 1000});
   if (auto* n = t->get("face")) s.stance.face = rd.Point(*n, "face");
   if (auto* n = t->get("shoulder")) s.stance.shoulder = rd.Point(*n, "shoulder");
 }

@@ -140,6 +140,7 @@ class Controller {
   double unpushed_ = 0.0, pushed_ = 0.0;           // lost detection timers
   Eigen::Vector3d unpushed_from_ = Eigen::Vector3d::Zero();
   double saccade_until_ = -1.0;
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
   int joint_error_dof_ = -1, joint_speed_dof_ = -1;  // where this cycle's largest values are
   ControlStatus status_;
 

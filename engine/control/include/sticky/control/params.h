@@ -22,6 +22,9 @@ struct ControlParams {
   // the hand's Cartesian impedance (PLATFORM.md: K 100 N/m, D 5 N s/m kept a light contact)
   double stiffness = 100.0;         ///< K, N/m, from the hand to its target
   double damping = 5.0;             ///< D, N s/m, on the velocity relative to the suggested one
+  double integral_gain = 200.0;     ///< N/(m s), on the sideways error to the suggestion
+  double integral_leak = 2.0;       ///< s, the integral's forgetting time
+  double integral_max = 3.0;        ///< N, the most the integral pushes
   double palm_stiffness = 20.0;     ///< N m/rad, turning the palm normal toward `forward`
   double palm_damping = 0.1;        ///< N m s/rad, on the palm's angular velocity
   double posture_stiffness = 4.0;   ///< N m/rad, null-space pull toward the rest posture

@@ -4,8 +4,11 @@
 // lead    the intended contact point c(t) goes round the segment's path; the hand target is
 //         p_T = c + n (r - push / k) + recenter_gain * (palm - hand, tangential to the palm),
 //         so the sphere presses with about `push` N when the palm is at c; v_T = dc/dt.
-// follow  p_T = palm + n (r - push / k), v_T = the palm's velocity: pushing lightly along the
-//         normal, yielding otherwise.
+// follow  p_T = palm + side + n (r - push' / k): pushing lightly along the normal, yielding
+//         sideways (side: the hand's own offset from the palm's centre, v_T sideways its own
+//         velocity); push' = push + stance_stiffness * (how far the palm has come toward the
+//         partner, along n, from the palm's mean over the last 6 s of leading, low-passed over
+//         3 s so that a drift is answered, not the loop's own motion), within [0, 3 push + 5 N].
 // away    p_T = palm0 + n0 (r + away_distance), v_T = 0 (palm0, n0: at the segment's start).
 // shove   p_T = palm0 - n0 (shove_distance - r) for shove_seconds (about k shove_distance N),
 //         then following, the release smoothed over 0.2 s.
@@ -72,8 +75,13 @@ class PartnerScript {
   double Phase(double t) const;
 
   const Scenario& GetScenario() const { return scenario_; }
+  /// Where the palm has been, on average, while the partner led (6 s running mean).
+  const Eigen::Vector3d& Stance() const { return stance_; }
 
  private:
+  Eigen::Vector3d stance_ = Eigen::Vector3d::Zero();
+  bool have_stance_ = false;
+  double nearer_ = 0.0;  // following: the palm's approach along the normal, low-passed
   struct Recording {
     std::vector<double> t;  // from 0
     std::vector<Eigen::Vector3d> p;
