@@ -233,6 +233,10 @@ int RunPlay(const PlayOptions& opt) {
     events.push_back(ev);
   }
   j["freeze_events"] = events;
+  j["peak_joint_error_rad"] = s.peak_joint_error;
+  j["peak_hand_error_m"] = s.peak_hand_error;
+  j["peak_joint_speed_rad_s"] = s.peak_joint_speed;
+  j["peak_hand_speed_m_s"] = s.peak_hand_speed;
   j["partner_lost"] = s.losses;
   j["prototypes"] = s.prototypes;
   j["matched_fraction"] = s.matched_fraction;

@@ -18,6 +18,8 @@ double Smoothstep(double u) {
 // step that the first safety limit measures (damped, so it stays finite near singularities)
 constexpr double kProjectorDamping = 1e-3;
 constexpr double kStepDamping = 0.1;
+// m/s: a hand slower than this has settled (for resuming after a lost partner)
+constexpr double kSettledSpeed = 0.03;
 
 }  // namespace
 
@@ -203,7 +205,8 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
   Eigen::Vector3d target = s.p + ramp * params_.offset * f;
   const Eigen::Vector3d shoulder = X_WL[static_cast<size_t>(shoulder_link_)].translation();
   const Eigen::Vector3d reach = target - shoulder;
-  if (reach.norm() > params_.max_reach) target = shoulder + reach * (params_.max_reach / reach.norm());
+  const bool beyond = reach.norm() > params_.max_reach;
+  if (beyond) target = shoulder + reach * (params_.max_reach / reach.norm());
   status_.suggested = s.p;
   status_.target = target;
   status_.push = params_.stiffness * (target - x).dot(f);
@@ -215,7 +218,9 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
 
   // losing the partner, finding it again
   if (status_.mode == Mode::kPlaying && params_.lost_detection && ramp >= 1.0) {
-    if (status_.push < params_.lost_push) {
+    // nobody pushes back: the hand near its full offset; or the knots have run out of reach
+    // (the push estimated there is the arm's shortfall, not a partner's)
+    if (status_.push < params_.lost_push || beyond) {
       if (unpushed_ == 0.0) unpushed_from_ = s.p;
       unpushed_ += dt_;
       if (unpushed_ >= params_.lost_seconds) {
@@ -229,7 +234,11 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
       unpushed_ = 0.0;
     }
   } else if (status_.mode == Mode::kLost) {
-    if (status_.push > params_.resume_push) {
+    // the push must come back once the hand has settled where it holds (while it glides
+    // there, lagging its target reads as a push)
+    const bool settled = knots_.Smoothing().norm() < 0.1 * params_.offset + 1e-3 &&
+                         v.norm() < kSettledSpeed;
+    if (settled && status_.push > params_.resume_push) {
       pushed_ += dt_;
       if (pushed_ >= params_.resume_seconds) {
         status_.mode = Mode::kPlaying;
@@ -294,7 +303,7 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
   // integral action on the sideways tracking error: the palm's orientation servo and the
   // arm's dynamics leave the hand a few millimetres behind a suggestion it leads alone, and
   // the learner, seeing that hand, would slow down lap after lap
-  if (!frozen && params_.integral_gain > 0) {
+  if (status_.mode == Mode::kPlaying && params_.integral_gain > 0) {
     Eigen::Vector3d e = s.p - x;
     e -= e.dot(f) * f;
     integral_ = (1.0 - dt_ / params_.integral_leak) * integral_ + dt_ * e;

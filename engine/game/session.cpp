@@ -118,6 +118,12 @@ bool Session::Step() {
     s.force_mean_n = force_sum_ / static_cast<double>(contact_steps_);
     s.force_rms_n = std::sqrt(force_sq_ / static_cast<double>(contact_steps_));
   }
+  if (st.mode != control::Mode::kFrozen) {
+    s.peak_joint_error = std::max(s.peak_joint_error, st.joint_error);
+    s.peak_hand_error = std::max(s.peak_hand_error, st.hand_error);
+    s.peak_joint_speed = std::max(s.peak_joint_speed, st.joint_speed);
+    s.peak_hand_speed = std::max(s.peak_hand_speed, st.hand_speed);
+  }
   s.knot_shifts = st.shifts;
   s.losses = st.losses;
   if (st.freezes > freezes_seen_) {

@@ -16,6 +16,16 @@ namespace {
 constexpr double kStanceSeconds = 6.0;
 // the low-pass of how much nearer the palm has come, following (s)
 constexpr double kNearerSeconds = 3.0;
+// the integral of the recentring: its time constant (s) and its largest offset (m)
+constexpr double kRecentreSeconds = 2.0, kRecentreMax = 0.05;
+
+// the part of d sideways to the unit normal n, at most `limit` long
+Eigen::Vector3d ClampSideways(const Eigen::Vector3d& d, const Eigen::Vector3d& n, double limit) {
+  Eigen::Vector3d side = d - n * n.dot(d);
+  const double len = side.norm();
+  if (len > limit) side *= limit / len;
+  return side;
+}
 
 constexpr double kTwoPi = 6.28318530717958647692;
 constexpr double kRelease = 0.2;    // s, a shove's release back to following
@@ -230,19 +240,27 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
   const double push_f =
       std::clamp(push + scenario_.stance_stiffness * nearer, 0.0, 3.0 * push + 5.0);
   const Eigen::Vector3d press_f = n * (radius_ - push_f / stiffness_);
+  // (within drag_limit of the palm's centre; a hand farther off, coming back from away,
+  // is brought to the palm)
   const Eigen::Vector3d off = s.hand_W - s.palm_W;
-  const Eigen::Vector3d side = off - n * n.dot(off);
-  const Eigen::Vector3d v_side = s.hand_v_W - n * n.dot(s.hand_v_W);
+  const Eigen::Vector3d side = ClampSideways(off, n, scenario_.drag_limit);
+  const bool beside = (off - n * n.dot(off)).norm() <= scenario_.drag_limit;
+  const Eigen::Vector3d v_side =
+      beside ? Eigen::Vector3d(s.hand_v_W - n * n.dot(s.hand_v_W))
+             : Eigen::Vector3d(s.palm_v_W - n * n.dot(s.palm_v_W));
   const Target follow{s.palm_W + side + press_f, v_side + n * n.dot(s.palm_v_W), s.palm_W};
   switch (seg.mode) {
     case PartnerMode::kLead: {
       const Eigen::Vector3d c = PathPoint(k, t);
       const Eigen::Vector3d v =
           (PathPoint(k, t + kDiffStep) - PathPoint(k, t - kDiffStep)) / (2.0 * kDiffStep);
-      // a person keeps its hand on the middle of the palm: the tangential part of the offset
+      // a person keeps its hand on the middle of the palm: pulled back toward it by the
+      // tangential part of the offset, and by its slow integral (recentre_): sticking friction
+      // holds a proportional pull, and a lap's varying push and pull ratchet the contact off
+      // the palm within minutes (measured)
       const Eigen::Vector3d d = s.palm_W - s.hand_W;
       const Eigen::Vector3d tangential = d - n * n.dot(d);
-      return {c + press + scenario_.recenter_gain * tangential, v, c};
+      return {c + press + scenario_.recenter_gain * tangential + recentre_, v, c};
     }
     case PartnerMode::kFollow:
       return follow;
@@ -314,6 +332,16 @@ PartnerCommand PartnerScript::Step(const PartnerSense& sense, double dt) {
     } else {
       nearer_ += a * (n.dot(sense.palm_W - stance_) - nearer_);
     }
+  }
+  {
+    // the recentring's integral: how far off the palm's middle the hand has been
+    const Eigen::Vector3d d = sense.palm_W - sense.hand_W;
+    const Eigen::Vector3d tangential = d - n * n.dot(d);
+    const double a = (std::isfinite(dt) && dt > 0 ? dt : 0.0) / kRecentreSeconds;
+    if (sense.in_contact && scenario_.segments[static_cast<size_t>(k)].mode == PartnerMode::kLead)
+      recentre_ += a * tangential;
+    recentre_ -= n * n.dot(recentre_);
+    if (recentre_.norm() > kRecentreMax) recentre_ *= kRecentreMax / recentre_.norm();
   }
   const Target tg = Blended(k, sense, n, t);
   if (!Finite(tg.p) || !Finite(tg.v) || !Finite(tg.path_point)) return last_;

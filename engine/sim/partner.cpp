@@ -45,6 +45,11 @@ PartnerHand::PartnerHand(World& world, const Eigen::Vector3d& p_W0, const Partne
   // a hand held by its arm slides on the palm, it does not roll: a free sphere would roll
   // along the palm and pass no friction force to it
   b.setAngularFactor(0.0);
+  // friction anchors keep a sticking contact where it is: without them Bullet's contact creeps
+  // and a lap's varying push and pull ratchet the hand off the palm within minutes (measured:
+  // 7 cm in 200 s of paper-session); they about double the cost of a step
+  if (params.friction_anchor)
+    b.setCollisionFlags(b.getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
 }
 
 PartnerHand::~PartnerHand() {

@@ -136,13 +136,17 @@ TEST(PartnerScript, LeadKeepsTheHandOnTheMiddleOfThePalm) {
   PartnerSense s = OnPath(ps, 1500 * kDt);
   s.hand_W += slip + 0.003 * n;  // slipped sideways, and a little off the surface
   off = ps.Step(s, kDt);
-  // the normal offset is left to the spring; the sideways one is pulled back at half gain
-  ExpectNear(off.p_WT - on.p_WT, -0.5 * slip, 1e-12);
+  // the normal offset is left to the spring; the sideways one is pulled back at half gain,
+  // plus the first step of its integral (dt / 2 s)
+  ExpectNear(off.p_WT - on.p_WT, -(0.5 + kDt / 2.0) * slip, 1e-12);
 }
 
 TEST(PartnerScript, FollowPushesLightlyWhereThePalmGoes) {
-  Scenario s = ParseScenario("[[segment]]\nat = 0\nmode = \"follow\"\npush = 3\nblend = 0.5\n",
-                             "follow.toml");
+  // a constant push here (stance_stiffness 0); the stance has its own test
+  Scenario s = ParseScenario(
+      "[partner]\nstance_stiffness = 0\n[[segment]]\nat = 0\nmode = \"follow\"\npush = 3\n"
+      "blend = 0.5\n",
+      "follow.toml");
   PartnerScript ps(s, kR, kK);
   for (int i = 0; i < 5000; ++i) {
     const PartnerSense sense = Wandering(i * kDt);
@@ -178,12 +182,12 @@ TEST(PartnerScript, ShovePutsTheTargetBehindThePalmAtOnce) {
   cmd = ps.Step(at, kDt);
   EXPECT_EQ(cmd.mode, PartnerMode::kShove);
   EXPECT_EQ(cmd.segment, 1);
-  const Eigen::Vector3d hold = at.palm_W - at.normal_W * (0.30 - kR);
+  const Eigen::Vector3d hold = at.palm_W - at.normal_W * (0.50 - kR);
   ExpectNear(cmd.p_WT, hold, 1e-15);
-  // sudden: from pressing 4 N to 0.3 m behind the palm in one step
-  EXPECT_NEAR((cmd.p_WT - before.p_WT).norm(), 0.30 - 4.0 / kK, 1e-3);
+  // sudden: from pressing 4 N to 0.5 m behind the palm in one step
+  EXPECT_NEAR((cmd.p_WT - before.p_WT).norm(), 0.50 - 4.0 / kK, 1e-3);
   // the spring pulls with about k d once the sphere touches the palm
-  EXPECT_NEAR(kK * (at.hand_W - cmd.p_WT).dot(at.normal_W), kK * 0.30, 1e-9);
+  EXPECT_NEAR(kK * (at.hand_W - cmd.p_WT).dot(at.normal_W), kK * 0.50, 1e-9);
   // it stays there, wherever the palm yields to, for 0.3 s
   for (++i; i * kDt < 20.3 - 1e-9; ++i) {
     PartnerSense s = Wandering(i * kDt);
@@ -197,10 +201,17 @@ TEST(PartnerScript, ShovePutsTheTargetBehindThePalmAtOnce) {
   for (; i * kDt < 25; ++i) {
     const PartnerSense s = Wandering(i * kDt);
     cmd = ps.Step(s, kDt);
-    ASSERT_LT((cmd.p_WT - prev.p_WT).norm(), 0.006) << i;  // 0.3 m over 0.2 s
+    ASSERT_LT((cmd.p_WT - prev.p_WT).norm(), 0.01) << i;  // 0.5 m over 0.2 s
     prev = cmd;
     if (i * kDt > 20.5 + 1e-9) {
-      ASSERT_LE((cmd.p_WT - (s.palm_W + s.normal_W * (kR - 4.0 / kK))).norm(), 1e-15) << i;
+      // following: on the palm's normal line, pressing with the light push that the stance
+      // term adjusts (within its bounds, 0 to 3 x 4 + 5 N)
+      const Eigen::Vector3d d = cmd.p_WT - s.palm_W;
+      const Eigen::Vector3d n = s.normal_W.normalized();
+      ASSERT_LE((d - n * n.dot(d)).norm(), 1e-12) << i;
+      const double push = kK * (kR - n.dot(d));
+      ASSERT_GE(push, 0.0) << i;
+      ASSERT_LE(push, 17.0 + 1e-9) << i;
     }
   }
 }
@@ -301,7 +312,7 @@ TEST(PartnerScript, DriftStartsWithoutAJump) {
             .norm(),
         0.10, 1e-12);
   EXPECT_NEAR(ps.PathPoint(2, 300).z(), 0.32, 1e-12);
-  EXPECT_NEAR(ps.PathPoint(1, 180).z(), 0.26, 1e-12);
+  EXPECT_NEAR(ps.PathPoint(1, 180).z(), 0.30, 1e-12);
 }
 
 TEST(PartnerScript, DeterministicAndNeverNaN) {

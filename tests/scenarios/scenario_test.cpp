@@ -81,14 +81,14 @@ TEST(ScenarioFiles, PaperSessionDriftsFromWhereTheLastDriftEnded) {
   EXPECT_EQ(s.segments[2].at, 180);
   // the second segment inherits the circle, the third starts where the second's drift ended
   ExpectNear(s.segments[1].path.center, {0.18, 0.28, 0.30});
-  ExpectNear(*s.segments[1].drift_to, {0.26, 0.36, 0.26});
+  ExpectNear(*s.segments[1].drift_to, {0.22, 0.34, 0.30});
   EXPECT_EQ(s.segments[1].drift_seconds, 120);
-  ExpectNear(s.segments[2].path.center, {0.26, 0.36, 0.26});
-  ExpectNear(*s.segments[2].drift_to, {0.10, 0.32, 0.32});
+  ExpectNear(s.segments[2].path.center, {0.22, 0.34, 0.30});
+  ExpectNear(*s.segments[2].drift_to, {0.12, 0.30, 0.32});
   // the centre halfway through the first drift, and at the end
-  ExpectNear(s.segments[1].CenterAt(120), {0.22, 0.32, 0.28}, 1e-15);
+  ExpectNear(s.segments[1].CenterAt(120), {0.20, 0.31, 0.30}, 1e-15);
   ExpectNear(s.segments[1].CenterAt(0), {0.18, 0.28, 0.30});
-  ExpectNear(s.segments[2].CenterAt(1000), {0.10, 0.32, 0.32});
+  ExpectNear(s.segments[2].CenterAt(1000), {0.12, 0.30, 0.32});
 }
 
 TEST(ScenarioFiles, LeadThenFollow) {
@@ -107,7 +107,7 @@ TEST(ScenarioFiles, ShoveAndLetGo) {
   ASSERT_EQ(shove.segments.size(), 2u);
   EXPECT_EQ(shove.segments[1].mode, PartnerMode::kShove);
   EXPECT_EQ(shove.segments[1].at, 20);
-  EXPECT_EQ(shove.segments[1].shove_distance, 0.30);
+  EXPECT_EQ(shove.segments[1].shove_distance, 0.50);
   EXPECT_EQ(shove.segments[1].blend, 0.0);  // sudden
   EXPECT_EQ(shove.seconds, 30);
 
@@ -266,7 +266,7 @@ TEST_F(ScenarioFile, MalformedFilesNameFileLineAndProblem) {
       // unknown keys, with the allowed ones listed
       {"colour = \"red\"\n" + kLead, 1, "unknown key 'colour' in the top level (allowed: name"},
       {"[partner]\npush = 3\nhieght = 1\n" + kLead, 3,
-       "unknown key 'hieght' in [partner] (allowed: push, recenter_gain, face, shoulder)"},
+       "unknown key 'hieght' in [partner] (allowed: push, recenter_gain, stance_stiffness, face, shoulder)"},
       {kLead + "radios = 0.1\n", 4, "unknown key 'radios' in [[segment]]"},
       {kLead + "radios = 0.1\n", 4, "radius"},
       // types and non-finite numbers

@@ -60,8 +60,8 @@ struct ControlParams {
   bool safety = true;
   double max_joint_error = 0.5;     ///< rad, arm joint target (one DLS step to the hand target) to actual
   double max_hand_error = 0.10;     ///< m, hand target to actual
-  double max_joint_speed = 3.0;     ///< rad/s, any arm joint
-  double max_hand_speed = 0.45;     ///< m/s, the palm centre
+  double max_joint_speed = 2.5;     ///< rad/s, any arm joint
+  double max_hand_speed = 0.6;      ///< m/s, the palm centre
   // losing the partner: the hand near its full forward offset (the push estimated from the
   // offset below lost_push) for lost_seconds
   bool lost_detection = true;

@@ -76,6 +76,8 @@ struct Summary {
   size_t prototypes = 0;
   double matched_fraction = 0;  ///< learner steps whose prediction came from memory
   bool finite = true;           ///< no NaN or infinity in the state, ever
+  /// The largest of each safety quantity while not frozen (to see the limits' margins).
+  double peak_joint_error = 0, peak_hand_error = 0, peak_joint_speed = 0, peak_hand_speed = 0;
   std::vector<control::FreezeEvent> freeze_events;
 };
 

@@ -26,6 +26,9 @@ struct PartnerParams {
   /// 2 N the hand's 100 N/m impedance needs for a 2 cm displacement: the partner's lead slid
   /// over the palm instead of moving it (measured).
   double friction = 2.0;
+  /// Bullet's friction anchors on the contact (CF_HAS_FRICTION_ANCHOR): a sticking contact
+  /// stays put instead of creeping; about twice the step's cost.
+  bool friction_anchor = true;
 };
 
 /// The partner's hand in a World. Holds a reference: the world must outlive it. Adds itself
