@@ -99,8 +99,8 @@ int RunPlay(const PlayOptions& opt) {
   // the scenario, the robot
   scenarios::Scenario scenario;
   try {
-    scenario = scenarios::LoadScenario(
-        scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
+    scenario =
+        scenarios::LoadScenario(scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
   } catch (const scenarios::ScenarioError& e) {
     throw UsageError(e.what());
   }
@@ -205,7 +205,8 @@ int RunPlay(const PlayOptions& opt) {
   }
   if (!opt.quiet) std::fprintf(stderr, "\n");
   log.Write(chunk);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   const game::Summary& s = session->GetSummary();
   nlohmann::ordered_json j;

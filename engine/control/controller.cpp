@@ -20,25 +20,36 @@ constexpr double kProjectorDamping = 1e-3;
 constexpr double kStepDamping = 0.1;
 // m/s: a hand slower than this has settled (for resuming after a lost partner)
 constexpr double kSettledSpeed = 0.03;
+// m: how much farther out than the offset a hand without a firm push may go before the
+// partner counts as lost
+constexpr double kLostTravel = 0.02;
 
 }  // namespace
 
 std::string_view ModeName(Mode m) {
   switch (m) {
-    case Mode::kPlaying: return "playing";
-    case Mode::kLost: return "lost";
-    case Mode::kFrozen: return "frozen";
+    case Mode::kPlaying:
+      return "playing";
+    case Mode::kLost:
+      return "lost";
+    case Mode::kFrozen:
+      return "frozen";
   }
   return "?";
 }
 
 std::string_view LimitName(SafetyLimit l) {
   switch (l) {
-    case SafetyLimit::kNone: return "none";
-    case SafetyLimit::kJointError: return "joint_error";
-    case SafetyLimit::kHandError: return "hand_error";
-    case SafetyLimit::kJointSpeed: return "joint_speed";
-    case SafetyLimit::kHandSpeed: return "hand_speed";
+    case SafetyLimit::kNone:
+      return "none";
+    case SafetyLimit::kJointError:
+      return "joint_error";
+    case SafetyLimit::kHandError:
+      return "hand_error";
+    case SafetyLimit::kJointSpeed:
+      return "joint_speed";
+    case SafetyLimit::kHandSpeed:
+      return "hand_speed";
   }
   return "?";
 }
@@ -51,8 +62,8 @@ std::string FreezeEvent::Describe() const {
 }
 
 Controller::Controller(const sim::RobotModel& model, const ControlParams& params,
-                       const learning::LearnerParams& learner_params,
-                       const Eigen::VectorXd& q_rest, double dt, const Eigen::Vector3d& gravity_W)
+                       const learning::LearnerParams& learner_params, const Eigen::VectorXd& q_rest,
+                       double dt, const Eigen::Vector3d& gravity_W)
     : model_(model),
       kin_(model),
       gaze_(model),
@@ -218,27 +229,48 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
 
   // losing the partner, finding it again
   if (status_.mode == Mode::kPlaying && params_.lost_detection && ramp >= 1.0) {
-    // nobody pushes back: the hand near its full offset; or the knots have run out of reach
-    // (the push estimated there is the arm's shortfall, not a partner's)
-    if (status_.push < params_.lost_push || beyond) {
-      if (unpushed_ == 0.0) unpushed_from_ = s.p;
-      unpushed_ += dt_;
-      if (unpushed_ >= params_.lost_seconds) {
-        status_.mode = Mode::kLost;
-        ++status_.losses;
-        hold_ = unpushed_from_;
-        knots_.SetKnots({t}, {hold_}, t);  // glide back to where the game was
-        pushed_ = 0.0;
+    // the push weakens: remember where the game was, and watch the hand
+    if (status_.push < params_.weak_push) {
+      if (!weak_) {
+        weak_ = true;
+        weak_from_ = s.p;
+        weak_hand_ = x;
       }
     } else {
-      unpushed_ = 0.0;
+      weak_ = false;
+    }
+    // nobody pushes back: the hand near its full offset for lost_seconds; or the knots have
+    // run out of reach (the push estimated there is the arm's shortfall, not a partner's);
+    // or, the push weak, the hand has gone out farther than the offset (the learner, seeing
+    // the hand move out, would carry it on)
+    const bool unpushed = status_.push < params_.lost_push || beyond;
+    unpushed_ = unpushed ? unpushed_ + dt_ : 0.0;
+    const bool ran_out = weak_ && (x - weak_hand_).dot(f) > params_.offset + kLostTravel;
+    if (unpushed_ >= params_.lost_seconds || ran_out) {
+      status_.mode = Mode::kLost;
+      ++status_.losses;
+      // where the game was, kept within reach with the offset
+      hold_ = weak_ ? weak_from_ : s.p;
+      const Eigen::Vector3d r = hold_ + params_.offset * f - shoulder;
+      if (r.norm() > params_.max_reach)
+        hold_ = shoulder + r * (params_.max_reach / r.norm()) - params_.offset * f;
+      knots_.SetKnots({t}, {hold_}, t);  // glide back to where the game was
+      pushed_ = 0.0;
+      weak_ = false;
+      has_settled_ = false;
     }
   } else if (status_.mode == Mode::kLost) {
     // the push must come back once the hand has settled where it holds (while it glides
-    // there, lagging its target reads as a push)
-    const bool settled = knots_.Smoothing().norm() < 0.1 * params_.offset + 1e-3 &&
-                         v.norm() < kSettledSpeed;
-    if (settled && status_.push > params_.resume_push) {
+    // there, lagging its target reads as a push): someone pushes the settled hand back by
+    // resume_push / K, as long as resume_seconds
+    const bool settled =
+        knots_.Smoothing().norm() < 0.1 * params_.offset + 1e-3 && v.norm() < kSettledSpeed;
+    if (!has_settled_ && settled) {
+      has_settled_ = true;
+      settled_at_ = x;
+    }
+    const double back = has_settled_ ? (settled_at_ - x).dot(f) : 0.0;
+    if (has_settled_ && back > params_.resume_push / params_.stiffness) {
       pushed_ += dt_;
       if (pushed_ >= params_.resume_seconds) {
         status_.mode = Mode::kPlaying;
@@ -247,6 +279,7 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
         cycle_ = 0;
         sum_.setZero();
         unpushed_ = 0.0;
+        weak_ = false;
       }
     } else {
       pushed_ = 0.0;
@@ -321,8 +354,7 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
   const Eigen::MatrixXd Jpinv =
       Jv.transpose() *
       (JJt + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity()).inverse();
-  const Eigen::MatrixXd Nt =
-      Eigen::MatrixXd::Identity(na, na) - (Jpinv * Jv).transpose();
+  const Eigen::MatrixXd Nt = Eigen::MatrixXd::Identity(na, na) - (Jpinv * Jv).transpose();
   const Eigen::VectorXd pull =
       Nt * (params_.posture_stiffness * (qr - qa) - params_.posture_damping * qda);
   for (int i = 0; i < na; ++i) {

@@ -45,8 +45,8 @@ Eigen::Vector2d PointAt(const sim::RobotModel& model, const sim::LinkFrames& X_W
 Gaze::Gaze(const sim::RobotModel& model)
     : model_(model),
       neck_(FindPair(model, "neck_pan", "neck_tilt")),
-      eyes_{FindPair(model, "l_eye_pan", "l_eye_tilt"), FindPair(model, "r_eye_pan", "r_eye_tilt")} {
-}
+      eyes_{FindPair(model, "l_eye_pan", "l_eye_tilt"),
+            FindPair(model, "r_eye_pan", "r_eye_tilt")} {}
 
 double Gaze::Clamp(int dof, double q) const {
   const sim::Link& l = model_.DofLink(dof);

@@ -42,13 +42,12 @@ const std::vector<Field>& Fields() {
       {"offset_ramp", "real", 0, 10, false, "s for the offset to grow in after a (re)start",
        &P::offset_ramp},
       {"shift_threshold", "real", 0.001, 0.5, false,
-       "displacement from the suggested point that translates the knots, m",
-       &P::shift_threshold},
+       "displacement from the suggested point that translates the knots, m", &P::shift_threshold},
       {"shift_decay", "real", 0, 1, false, "smoothing vector decay per control cycle",
        &P::shift_decay},
       {"chase_outward", "bool", 0, 1, false,
-       "outward displacements translate the knots too (the paper; chases a lost partner)",
-       nullptr, nullptr, &P::chase_outward},
+       "outward displacements translate the knots too (the paper; chases a lost partner)", nullptr,
+       nullptr, &P::chase_outward},
       {"learn_rate", "real", 1, 100, false, "learner rate, Hz (it sees each period's mean)",
        &P::learn_rate},
       {"horizon", "int", 2, 50, false, "knots predicted ahead at each learner step", nullptr,
@@ -74,9 +73,12 @@ const std::vector<Field>& Fields() {
        nullptr, &P::lost_detection},
       {"lost_push", "real", 0, 50, false, "push (from the offset) below which nobody pushes, N",
        &P::lost_push},
+      {"weak_push", "real", 0, 50, false,
+       "push below which the hand's outward travel is watched, N", &P::weak_push},
       {"lost_seconds", "real", 0, 10, true, "s without a push before the partner is lost",
        &P::lost_seconds},
-      {"resume_push", "real", 0, 50, true, "push that takes the game up again, N",
+      {"resume_push", "real", 0, 50, true,
+       "push back on the held hand (as resume_push / K) that takes the game up again, N",
        &P::resume_push},
       {"resume_seconds", "real", 0, 10, false, "s the push must last to resume",
        &P::resume_seconds},
@@ -119,6 +121,8 @@ const std::vector<ParamInfo>& ControlParamTable() {
   return table;
 }
 
-bool IsControlParam(std::string_view name) { return pf::Find(Fields(), name) != nullptr; }
+bool IsControlParam(std::string_view name) {
+  return pf::Find(Fields(), name) != nullptr;
+}
 
 }  // namespace sticky::control

@@ -59,21 +59,22 @@ Session::Session(const sim::RobotModel& model, const SessionConfig& config)
   hand_ = std::make_unique<sim::PartnerHand>(
       *world_, X_WC.translation() + (config_.partner.radius + 1e-4) * X_WC.linear().col(2),
       config_.partner);
-  controller_ = std::make_unique<control::Controller>(model_, config_.control, config_.learner,
-                                                      q_rest_, world_->Params().dt,
-                                                      world_->Params().gravity);
+  controller_ =
+      std::make_unique<control::Controller>(model_, config_.control, config_.learner, q_rest_,
+                                            world_->Params().dt, world_->Params().gravity);
 }
 
 Session::~Session() = default;
 
-double Session::Time() const { return world_->Time(); }
+double Session::Time() const {
+  return world_->Time();
+}
 
 bool Session::Step() {
   const double t = world_->Time(), dt = world_->Params().dt;
   world_->Frames(&X_);
   const Eigen::VectorXd q = world_->JointPositions(), qd = world_->JointVelocities();
-  const Eigen::VectorXd& tau =
-      controller_->Update(t, q, qd, X_, config_.scenario.stance.face);
+  const Eigen::VectorXd& tau = controller_->Update(t, q, qd, X_, config_.scenario.stance.face);
   const control::ControlStatus& st = controller_->Status();
 
   // the partner: what it sees and feels, then where it pulls its hand

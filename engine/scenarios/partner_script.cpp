@@ -245,9 +245,8 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
   const Eigen::Vector3d off = s.hand_W - s.palm_W;
   const Eigen::Vector3d side = ClampSideways(off, n, scenario_.drag_limit);
   const bool beside = (off - n * n.dot(off)).norm() <= scenario_.drag_limit;
-  const Eigen::Vector3d v_side =
-      beside ? Eigen::Vector3d(s.hand_v_W - n * n.dot(s.hand_v_W))
-             : Eigen::Vector3d(s.palm_v_W - n * n.dot(s.palm_v_W));
+  const Eigen::Vector3d v_side = beside ? Eigen::Vector3d(s.hand_v_W - n * n.dot(s.hand_v_W))
+                                        : Eigen::Vector3d(s.palm_v_W - n * n.dot(s.palm_v_W));
   const Target follow{s.palm_W + side + press_f, v_side + n * n.dot(s.palm_v_W), s.palm_W};
   switch (seg.mode) {
     case PartnerMode::kLead: {
@@ -320,13 +319,15 @@ PartnerCommand PartnerScript::Step(const PartnerSense& sense, double dt) {
     stance_ = sense.palm_W;
     have_stance_ = true;
   } else if (scenario_.segments[static_cast<size_t>(k)].mode == PartnerMode::kLead) {
-    const double a = std::clamp((std::isfinite(dt) && dt > 0 ? dt : 0.0) / kStanceSeconds, 0.0, 1.0);
+    const double a =
+        std::clamp((std::isfinite(dt) && dt > 0 ? dt : 0.0) / kStanceSeconds, 0.0, 1.0);
     stance_ += a * (sense.palm_W - stance_);
   }
   // how much nearer than the game's place the palm has come, low-passed so that the partner
   // answers a drift of the pair, not the loop's own motion along the normal
   {
-    const double a = std::clamp((std::isfinite(dt) && dt > 0 ? dt : 0.0) / kNearerSeconds, 0.0, 1.0);
+    const double a =
+        std::clamp((std::isfinite(dt) && dt > 0 ? dt : 0.0) / kNearerSeconds, 0.0, 1.0);
     if (scenario_.segments[static_cast<size_t>(k)].mode == PartnerMode::kLead) {
       nearer_ = 0.0;
     } else {

@@ -63,18 +63,18 @@ struct ControlStatus {
   Eigen::Vector3d hand_v = Eigen::Vector3d::Zero();     ///< its velocity
   Eigen::Vector3d suggested = Eigen::Vector3d::Zero();  ///< the suggested point
   Eigen::Vector3d target = Eigen::Vector3d::Zero();     ///< suggested + offset (clamped)
-  double push = 0.0;       ///< the partner's push estimated from the offset (N)
-  bool shifted = false;    ///< the knots were translated this cycle
-  int shifts = 0;          ///< translations so far
-  bool learned = false;    ///< the learner ran this cycle
-  bool matched = false;    ///< the latest learner prediction came from memory
-  int learner_steps = 0;   ///< learner steps so far
-  int matched_steps = 0;   ///< of which matched
+  double push = 0.0;      ///< the partner's push estimated from the offset (N)
+  bool shifted = false;   ///< the knots were translated this cycle
+  int shifts = 0;         ///< translations so far
+  bool learned = false;   ///< the learner ran this cycle
+  bool matched = false;   ///< the latest learner prediction came from memory
+  int learner_steps = 0;  ///< learner steps so far
+  int matched_steps = 0;  ///< of which matched
   GazeTarget gaze = GazeTarget::kHand;
   Eigen::Vector3d gaze_point = Eigen::Vector3d::Zero();
   int freezes = 0;
-  int losses = 0;          ///< times the partner was lost
-  FreezeEvent freeze;      ///< the latest freeze
+  int losses = 0;      ///< times the partner was lost
+  FreezeEvent freeze;  ///< the latest freeze
   // the safety quantities of this cycle (the largest over the arm's joints)
   double joint_error = 0.0, hand_error = 0.0, joint_speed = 0.0, hand_speed = 0.0;
 };
@@ -132,13 +132,16 @@ class Controller {
   Eigen::VectorXd lower_, upper_;
 
   bool started_ = false;
-  double t_start_ = 0.0;      // when the offset ramp began
-  int cycle_ = 0;             // cycles since the start of the current learner period
-  int period_cycles_ = 50;    // cycles per learner period
+  double t_start_ = 0.0;    // when the offset ramp began
+  int cycle_ = 0;           // cycles since the start of the current learner period
+  int period_cycles_ = 50;  // cycles per learner period
   Eigen::Vector3d sum_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();  // where a lost or frozen hand holds
-  double unpushed_ = 0.0, pushed_ = 0.0;           // lost detection timers
-  Eigen::Vector3d unpushed_from_ = Eigen::Vector3d::Zero();
+  double unpushed_ = 0.0, pushed_ = 0.0;            // lost detection timers
+  bool has_settled_ = false;  // lost: the hand has come to rest where it holds, at settled_at_
+  Eigen::Vector3d settled_at_ = Eigen::Vector3d::Zero();
+  bool weak_ = false;  // the push has been below resume_push since weak_from_
+  Eigen::Vector3d weak_from_ = Eigen::Vector3d::Zero(), weak_hand_ = Eigen::Vector3d::Zero();
   double saccade_until_ = -1.0;
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
   int joint_error_dof_ = -1, joint_speed_dof_ = -1;  // where this cycle's largest values are

@@ -20,55 +20,61 @@ using ParamInfo = learning::ParamInfo;
 
 struct ControlParams {
   // the hand's Cartesian impedance (PLATFORM.md: K 100 N/m, D 5 N s/m kept a light contact)
-  double stiffness = 100.0;         ///< K, N/m, from the hand to its target
-  double damping = 5.0;             ///< D, N s/m, on the velocity relative to the suggested one
-  double integral_gain = 200.0;     ///< N/(m s), on the sideways error to the suggestion
-  double integral_leak = 2.0;       ///< s, the integral's forgetting time
-  double integral_max = 3.0;        ///< N, the most the integral pushes
-  double palm_stiffness = 20.0;     ///< N m/rad, turning the palm normal toward `forward`
-  double palm_damping = 0.1;        ///< N m s/rad, on the palm's angular velocity
-  double posture_stiffness = 4.0;   ///< N m/rad, null-space pull toward the rest posture
-  double posture_damping = 0.3;     ///< N m s/rad, null-space joint damping
-  double limit_stiffness = 20.0;    ///< N m/rad, soft springs inside limit_zone of a joint limit
-  double limit_zone = 0.12;         ///< rad
+  double stiffness = 100.0;        ///< K, N/m, from the hand to its target
+  double damping = 5.0;            ///< D, N s/m, on the velocity relative to the suggested one
+  double integral_gain = 200.0;    ///< N/(m s), on the sideways error to the suggestion
+  double integral_leak = 2.0;      ///< s, the integral's forgetting time
+  double integral_max = 3.0;       ///< N, the most the integral pushes
+  double palm_stiffness = 20.0;    ///< N m/rad, turning the palm normal toward `forward`
+  double palm_damping = 0.1;       ///< N m s/rad, on the palm's angular velocity
+  double posture_stiffness = 4.0;  ///< N m/rad, null-space pull toward the rest posture
+  double posture_damping = 0.3;    ///< N m s/rad, null-space joint damping
+  double limit_stiffness = 20.0;   ///< N m/rad, soft springs inside limit_zone of a joint limit
+  double limit_zone = 0.12;        ///< rad
   /// The palm's normal is turned toward forward = (sin yaw cos pitch, sin pitch, cos yaw cos
   /// pitch): toward the partner. The default faces the palm forward and 40 degrees in toward
   /// the midline, where the human wrist limits of the URDF leave room all over the circle.
-  double palm_yaw = -0.7;           ///< rad, positive turns the palm to the robot's left
-  double palm_pitch = 0.0;          ///< rad, positive turns it up
-  double max_reach = 0.50;          ///< m, targets are kept this near the shoulder
+  double palm_yaw = -0.7;   ///< rad, positive turns the palm to the robot's left
+  double palm_pitch = 0.0;  ///< rad, positive turns it up
+  double max_reach = 0.50;  ///< m, targets are kept this near the shoulder
   // the paper's compliance by position offset
-  double offset = 0.05;             ///< m, the hand aims this far forward of the suggested point
-  double offset_ramp = 0.5;         ///< s, the offset grows in over this after a (re)start
-  double shift_threshold = 0.02;    ///< m, displacement that translates the knots
-  double shift_decay = 0.99;        ///< per control cycle, the smoothing vector's decay
+  double offset = 0.05;           ///< m, the hand aims this far forward of the suggested point
+  double offset_ramp = 0.5;       ///< s, the offset grows in over this after a (re)start
+  double shift_threshold = 0.02;  ///< m, displacement that translates the knots
+  double shift_decay = 0.99;      ///< per control cycle, the smoothing vector's decay
   /// Outward displacements (the hand moving away from the robot, as it does when nobody
   /// pushes it back) translate the knots too: the paper's scheme, which chases a partner that
   /// let go until the arm runs out. Off: only sideways and inward displacements count.
   bool chase_outward = false;
   // the learner loop
-  double learn_rate = 10.0;         ///< Hz; the learner sees the mean hand position of each period
-  int horizon = 3;                  ///< knots predicted ahead at each learner step
+  double learn_rate = 10.0;  ///< Hz; the learner sees the mean hand position of each period
+  int horizon = 3;           ///< knots predicted ahead at each learner step
   // gaze
-  double gaze_head_share = 0.5;     ///< the share of the gaze angle turned by the neck (rest: eyes)
-  double saccade_dwell = 0.4;       ///< s, the look at the partner's face after a knot translation
-  double neck_kp = 30.0;            ///< N m/rad
-  double neck_kd = 2.0;             ///< N m s/rad
-  double eye_kp = 0.4;              ///< N m/rad
-  double eye_kd = 0.025;            ///< N m s/rad
+  double gaze_head_share = 0.5;  ///< the share of the gaze angle turned by the neck (rest: eyes)
+  double saccade_dwell = 0.4;    ///< s, the look at the partner's face after a knot translation
+  double neck_kp = 30.0;         ///< N m/rad
+  double neck_kd = 2.0;          ///< N m s/rad
+  double eye_kp = 0.4;           ///< N m/rad
+  double eye_kd = 0.025;         ///< N m s/rad
   // the four safety limits of the paper; a violation freezes the robot
   bool safety = true;
-  double max_joint_error = 0.5;     ///< rad, arm joint target (one DLS step to the hand target) to actual
-  double max_hand_error = 0.10;     ///< m, hand target to actual
-  double max_joint_speed = 2.5;     ///< rad/s, any arm joint
-  double max_hand_speed = 0.6;      ///< m/s, the palm centre
+  double max_joint_error =
+      0.5;  ///< rad, arm joint target (one DLS step to the hand target) to actual
+  double max_hand_error = 0.10;  ///< m, hand target to actual
+  double max_joint_speed = 2.5;  ///< rad/s, any arm joint
+  double max_hand_speed = 0.6;   ///< m/s, the palm centre
   // losing the partner: the hand near its full forward offset (the push estimated from the
   // offset below lost_push) for lost_seconds
   bool lost_detection = true;
-  double lost_push = 1.0;           ///< N
-  double lost_seconds = 0.25;       ///< s
-  double resume_push = 2.0;         ///< N, the push that takes the game up again
-  double resume_seconds = 0.1;      ///< s
+  double lost_push = 1.0;  ///< N
+  /// N: below this push the controller watches the hand; gone out farther than the offset
+  /// plus 2 cm with the push still weak, the partner is lost (the learner, seeing the hand
+  /// move out, carries the suggestion along, so the push alone stays above lost_push)
+  double weak_push = 3.5;
+  double lost_seconds = 0.25;  ///< s
+  /// N: the game takes up again when the held hand is pushed back by resume_push / K
+  double resume_push = 2.0;
+  double resume_seconds = 0.1;  ///< s
 
   /// Sets one parameter by name from text; throws ParamError naming the parameter and range.
   void Set(std::string_view name, std::string_view value);

@@ -82,7 +82,9 @@ class PartnerScript {
   Eigen::Vector3d stance_ = Eigen::Vector3d::Zero();
   bool have_stance_ = false;
   double nearer_ = 0.0;
-  Eigen::Vector3d recentre_ = Eigen::Vector3d::Zero();  // leading: the recentring's integral  // following: the palm's approach along the normal, low-passed
+  Eigen::Vector3d recentre_ =
+      Eigen::Vector3d::Zero();  // leading: the recentring's integral  // following: the palm's
+                                // approach along the normal, low-passed
   struct Recording {
     std::vector<double> t;  // from 0
     std::vector<Eigen::Vector3d> p;

@@ -1,0 +1,251 @@
+// The controller's safety limits, its freeze and resume, losing the partner, and its
+// parameters. The limits are tripped with synthetic states (the controller sees only joint
+// angles, rates and frames); the freeze's hold and the lost partner run in the Bullet world.
+#include "sticky/control/controller.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sticky/sim/ik.h"
+#include "sticky/sim/world.h"
+
+namespace sticky::control {
+namespace {
+
+const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
+constexpr double kDt = 0.002;
+
+class ControllerTest : public ::testing::Test {
+ protected:
+  ControllerTest() : model_(sim::RobotModel::Load(kHumanoid)), kin_(model_) {
+    sim::IkParams ikp;
+    ikp.restarts = 0;
+    const sim::Ik ik(model_, ikp);
+    sim::IkTarget target;
+    target.link = model_.LinkIndex("l_palm_center");
+    target.p_WT = Eigen::Vector3d(0.18, 0.28, 0.30);
+    target.normal_weight = 0.3;
+    target.n_WT = ControlParams{}.Forward();
+    rest_ = ik.SolveComfortable(target, model_.MidRange(), 64).q;
+  }
+  // one cycle at the rest posture with joint rates qd
+  const Eigen::VectorXd& At(Controller& c, double t, const Eigen::VectorXd& qd) {
+    return c.Update(t, rest_, qd, kin_.Forward(rest_), face_);
+  }
+  Eigen::VectorXd Still() const { return Eigen::VectorXd::Zero(model_.NumDofs()); }
+
+  sim::RobotModel model_;
+  sim::Kinematics kin_;
+  Eigen::VectorXd rest_;
+  Eigen::Vector3d face_{0.05, 0.55, 0.80};
+  learning::LearnerParams lp_;
+};
+
+TEST_F(ControllerTest, JointSpeedTripsAFreezeNamingTheJoint) {
+  Controller c(model_, {}, lp_, rest_, kDt);
+  Eigen::VectorXd qd = Still();
+  qd(model_.DofIndex("l_elbow")) = 2.6;  // limit 2.5 rad/s
+  At(c, 0.0, qd);
+  const ControlStatus& s = c.Status();
+  ASSERT_EQ(s.mode, Mode::kFrozen);
+  EXPECT_EQ(s.freeze.limit, SafetyLimit::kJointSpeed);
+  EXPECT_EQ(s.freeze.joint, "l_elbow");
+  EXPECT_DOUBLE_EQ(s.freeze.value, 2.6);
+  EXPECT_DOUBLE_EQ(s.freeze.threshold, 2.5);
+  EXPECT_EQ(s.freezes, 1);
+  // just under the limit: no freeze (the hand's speed limit raised out of the way)
+  ControlParams fast;
+  fast.max_hand_speed = 10;
+  Controller d(model_, fast, lp_, rest_, kDt);
+  qd(model_.DofIndex("l_elbow")) = 2.49;
+  At(d, 0.0, qd);
+  EXPECT_EQ(d.Status().mode, Mode::kPlaying);
+}
+
+TEST_F(ControllerTest, HandSpeedTripsAFreeze) {
+  ControlParams p;
+  p.max_joint_speed = 50;  // leave the hand's speed to trip
+  Controller c(model_, p, lp_, rest_, kDt);
+  Eigen::VectorXd qd = Still();
+  qd(model_.DofIndex("l_shoulder_flex")) = 2.0;
+  At(c, 0.0, qd);
+  ASSERT_EQ(c.Status().mode, Mode::kFrozen);
+  EXPECT_EQ(c.Status().freeze.limit, SafetyLimit::kHandSpeed);
+  EXPECT_GT(c.Status().freeze.value, 0.6);
+  EXPECT_TRUE(c.Status().freeze.joint.empty());
+}
+
+// the offset grows in over offset_ramp with the hand held still: the target pulls away from
+// it, the hand error and the joint error grow until the one set low trips
+TEST_F(ControllerTest, HandErrorAndJointErrorTripAFreeze) {
+  for (SafetyLimit which : {SafetyLimit::kHandError, SafetyLimit::kJointError}) {
+    ControlParams p;
+    p.lost_detection = false;
+    if (which == SafetyLimit::kHandError) p.max_hand_error = 0.02;
+    if (which == SafetyLimit::kJointError) p.max_joint_error = 0.03;
+    Controller c(model_, p, lp_, rest_, kDt);
+    double tripped = -1;
+    for (int i = 0; i < 500 && tripped < 0; ++i) {
+      At(c, i * kDt, Still());
+      if (c.Status().mode == Mode::kFrozen) tripped = i * kDt;
+    }
+    ASSERT_GT(tripped, 0.0) << LimitName(which);
+    EXPECT_EQ(c.Status().freeze.limit, which);
+    EXPECT_GT(c.Status().freeze.value, c.Status().freeze.threshold);
+    EXPECT_LT(c.Status().freeze.value, 1.2 * c.Status().freeze.threshold);  // the first cycle over
+    if (which == SafetyLimit::kHandError) {
+      // 2 cm of the 5 cm offset: smoothstep(t / 0.5) = 0.4 at t = 0.22 s
+      EXPECT_NEAR(tripped, 0.22, 0.01);
+    }
+  }
+}
+
+TEST_F(ControllerTest, AFreezeHoldsUntilResumed) {
+  Controller c(model_, {}, lp_, rest_, kDt);
+  Eigen::VectorXd qd = Still();
+  qd(model_.DofIndex("l_wrist_flex")) = 3.0;
+  At(c, 0.0, qd);
+  ASSERT_EQ(c.Status().mode, Mode::kFrozen);
+  // frozen: no new freeze, no learning, the knots cleared to one, held
+  for (int i = 1; i < 200; ++i) At(c, i * kDt, qd);
+  EXPECT_EQ(c.Status().mode, Mode::kFrozen);
+  EXPECT_EQ(c.Status().freezes, 1);
+  EXPECT_EQ(c.Status().learner_steps, 0);
+  EXPECT_EQ(c.Knots().Knots().size(), 1u);
+  c.Resume();
+  At(c, 200 * kDt, Still());
+  EXPECT_EQ(c.Status().mode, Mode::kPlaying);
+}
+
+TEST_F(ControllerTest, ANaNStateFreezesAndTheTorquesStayFinite) {
+  Controller c(model_, {}, lp_, rest_, kDt);
+  Eigen::VectorXd qd = Still();
+  qd(model_.DofIndex("l_humeral_rot")) = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::VectorXd& tau = At(c, 0.0, qd);
+  EXPECT_EQ(c.Status().mode, Mode::kFrozen);
+  EXPECT_TRUE(tau.allFinite());
+}
+
+// the freeze's hold in the world: gravity compensated, the posture kept (no offset and no
+// partner here, so that the hand is still when it freezes); without the torques it falls
+TEST_F(ControllerTest, FrozenArmHoldsItsPostureInTheWorld) {
+  for (bool hold : {true, false}) {
+    sim::World world(model_);
+    world.SetJointState(rest_, Still());
+    ControlParams p;
+    p.offset = 0;
+    p.lost_detection = false;
+    Controller c(model_, p, lp_, rest_, kDt);
+    sim::LinkFrames X;
+    Eigen::Vector3d at_freeze = Eigen::Vector3d::Zero();
+    double drift = 0;
+    const int at = 100;
+    for (int i = 0; i < at + 1500; ++i) {
+      const double t = world.Time();
+      if (i == at) c.Freeze(t);
+      world.Frames(&X);
+      const Eigen::VectorXd& tau =
+          c.Update(t, world.JointPositions(), world.JointVelocities(), X, face_);
+      world.SetJointTorques(hold || i < at ? tau : Eigen::VectorXd(Still()));
+      world.Step();
+      if (i == at) at_freeze = c.Status().hand;
+      if (i > at) drift = std::max(drift, (c.Status().hand - at_freeze).norm());
+    }
+    if (hold) {
+      EXPECT_EQ(c.Status().mode, Mode::kFrozen);
+      EXPECT_EQ(c.Status().freeze.limit, SafetyLimit::kNone);  // by hand
+      EXPECT_LT(drift, 1e-3);
+    } else {
+      EXPECT_GT(drift, 0.05);  // what the freeze's torques hold up
+    }
+  }
+}
+
+// nobody pushes the hand back: it moves out, the learner carries the suggestion along, the
+// controller notices and brings the hand back to hold where the game was; the paper's scheme
+// chases the hand out to the arm's limits
+TEST_F(ControllerTest, AHandNobodyPushesIsNotChased) {
+  double farthest_detected = 0, farthest_paper = 0;
+  for (bool detect : {true, false}) {
+    sim::World world(model_);
+    world.SetJointState(rest_, Still());
+    ControlParams p;
+    p.lost_detection = detect;
+    p.chase_outward = !detect;  // the paper's scheme, without detection
+    p.safety = false;           // see where the paper's scheme goes
+    Controller c(model_, p, lp_, rest_, kDt);
+    sim::LinkFrames X;
+    world.Frames(&X);
+    const Eigen::Vector3d start =
+        X[static_cast<size_t>(model_.LinkIndex("l_palm_center"))].translation();
+    double farthest = 0, lost_at = -1;
+    for (int i = 0; i < 5000; ++i) {
+      const double t = world.Time();
+      world.Frames(&X);
+      world.SetJointTorques(c.Update(t, world.JointPositions(), world.JointVelocities(), X, face_));
+      world.Step();
+      farthest = std::max(farthest, (c.Status().hand - start).dot(p.Forward()));
+      if (lost_at < 0 && c.Status().mode == Mode::kLost) lost_at = t;
+    }
+    const double out = (c.Status().hand - start).dot(p.Forward());
+    std::printf("%s: lost at %.2f s, out %.3f m at most, %.3f m at the end\n",
+                detect ? "detected" : "paper", lost_at, farthest, out);
+    if (detect) {
+      farthest_detected = farthest;
+      EXPECT_GT(lost_at, 0.0);
+      EXPECT_LT(lost_at, 1.5);
+      EXPECT_EQ(c.Status().mode, Mode::kLost);
+      EXPECT_EQ(c.Status().losses, 1);
+      // back where the game was, the offset out, still
+      EXPECT_LT((c.Status().hand - start).norm(), p.offset + 0.03);
+      EXPECT_LT(c.Status().hand_v.norm(), 1e-3);
+      EXPECT_EQ(c.Status().gaze, GazeTarget::kFace);  // looking for the partner
+    } else {
+      farthest_paper = farthest;
+      EXPECT_LT(lost_at, 0.0);
+      // out at the arm's reach, and staying there
+      EXPECT_GT(out, p.offset + 0.10);
+    }
+  }
+  EXPECT_LT(farthest_detected, farthest_paper);
+}
+
+TEST(ControlParams, EveryParameterRoundTripsByName) {
+  ControlParams p;
+  for (const auto& info : ControlParamTable()) {
+    const std::string v = p.Get(info.name);
+    ControlParams q;
+    q.Set(info.name, v);
+    EXPECT_EQ(q.Get(info.name), v) << info.name;
+    EXPECT_TRUE(IsControlParam(info.name));
+  }
+  EXPECT_GE(ControlParamTable().size(), 30u);
+  p.Set("offset", "0.04");
+  EXPECT_EQ(p.offset, 0.04);
+  EXPECT_FALSE(IsControlParam("gp"));
+}
+
+TEST(ControlParams, BadValuesAreRefusedByName) {
+  ControlParams p;
+  EXPECT_THROW(p.Set("no_such", "1"), ParamError);
+  EXPECT_THROW(p.Set("offset", "5"), ParamError);
+  EXPECT_THROW(p.Set("offset", "nan"), ParamError);
+  EXPECT_THROW(p.Set("offset", "1cm"), ParamError);
+  EXPECT_THROW(p.Set("horizon", "2.5"), ParamError);
+  EXPECT_THROW(p.Set("safety", "maybe"), ParamError);
+  try {
+    p.Set("stiffness", "-1");
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("stiffness"), std::string::npos);
+  }
+  p.resume_push = 0.5;  // below lost_push
+  EXPECT_THROW(p.Validate(), ParamError);
+}
+
+}  // namespace
+}  // namespace sticky::control

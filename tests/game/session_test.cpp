@@ -1,0 +1,188 @@
+// Whole games in the Bullet world, the issue's numbers: the taught circle keeps contact at
+// least 98% of the time with a mean force of 1 to 8 N and none above 20 N; a shove freezes the
+// robot within 10 ms with every value finite; a partner that lets go is not chased and the
+// game resumes when it comes back; a sideways jerk of the partner translates the knots
+// without the suggested point jumping; the same seed gives the same game.
+#include "sticky/game/session.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace sticky::game {
+namespace {
+
+const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
+
+class SessionTest : public ::testing::Test {
+ protected:
+  SessionTest() : model_(sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  SessionConfig Config(const std::string& scenario) const {
+    SessionConfig c;
+    c.scenario = scenarios::LoadScenario(kAssets + "/scenarios/" + scenario + ".toml");
+    return c;
+  }
+  sim::RobotModel model_;
+};
+
+TEST_F(SessionTest, TheTaughtCircleKeepsALightContact) {
+  Session s(model_, Config("circle"));
+  while (s.Time() < 120.0 - 1e-9) s.Step();
+  const Summary& sum = s.GetSummary();
+  std::printf(
+      "circle, 120 s: contact %.4f, force mean %.2f N, rms %.2f N, max %.2f N, "
+      "matched %.3f, %zu prototypes\n",
+      sum.contact_fraction, sum.force_mean_n, sum.force_rms_n, sum.force_max_n,
+      sum.matched_fraction, sum.prototypes);
+  EXPECT_GE(sum.contact_fraction, 0.98);
+  EXPECT_GE(sum.force_mean_n, 1.0);
+  EXPECT_LE(sum.force_mean_n, 8.0);
+  EXPECT_LT(sum.force_max_n, 20.0);
+  EXPECT_EQ(sum.freezes, 0);
+  EXPECT_EQ(sum.losses, 0);
+  EXPECT_TRUE(sum.finite);
+  // the learner learnt the circle: most predictions come from memory by the end
+  EXPECT_GT(sum.matched_fraction, 0.8);
+}
+
+TEST_F(SessionTest, AShoveFreezesTheRobotWithin10ms) {
+  const SessionConfig cfg = Config("shove");
+  const double shove_at = cfg.scenario.segments.at(1).at;
+  Session s(model_, cfg);
+  double frozen_at = -1;
+  bool finite = true;
+  while (s.Time() < shove_at + 1.0) {
+    s.Step();
+    const auto& st = s.Controller().Status();
+    finite = finite && st.hand.allFinite() && st.suggested.allFinite() &&
+             std::isfinite(s.Contact().normal_force) && s.Hand().Position().allFinite() &&
+             s.World().JointPositions().allFinite() && s.World().JointVelocities().allFinite();
+    if (frozen_at < 0 && st.mode == control::Mode::kFrozen) frozen_at = st.t;
+  }
+  ASSERT_GT(frozen_at, 0.0) << "no freeze";
+  const control::FreezeEvent& e = s.Controller().Status().freeze;
+  std::printf("shove at %.3f s: frozen at %.3f s by %s\n", shove_at, frozen_at,
+              e.Describe().c_str());
+  EXPECT_GE(frozen_at, shove_at);  // not before
+  EXPECT_LE(frozen_at - shove_at, 0.010 + 1e-9);
+  EXPECT_NE(e.limit, control::SafetyLimit::kNone);
+  EXPECT_GT(e.value, e.threshold);
+  EXPECT_EQ(s.GetSummary().freezes, 1);
+  EXPECT_TRUE(finite);
+  EXPECT_TRUE(s.GetSummary().finite);
+  // and it stays frozen, holding: the hand moves little while the shove goes on
+  EXPECT_EQ(s.Controller().Status().mode, control::Mode::kFrozen);
+}
+
+TEST_F(SessionTest, APartnerThatLetsGoIsNotChasedAndTheGameResumes) {
+  const SessionConfig cfg = Config("let-go");
+  // let-go: the circle to 30 s, away 30-35 s, back to the hand (following) from 35 s,
+  // leading again from 38 s
+  Session s(model_, cfg);
+  const Eigen::Vector3d f = cfg.control.Forward();
+  Eigen::Vector3d at_release = Eigen::Vector3d::Zero(), held = Eigen::Vector3d::Zero();
+  double lost_at = -1, resumed_at = -1, out = 0;
+  int contact_late = 0, steps_late = 0;
+  while (s.Time() < cfg.scenario.seconds - 1e-9) {
+    s.Step();
+    const auto& st = s.Controller().Status();
+    const double t = st.t;
+    if (std::abs(t - 30.0) < 1e-9) at_release = st.hand;
+    if (t > 30.0 && t < 35.0) out = std::max(out, (st.hand - at_release).dot(f));
+    if (std::abs(t - 34.9) < 1e-9) held = st.hand;
+    if (lost_at < 0 && st.mode == control::Mode::kLost) lost_at = t;
+    if (lost_at > 0 && resumed_at < 0 && st.mode == control::Mode::kPlaying) resumed_at = t;
+    if (t > 45.0) {
+      ++steps_late;
+      contact_late += s.Contact().in_contact ? 1 : 0;
+    }
+  }
+  std::printf(
+      "let-go: lost at %.2f s, hand out %.3f m at most, resumed at %.2f s, contact after "
+      "45 s %.3f\n",
+      lost_at, out, resumed_at, static_cast<double>(contact_late) / steps_late);
+  EXPECT_GT(lost_at, 30.0);
+  EXPECT_LT(lost_at, 31.5);
+  // not chased: the hand goes out with the retreating hand, stops and comes back to hold
+  // where the game was
+  EXPECT_LT(out, cfg.control.offset + 0.10);
+  EXPECT_LT((held - at_release).dot(f), cfg.control.offset + 0.03);
+  // the game takes up again once the partner is back on the hand (from 35 s, 1.5 s blend)
+  EXPECT_GT(resumed_at, 35.0);
+  EXPECT_LT(resumed_at, 40.0);
+  EXPECT_EQ(s.GetSummary().losses, 1);
+  EXPECT_EQ(s.GetSummary().freezes, 0);
+  EXPECT_GT(static_cast<double>(contact_late) / steps_late, 0.98);
+}
+
+// a jerk sideways of the partner's circle (its centre jumps 6 cm within 0.3 s): the hand is
+// displaced past the threshold, the knots are translated, the suggested point glides
+TEST_F(SessionTest, ADisplacedHandTranslatesTheKnotsWithoutAJump) {
+  SessionConfig cfg;
+  cfg.scenario = scenarios::ParseScenario(R"(
+seconds = 30
+[[segment]]
+at = 0
+mode = "lead"
+path = "circle"
+center = [0.18, 0.28, 0.30]
+radius = 0.10
+period = 6.0
+[[segment]]
+at = 20
+mode = "lead"
+blend = 0.3
+center = [0.18, 0.22, 0.30]
+)",
+                                          "jerk.toml");
+  Session s(model_, cfg);
+  Eigen::Vector3d prev = Eigen::Vector3d::Zero();
+  double max_step = 0, max_step_at_shift = 0;
+  int shifts = 0;
+  while (s.Time() < 24.0) {
+    s.Step();
+    const auto& st = s.Controller().Status();
+    if (st.t > 1.0) {
+      const double step = (st.suggested - prev).norm();
+      max_step = std::max(max_step, step);
+      if (st.shifted) {
+        ++shifts;
+        max_step_at_shift = std::max(max_step_at_shift, step);
+      }
+    }
+    prev = st.suggested;
+  }
+  std::printf(
+      "jerk: %d translations, largest step of the suggested point %.2f mm (%.2f mm at "
+      "a translation)\n",
+      shifts, 1e3 * max_step, 1e3 * max_step_at_shift);
+  EXPECT_GE(shifts, 1);
+  // no jump: the translations are 2 cm and more, the suggested point never moves more than
+  // 1.5 mm in a cycle (0.75 m/s: it follows the jerked hand, at about its speed)
+  EXPECT_LT(max_step, 1.5e-3);
+  EXPECT_LT(max_step_at_shift, 1e-3);
+  EXPECT_EQ(s.GetSummary().freezes, 0);
+}
+
+TEST_F(SessionTest, TheSameSeedGivesTheSameGame) {
+  auto log = [&](uint64_t seed) {
+    SessionConfig cfg = Config("figure-eight");
+    cfg.seed = seed;
+    Session s(model_, cfg);
+    std::string text;
+    while (s.Time() < 8.0 - 1e-9)
+      if (s.Step()) text += Session::CsvRow(s.LastRow());
+    return text;
+  };
+  const std::string a = log(7), b = log(7), c = log(8);
+  EXPECT_EQ(a.size(), b.size());
+  EXPECT_TRUE(a == b);
+  EXPECT_FALSE(a == c);  // the partner's tremor comes from the seed
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 80);
+}
+
+}  // namespace
+}  // namespace sticky::game
