@@ -1,20 +1,14 @@
 // End-to-end tests of the sticky-hands program: each test writes its input files into a
 // temporary folder of its own, runs STICKY_BIN_DIR/sticky-hands with stdout and stderr
 // redirected to files, and checks the exit code, the JSON summary and the files written.
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -25,15 +19,13 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "run_program.h"
 #include "sticky/learning/params.h"
-
-extern char** environ;
 
 namespace {
 
@@ -44,78 +36,12 @@ using Vec = std::array<double, 3>;
 // ---------------------------------------------------------------------------------------
 // running the program
 
-const fs::path kProgram = fs::path(STICKY_BIN_DIR) / "sticky-hands";
-
-struct RunResult {
-  int rc = -1;
-  std::string out, err;
-};
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void WriteFile(const fs::path& p, const std::string& s) {
-  std::ofstream out(p, std::ios::binary);
-  out << s;
-  ASSERT_TRUE(out.good()) << "cannot write " << p;
-}
-
-/// Runs sticky-hands with args; stdout and stderr go to files in io_dir. A run that takes
-/// longer than 60 s is killed and fails the test.
-RunResult RunProgram(const fs::path& io_dir, const std::vector<std::string>& args) {
-  static int counter = 0;
-  const int n = ++counter;
-  const std::string out_path = (io_dir / ("run" + std::to_string(n) + ".out")).string();
-  const std::string err_path = (io_dir / ("run" + std::to_string(n) + ".err")).string();
-  RunResult r;
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> all = {kProgram.string()};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int e = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (e != 0) {
-    ADD_FAILURE() << "cannot start " << kProgram << ": " << std::strerror(e);
-    return r;
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  int status = 0;
-  for (;;) {
-    const pid_t w = waitpid(pid, &status, WNOHANG);
-    if (w == pid) break;
-    if (w < 0) {
-      ADD_FAILURE() << "waitpid failed";
-      return r;
-    }
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      ADD_FAILURE() << "sticky-hands did not finish within 60 s";
-      return r;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = ReadFile(out_path);
-  r.err = ReadFile(err_path);
-  return r;
-}
-
-std::string Describe(const RunResult& r) {
-  return "exit " + std::to_string(r.rc) + "\n--- stdout:\n" + r.out.substr(0, 2000) +
-         "\n--- stderr:\n" + r.err.substr(0, 2000);
-}
+using sticky_test::Describe;
+using sticky_test::ReadFile;
+using sticky_test::RunProgram;
+using sticky_test::RunResult;
+using sticky_test::WriteFile;
+const fs::path kProgram = sticky_test::Program();
 
 /// stdout must be exactly one JSON object on one line.
 json SummaryOf(const RunResult& r) {

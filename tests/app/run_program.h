@@ -1,0 +1,122 @@
+// Running the sticky-hands program from an end-to-end test: stdout and stderr go to files in a
+// folder of the test's own, the exit code comes back with them.
+#pragma once
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+extern char** environ;
+
+namespace sticky_test {
+
+inline const std::filesystem::path& Program() {
+  static const std::filesystem::path p = std::filesystem::path(STICKY_BIN_DIR) / "sticky-hands";
+  return p;
+}
+
+struct RunResult {
+  int rc = -1;
+  std::string out, err;
+};
+
+inline std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+inline void WriteFile(const std::filesystem::path& p, const std::string& s) {
+  std::ofstream out(p, std::ios::binary);
+  out << s;
+  ASSERT_TRUE(out.good()) << "cannot write " << p;
+}
+
+/// Runs sticky-hands with args; stdout and stderr go to files in io_dir. `env` entries
+/// (NAME=VALUE) are added to the environment, replacing a variable of the same name. A run
+/// that takes longer than 60 s is killed and fails the test.
+inline RunResult RunProgram(const std::filesystem::path& io_dir,
+                            const std::vector<std::string>& args,
+                            const std::vector<std::string>& env = {}) {
+  static int counter = 0;
+  const int n = ++counter;
+  const std::string out_path = (io_dir / ("run" + std::to_string(n) + ".out")).string();
+  const std::string err_path = (io_dir / ("run" + std::to_string(n) + ".err")).string();
+  RunResult r;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> all = {Program().string()};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  // the environment: ours, less the variables env replaces, then env
+  std::vector<std::string> vars = env;
+  std::vector<char*> envp;
+  for (char** e = environ; *e; ++e) {
+    const std::string_view var(*e);
+    bool replaced = false;
+    for (const auto& v : env)
+      if (const auto eq = v.find('=');
+          eq != std::string::npos && var.substr(0, eq + 1) == v.substr(0, eq + 1))
+        replaced = true;
+    if (!replaced) envp.push_back(*e);
+  }
+  for (auto& v : vars) envp.push_back(v.data());
+  envp.push_back(nullptr);
+  pid_t pid = 0;
+  const int e = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&fa);
+  if (e != 0) {
+    ADD_FAILURE() << "cannot start " << Program() << ": " << std::strerror(e);
+    return r;
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  int status = 0;
+  for (;;) {
+    const pid_t w = waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (w < 0) {
+      ADD_FAILURE() << "waitpid failed";
+      return r;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      ADD_FAILURE() << "sticky-hands did not finish within 60 s";
+      return r;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = ReadFile(out_path);
+  r.err = ReadFile(err_path);
+  return r;
+}
+
+/// The run for a failure message: its exit code and the start of its outputs.
+inline std::string Describe(const RunResult& r) {
+  return "exit " + std::to_string(r.rc) + "\n--- stdout:\n" + r.out.substr(0, 2000) +
+         "\n--- stderr:\n" + r.err.substr(0, 2000);
+}
+
+}  // namespace sticky_test
