@@ -99,8 +99,8 @@ int RunPlay(const PlayOptions& opt) {
   // the scenario, the robot
   scenarios::Scenario scenario;
   try {
-    scenario = scenarios::LoadScenario(
-        scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
+    scenario =
+        scenarios::LoadScenario(scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
   } catch (const scenarios::ScenarioError& e) {
     throw UsageError(e.what());
   }
@@ -153,28 +153,47 @@ int RunPlay(const PlayOptions& opt) {
   }
   if (!opt.load_memory.empty()) {
     learning::Learner& learner = session->Controller().GetLearner();
+    // the learner's own messages name the file
     try {
       learner.Load(opt.load_memory);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+    try {
       learner.SetParams(cfg.learner);
     } catch (const std::runtime_error& e) {
       throw UsageError(opt.load_memory + ": " + e.what());
     }
   }
 
-  // the outputs: opened first (a bad folder fails before the run), renamed into place at the
-  // end, so a failed run leaves what was there before
-  std::error_code ec;
-  std::filesystem::create_directories(opt.out, ec);
-  if (ec) throw UsageError(opt.out + ": cannot create the folder: " + ec.message());
-  io::AtomicFile log(opt.out + "/log.csv");
-  io::AtomicFile summary_file(opt.out + "/summary.json");
+  // the outputs: checked and opened before the run (a bad path fails at once and creates
+  // nothing), renamed into place at the end, so a failed run leaves what was there before
+  namespace fs = std::filesystem;
+  // "" is no folder: say which option is wrong
+  if (opt.out.empty()) throw UsageError("--out: the folder name is empty");
+  const std::string log_path = opt.out + "/log.csv", summary_path = opt.out + "/summary.json";
+  for (const std::string& p : {log_path, summary_path, opt.save_memory})
+    if (!p.empty() && fs::is_directory(p)) throw UsageError(p + ": is a folder");
   if (!opt.save_memory.empty()) {
-    // the folder must exist before a long run
-    const auto parent = std::filesystem::path(opt.save_memory).parent_path();
-    if (!parent.empty() && !std::filesystem::is_directory(parent))
+    const auto parent = fs::path(opt.save_memory).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent))
       throw UsageError(opt.save_memory + ": no such folder");
   }
-  log.Write(game::Session::CsvHeader());
+  std::error_code ec;
+  fs::create_directories(opt.out, ec);
+  if (ec) throw UsageError(opt.out + ": cannot create the folder: " + ec.message());
+  auto open_output = [](const std::string& path) {
+    try {
+      return std::make_unique<io::AtomicFile>(path);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+  };
+  const auto log = open_output(log_path);
+  const auto summary_file = open_output(summary_path);
+  std::unique_ptr<io::AtomicFile> mem_file;
+  if (!opt.save_memory.empty()) mem_file = open_output(opt.save_memory);
+  log->Write(game::Session::CsvHeader());
 
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
@@ -185,7 +204,7 @@ int RunPlay(const PlayOptions& opt) {
     if (session->Step()) {
       chunk += game::Session::CsvRow(session->LastRow());
       if (chunk.size() > (1 << 16)) {
-        log.Write(chunk);
+        log->Write(chunk);
         chunk.clear();
       }
     }
@@ -204,8 +223,9 @@ int RunPlay(const PlayOptions& opt) {
     }
   }
   if (!opt.quiet) std::fprintf(stderr, "\n");
-  log.Write(chunk);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  log->Write(chunk);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   const game::Summary& s = session->GetSummary();
   nlohmann::ordered_json j;
@@ -243,16 +263,14 @@ int RunPlay(const PlayOptions& opt) {
   j["finite"] = s.finite;
   j["memory_bytes"] = session->Controller().GetLearner().MemoryBytes();
   const std::string text = j.dump(2) + "\n";
-  if (!opt.save_memory.empty()) {
-    try {
-      session->Controller().GetLearner().Save(opt.save_memory);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
-    }
+  if (mem_file) mem_file->Write(session->Controller().GetLearner().Serialize());
+  summary_file->Write(text);
+  try {
+    for (auto* f : {mem_file.get(), log.get(), summary_file.get()})
+      if (f) f->Commit();
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
   }
-  summary_file.Write(text);
-  log.Commit();
-  summary_file.Commit();
   std::cout << text;
   return s.finite ? 0 : 1;
 }
