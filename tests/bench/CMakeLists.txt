@@ -2,6 +2,8 @@
 #   bench_learner  cost per sample (observe + one-step predict) at 1k, 5k, 20k prototypes,
 #                  bytes per prototype
 #   bench_search   voxel search vs brute force vs a nanoflann k-d tree, agreement, budget
+#   bench_game     real-time factor of a whole game, against the bare Bullet step, and the
+#                  step's breakdown (plain main, no Google Benchmark)
 find_package(benchmark REQUIRED)
 find_package(nanoflann REQUIRED)
 
@@ -17,3 +19,7 @@ target_link_libraries(bench_learner PRIVATE sticky_bench_common benchmark::bench
 add_executable(bench_search bench_search.cpp)
 target_link_libraries(bench_search PRIVATE sticky_bench_common benchmark::benchmark
   nanoflann::nanoflann sticky_warnings)
+
+add_executable(bench_game bench_game.cpp)
+target_link_libraries(bench_game PRIVATE sticky_game sticky_warnings)
+target_compile_definitions(bench_game PRIVATE STICKY_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets")
