@@ -71,7 +71,9 @@ double Session::Time() const { return world_->Time(); }
 bool Session::Step() {
   const double t = world_->Time(), dt = world_->Params().dt;
   world_->Frames(&X_);
-  const Eigen::VectorXd q = world_->JointPositions(), qd = world_->JointVelocities();
+  world_->JointPositions(&q_);
+  world_->JointVelocities(&qd_);
+  const Eigen::VectorXd &q = q_, &qd = qd_;
   const Eigen::VectorXd& tau =
       controller_->Update(t, q, qd, X_, config_.scenario.stance.face);
   const control::ControlStatus& st = controller_->Status();

@@ -214,19 +214,29 @@ double World::Time() const {
 }
 
 Eigen::VectorXd World::JointPositions() const {
-  const int n = impl_->model.NumDofs();
-  Eigen::VectorXd q(n);
-  for (int k = 0; k < n; ++k)
-    q(k) = impl_->body->getJointPos(BulletLink(impl_->model.DofLinkIndex(k)));
+  Eigen::VectorXd q;
+  JointPositions(&q);
   return q;
 }
 
 Eigen::VectorXd World::JointVelocities() const {
-  const int n = impl_->model.NumDofs();
-  Eigen::VectorXd v(n);
-  for (int k = 0; k < n; ++k)
-    v(k) = impl_->body->getJointVel(BulletLink(impl_->model.DofLinkIndex(k)));
+  Eigen::VectorXd v;
+  JointVelocities(&v);
   return v;
+}
+
+void World::JointPositions(Eigen::VectorXd* q) const {
+  const int n = impl_->model.NumDofs();
+  q->resize(n);
+  for (int k = 0; k < n; ++k)
+    (*q)(k) = impl_->body->getJointPos(BulletLink(impl_->model.DofLinkIndex(k)));
+}
+
+void World::JointVelocities(Eigen::VectorXd* v) const {
+  const int n = impl_->model.NumDofs();
+  v->resize(n);
+  for (int k = 0; k < n; ++k)
+    (*v)(k) = impl_->body->getJointVel(BulletLink(impl_->model.DofLinkIndex(k)));
 }
 
 void World::SetJointState(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {

@@ -225,12 +225,14 @@ Breakdown RunTimedCopy(const Setup& su, const game::SessionConfig& cfg, Recordin
 
   Breakdown b;
   sim::LinkFrames X;
+  Eigen::VectorXd q, qd;
   sim::ContactReading contact;
   for (uint64_t k = 0; k < su.steps; ++k) {
     const auto t0 = Clock::now();
     const double t = world.Time(), dt = world.Params().dt;
     world.Frames(&X);
-    const Eigen::VectorXd q = world.JointPositions(), qd = world.JointVelocities();
+    world.JointPositions(&q);
+    world.JointVelocities(&qd);
     const auto t1 = Clock::now();
     const Eigen::VectorXd& tau = controller.Update(t, q, qd, X, c.scenario.stance.face);
     const control::ControlStatus& st = controller.Status();
@@ -336,14 +338,15 @@ Run RunHold(const Setup& su, const Eigen::VectorXd& q_rest, bool anchors, bool l
   hand.SetTarget(p_WC + (pp.radius - push / pp.stiffness) * n_W);
   const sim::Kinematics kin(su.model);
   sim::Jacobian J;
-  Eigen::VectorXd tau(n);
+  Eigen::VectorXd q, qd, tau(n);
   ContactTally tally;
   double worst = 0;
   const double c1 = ThreadCpu();
   const auto t1 = Clock::now();
   for (uint64_t k = 0; k < su.steps; ++k) {
     world.Frames(&X);
-    const Eigen::VectorXd q = world.JointPositions(), qd = world.JointVelocities();
+    world.JointPositions(&q);
+    world.JointVelocities(&qd);
     kin.PointJacobian(X, center, Eigen::Vector3d::Zero(), &J);
     tau = kin.GravityCompensation(X, wp.gravity);
     tau += push * (J.topRows<3>().transpose() * X[static_cast<size_t>(center)].linear().col(2));

@@ -123,6 +123,7 @@ class Session {
   Eigen::VectorXd q_rest_;
   int palm_link_, center_link_;
   sim::LinkFrames X_;
+  Eigen::VectorXd q_, qd_;  // the joint state each step reads (kept: no allocation per step)
   scenarios::PartnerCommand command_;
   sim::ContactReading contact_;
   // the tremor

@@ -42,6 +42,9 @@ class World {
   /// Joint angles (rad) and rates (rad/s), NumDofs values in the model's order.
   Eigen::VectorXd JointPositions() const;
   Eigen::VectorXd JointVelocities() const;
+  /// The same into *q or *v, resized to NumDofs (no allocation once it has that size).
+  void JointPositions(Eigen::VectorXd* q) const;
+  void JointVelocities(Eigen::VectorXd* v) const;
   /// Puts the robot at q with rates v (a teleport: no dynamics in between).
   void SetJointState(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
   /// Joint torques (N m) for the next Step() only; Bullet clears them after each step.
