@@ -76,6 +76,17 @@ Controller::Controller(const sim::RobotModel& model, const ControlParams& params
                      " joint angles, the robot " + std::to_string(model.NumDofs()));
   period_cycles_ = std::max(1, static_cast<int>(std::lround(1.0 / (params_.learn_rate * dt_))));
   knots_.SetOutward(Forward(), params_.chase_outward);
+  const Eigen::Index na = static_cast<Eigen::Index>(arm_.size());
+  Jv_.resize(3, na);
+  qa_.resize(na);
+  qda_.resize(na);
+  qr_.resize(na);
+  dq_.resize(na);
+  posture_.resize(na);
+  pull_.resize(na);
+  Jpinv_.resize(na, 3);
+  JpinvJ_.resize(na, na);
+  Nt_.resize(na, na);
 }
 
 void Controller::SetParams(const ControlParams& p) {
@@ -255,8 +266,9 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
 
   // the arm's part of the Jacobian, and the damped pseudo-inverses
   const int na = static_cast<int>(arm_.size());
-  Eigen::Matrix<double, 3, Eigen::Dynamic> Jv(3, na);
-  Eigen::VectorXd qa(na), qda(na), qr(na);
+  // kept between cycles (sized in the constructor): no allocation per cycle
+  Eigen::Matrix<double, 3, Eigen::Dynamic>& Jv = Jv_;
+  Eigen::VectorXd &qa = qa_, &qda = qda_, &qr = qr_;
   const Eigen::VectorXd& q_ref = status_.mode == Mode::kFrozen ? q_hold_ : q_rest_;
   for (int i = 0; i < na; ++i) {
     const int k = arm_[static_cast<size_t>(i)];
@@ -269,7 +281,8 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
 
   // the safety quantities
   if (status_.mode != Mode::kFrozen) {
-    const Eigen::VectorXd dq =
+    Eigen::VectorXd& dq = dq_;
+    dq.noalias() =
         Jv.transpose() *
         (JJt + kStepDamping * kStepDamping * Eigen::Matrix3d::Identity()).ldlt().solve(target - x);
     status_.joint_error = 0.0;
@@ -299,7 +312,7 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
   const bool frozen = status_.mode == Mode::kFrozen;
 
   // the torques: gravity, the hand's impedance, the palm's orientation
-  tau_ = kin_.GravityCompensation(X_WL, gravity_);
+  kin_.GravityCompensation(X_WL, gravity_, &tau_);
   // integral action on the sideways tracking error: the palm's orientation servo and the
   // arm's dynamics leave the hand a few millimetres behind a suggestion it leads alone, and
   // the learner, seeing that hand, would slow down lap after lap
@@ -318,13 +331,14 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
   tau_ += J_.topRows<3>().transpose() * F + J_.bottomRows<3>().transpose() * M;
 
   // the null space of the hand's position: toward the rest (or frozen) posture, damped
-  const Eigen::MatrixXd Jpinv =
+  Jpinv_.noalias() =
       Jv.transpose() *
       (JJt + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity()).inverse();
-  const Eigen::MatrixXd Nt =
-      Eigen::MatrixXd::Identity(na, na) - (Jpinv * Jv).transpose();
-  const Eigen::VectorXd pull =
-      Nt * (params_.posture_stiffness * (qr - qa) - params_.posture_damping * qda);
+  JpinvJ_.noalias() = Jpinv_ * Jv;
+  Nt_ = Eigen::MatrixXd::Identity(na, na) - JpinvJ_.transpose();
+  posture_ = params_.posture_stiffness * (qr - qa) - params_.posture_damping * qda;
+  pull_.noalias() = Nt_ * posture_;
+  const Eigen::VectorXd& pull = pull_;
   for (int i = 0; i < na; ++i) {
     const int k = arm_[static_cast<size_t>(i)];
     double t_k = pull(i);

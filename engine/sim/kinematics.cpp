@@ -4,6 +4,17 @@
 
 namespace sticky::sim {
 
+Kinematics::Kinematics(const RobotModel& model)
+    : model_(model),
+      subtree_mass_(static_cast<size_t>(model.NumLinks())),
+      first_moment_(static_cast<size_t>(model.NumLinks())) {
+  // the subtree masses, leaves first (parents come first in the model's order)
+  const auto& links = model_.Links();
+  for (size_t i = 0; i < links.size(); ++i) subtree_mass_[i] = links[i].mass;
+  for (size_t i = links.size(); i-- > 1;)
+    subtree_mass_[static_cast<size_t>(links[i].parent)] += subtree_mass_[i];
+}
+
 void Kinematics::Forward(const Eigen::VectorXd& q, LinkFrames* X_WL) const {
   assert(q.size() == model_.NumDofs());
   const auto& links = model_.Links();
@@ -48,29 +59,27 @@ Jacobian Kinematics::PointJacobian(const LinkFrames& X_WL, int link,
 
 Eigen::VectorXd Kinematics::GravityCompensation(const LinkFrames& X_WL,
                                                 const Eigen::Vector3d& g_W) const {
+  Eigen::VectorXd tau;
+  GravityCompensation(X_WL, g_W, &tau);
+  return tau;
+}
+
+void Kinematics::GravityCompensation(const LinkFrames& X_WL, const Eigen::Vector3d& g_W,
+                                     Eigen::VectorXd* tau) const {
   const auto& links = model_.Links();
   const size_t n = links.size();
-  // mass and first moment (sum m c_W) of each subtree, leaves first
-  std::vector<double> m(n);
-  std::vector<Eigen::Vector3d> mc(n);
-  for (size_t i = 0; i < n; ++i) {
-    m[i] = links[i].mass;
-    mc[i] = links[i].mass * (X_WL[i] * links[i].p_LCm);
-  }
-  for (size_t i = n; i-- > 1;) {
-    const auto p = static_cast<size_t>(links[i].parent);
-    m[p] += m[i];
-    mc[p] += mc[i];
-  }
+  // the first moment (sum m c_W) of each subtree, leaves first
+  std::vector<Eigen::Vector3d>& mc = first_moment_;
+  for (size_t i = 0; i < n; ++i) mc[i] = links[i].mass * (X_WL[i] * links[i].p_LCm);
+  for (size_t i = n; i-- > 1;) mc[static_cast<size_t>(links[i].parent)] += mc[i];
   // joint k carries the subtree's weight: tau_k = a . ((sum m c - M o) x (-g))
-  Eigen::VectorXd tau = Eigen::VectorXd::Zero(model_.NumDofs());
+  tau->setZero(model_.NumDofs());
   for (size_t i = 1; i < n; ++i) {
     if (links[i].dof < 0) continue;
     const Eigen::Vector3d a_W = X_WL[i].linear() * links[i].axis;
-    const Eigen::Vector3d r = mc[i] - m[i] * X_WL[i].translation();
-    tau(links[i].dof) = a_W.dot(r.cross(-g_W));
+    const Eigen::Vector3d r = mc[i] - subtree_mass_[i] * X_WL[i].translation();
+    (*tau)(links[i].dof) = a_W.dot(r.cross(-g_W));
   }
-  return tau;
 }
 
 }  // namespace sticky::sim

@@ -348,7 +348,7 @@ Run RunHold(const Setup& su, const Eigen::VectorXd& q_rest, bool anchors, bool l
     world.JointPositions(&q);
     world.JointVelocities(&qd);
     kin.PointJacobian(X, center, Eigen::Vector3d::Zero(), &J);
-    tau = kin.GravityCompensation(X, wp.gravity);
+    kin.GravityCompensation(X, wp.gravity, &tau);
     tau += push * (J.topRows<3>().transpose() * X[static_cast<size_t>(center)].linear().col(2));
     tau += kp * (q_rest - q) - kd * qd;
     world.SetJointTorques(tau);

@@ -144,8 +144,11 @@ class Controller {
   int joint_error_dof_ = -1, joint_speed_dof_ = -1;  // where this cycle's largest values are
   ControlStatus status_;
 
-  // scratch, reused every cycle
+  // scratch, reused every cycle (the arm's columns, the pseudo-inverse, the null space)
   sim::Jacobian J_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jv_;
+  Eigen::VectorXd qa_, qda_, qr_, dq_, posture_, pull_;
+  Eigen::MatrixXd Jpinv_, JpinvJ_, Nt_;
 };
 
 }  // namespace sticky::control

@@ -27,7 +27,7 @@ using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 /// must outlive it.
 class Kinematics {
  public:
-  explicit Kinematics(const RobotModel& model) : model_(model) {}
+  explicit Kinematics(const RobotModel& model);
 
   const RobotModel& Model() const { return model_; }
 
@@ -44,9 +44,15 @@ class Kinematics {
   /// tau = -sum_i J_i^T m_i g_W over links i, J_i the Jacobian of link i's centre of mass.
   /// Computed by subtree sums, O(links).
   Eigen::VectorXd GravityCompensation(const LinkFrames& X_WL, const Eigen::Vector3d& g_W) const;
+  /// The same into *tau (resized to NumDofs; no allocation once it has that size). Uses
+  /// scratch space of this object: not for calls from several threads at once.
+  void GravityCompensation(const LinkFrames& X_WL, const Eigen::Vector3d& g_W,
+                           Eigen::VectorXd* tau) const;
 
  private:
   const RobotModel& model_;
+  std::vector<double> subtree_mass_;                 // of each link's subtree
+  mutable std::vector<Eigen::Vector3d> first_moment_;  // scratch: sum m c_W of each subtree
 };
 
 }  // namespace sticky::sim
