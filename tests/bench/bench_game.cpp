@@ -30,8 +30,13 @@
 //                 Session ends. The learner's share is estimated from Update's time on the
 //                 10 Hz cycles on which the learner ran against the others.
 //
-// Runs are interleaved (game, replay, holds, then again) so that a noisy neighbour on the
-// machine hits all rows alike; medians and minima over the reps.
+//  interleaved    (a) against (b), (a') against (b'), (b) against (b') in one process, the two
+//                 loops alternating every 500 steps: the ratios that a slow spell of a shared
+//                 machine cannot skew (the separate runs' ratios can be off by 20% here). The
+//                 overhead target is judged on (a) | (b).
+//
+// The reps run the rows in turn (game, replay, holds, pairs, then again); medians and minima
+// over the reps. Exit status 1 if a bit-for-bit check fails.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -282,36 +287,88 @@ Breakdown RunTimedCopy(const Setup& su, const game::SessionConfig& cfg, Recordin
   return b;
 }
 
-// (b): the recorded torques and targets into the same start, nothing else
+// (b)'s loop: a world built as the game's (by a Session that is never stepped), fed the recording
+class Replayer {
+ public:
+  Replayer(const Setup& su, const game::SessionConfig& cfg, const Recording& rec)
+      : s_(su.model, cfg), rec_(rec), tau_(rec.dofs) {}
+  // the recorded torques and target of step k, nothing else
+  void Step(uint64_t k) {
+    tau_ = Eigen::Map<const Eigen::VectorXd>(rec_.tau.data() + k * static_cast<size_t>(rec_.dofs),
+                                             rec_.dofs);
+    s_.World().SetJointTorques(tau_);
+    s_.Hand().SetTarget(rec_.p[k], rec_.v[k]);
+    s_.Hand().ApplyCoupling();
+    s_.World().Step();
+  }
+  sim::World& World() { return s_.World(); }
+  sim::PartnerHand& Hand() { return s_.Hand(); }
+
+ private:
+  game::Session s_;
+  const Recording& rec_;
+  Eigen::VectorXd tau_;
+};
+
+// (b): the replay alone
 Run RunReplay(const Setup& su, const game::SessionConfig& cfg, const Recording& rec,
               EndState* end) {
   Run r;
   const auto t0 = Clock::now();
-  game::Session s(su.model, cfg);  // never stepped: it builds the world and hand as the game
-  sim::World& world = s.World();
-  sim::PartnerHand& hand = s.Hand();
+  Replayer replay(su, cfg, rec);
   const int palm = su.model.LinkIndex("l_palm");
-  Eigen::VectorXd tau(rec.dofs);
   ContactTally tally;
   const double c1 = ThreadCpu();
   const auto t1 = Clock::now();
   for (uint64_t k = 0; k < su.steps; ++k) {
-    tau = Eigen::Map<const Eigen::VectorXd>(rec.tau.data() + k * static_cast<size_t>(rec.dofs),
-                                            rec.dofs);
-    world.SetJointTorques(tau);
-    hand.SetTarget(rec.p[k], rec.v[k]);
-    hand.ApplyCoupling();
-    world.Step();
+    replay.Step(k);
     if (k % kSampleEvery == kSampleEvery - 1)
-      tally.Add(world, hand, sim::MeasureContact(world, palm, hand));
+      tally.Add(replay.World(), replay.Hand(),
+                sim::MeasureContact(replay.World(), palm, replay.Hand()));
   }
   const auto t2 = Clock::now();
   r.cpu = ThreadCpu() - c1;
   r.construct = Seconds(t0, t1);
   r.wall = Seconds(t1, t2);
   tally.Into(&r);
-  *end = End(world, hand);
+  *end = End(replay.World(), replay.Hand());
   return r;
+}
+
+// two loops in one process, stepped alternately in chunks of kChunk steps (which goes first
+// alternating too), each chunk timed: a slow spell of the machine hits both alike. Returns the
+// wall seconds of each.
+constexpr uint64_t kChunk = 500;
+template <class F, class G>
+std::pair<double, double> Interleave(uint64_t steps, F&& first, G&& second) {
+  double a = 0, b = 0;
+  for (uint64_t k0 = 0, chunk = 0; k0 < steps; k0 += kChunk, ++chunk) {
+    const uint64_t k1 = std::min(steps, k0 + kChunk);
+    for (int turn = 0; turn < 2; ++turn) {
+      const bool run_first = (turn == 0) == (chunk % 2 == 0);
+      const auto t0 = Clock::now();
+      for (uint64_t k = k0; k < k1; ++k) run_first ? first(k) : second(k);
+      (run_first ? a : b) += Seconds(t0, Clock::now());
+    }
+  }
+  return {a, b};
+}
+
+// (a) against (b), interleaved
+std::pair<double, double> GameAgainstReplay(const Setup& su, const game::SessionConfig& cfg,
+                                            const Recording& rec) {
+  game::Session game(su.model, cfg);
+  Replayer replay(su, cfg, rec);
+  return Interleave(
+      su.steps, [&](uint64_t) { game.Step(); }, [&](uint64_t k) { replay.Step(k); });
+}
+
+// (b) against (b'), interleaved: what the anchors cost in the bare loop
+std::pair<double, double> ReplayAgainstReplay(const Setup& su, const Recording& on,
+                                              const Recording& off) {
+  Replayer a(su, su.on, on), b(su, su.off, off);
+  return Interleave(
+      su.steps, [&](uint64_t k) { a.Step(k); }, [&](uint64_t k) { b.Step(k); });
 }
 
 // hold: gravity compensation + J^T of the push + a weak joint PD at the rest posture, the
@@ -468,6 +525,7 @@ int main(int argc, char** argv) {
   EndState game_end_on, game_end_off, copy_end, end;
   bool copy_ok = true, replay_ok = true;
   double drift_on = 0, drift_off = 0, drift_free = 0;
+  std::vector<std::pair<double, double>> pair_on, pair_off, pair_anchor;
   for (int rep = 0; rep < opt.reps; ++rep) {
     std::fprintf(stderr, "[rep %d/%d]\n", rep + 1, opt.reps);
     game_on.runs.push_back(RunGame(su, su.on, rep == 0 ? &game_end_on : &end));
@@ -488,6 +546,9 @@ int main(int argc, char** argv) {
     hold_on.runs.push_back(RunHold(su, q_rest, true, true, &drift_on));
     hold_off.runs.push_back(RunHold(su, q_rest, false, true, &drift_off));
     hold_free.runs.push_back(RunHold(su, q_rest, true, false, &drift_free));
+    pair_on.push_back(GameAgainstReplay(su, su.on, rec_on));
+    pair_off.push_back(GameAgainstReplay(su, su.off, rec_off));
+    pair_anchor.push_back(ReplayAgainstReplay(su, rec_on, rec_off));
   }
 
   PrintHeader();
@@ -497,6 +558,24 @@ int main(int argc, char** argv) {
   const double a = Median(game_on.Walls()), b = Median(replay_on.Walls());
   const double a_min = Min(game_on.Walls()), b_min = Min(replay_on.Walls());
   const double a2 = Median(game_off.Walls()), b2 = Median(replay_off.Walls());
+  std::printf("\ninterleaved: both loops in one process, alternating every %llu steps; us per "
+              "step, median of the reps (ratio: median of the per-rep ratios)\n",
+              static_cast<unsigned long long>(kChunk));
+  auto pair = [&](const char* name, const std::vector<std::pair<double, double>>& v) {
+    std::vector<double> x, y, r;
+    for (const auto& [p, q] : v) {
+      x.push_back(p);
+      y.push_back(q);
+      r.push_back(p / q);
+    }
+    const double us = 1e6 / static_cast<double>(su.steps);
+    std::printf("  %-34s %7.2f %7.2f   ratio %5.3f (reps %5.3f-%5.3f)\n", name, Median(x) * us,
+                Median(y) * us, Median(r), Min(r), *std::max_element(r.begin(), r.end()));
+    return Median(r);
+  };
+  const double over_i = pair("(a) game | (b) replay", pair_on) - 1.0;
+  pair("(a') game | (b') replay, no anchors", pair_off);
+  pair("(b) replay | (b') replay: anchors", pair_anchor);
   const double a_cpu = Median(game_on.Cpus()), b_cpu = Median(replay_on.Cpus());
   std::printf("\noverhead (a)/(b) - 1:   %5.1f%% of medians, %5.1f%% of minima, %5.1f%% of CPU "
               "medians\n",
@@ -537,9 +616,10 @@ int main(int argc, char** argv) {
   std::printf("\nchecks: the timed copy ends where Session ends: %s; the replays end where the "
               "games end: %s\n",
               copy_ok ? "yes" : "NO", replay_ok ? "yes" : "NO");
-  const double rtf = su.seconds / a, over = a / b - 1.0;
-  std::printf("targets: RTF >= 120 on one core: %.0f (median), %s; controller+learner overhead "
-              "<= 30%%: %.0f%%, %s\n",
-              rtf, rtf >= 120 ? "met" : "NOT met", 100.0 * over, over <= 0.30 ? "met" : "NOT met");
+  const double rtf = su.seconds / a;
+  std::printf("targets: RTF >= 120 on one core: %.0f (median of (a)), %s; overhead of controller, "
+              "learner and script <= 30%%: %.0f%% (interleaved (a)/(b)), %s\n",
+              rtf, rtf >= 120 ? "met" : "NOT met", 100.0 * over_i,
+              over_i <= 0.30 ? "met" : "NOT met");
   return copy_ok && replay_ok ? 0 : 1;
 }
