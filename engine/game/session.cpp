@@ -73,8 +73,11 @@ double Session::Time() const {
 bool Session::Step() {
   const double t = world_->Time(), dt = world_->Params().dt;
   world_->Frames(&X_);
-  const Eigen::VectorXd q = world_->JointPositions(), qd = world_->JointVelocities();
-  const Eigen::VectorXd& tau = controller_->Update(t, q, qd, X_, config_.scenario.stance.face);
+  world_->JointPositions(&q_);
+  world_->JointVelocities(&qd_);
+  const Eigen::VectorXd &q = q_, &qd = qd_;
+  const Eigen::VectorXd& tau =
+      controller_->Update(t, q, qd, X_, config_.scenario.stance.face);
   const control::ControlStatus& st = controller_->Status();
 
   // the partner: what it sees and feels, then where it pulls its hand
