@@ -76,8 +76,7 @@ bool Session::Step() {
   world_->JointPositions(&q_);
   world_->JointVelocities(&qd_);
   const Eigen::VectorXd &q = q_, &qd = qd_;
-  const Eigen::VectorXd& tau =
-      controller_->Update(t, q, qd, X_, config_.scenario.stance.face);
+  const Eigen::VectorXd& tau = controller_->Update(t, q, qd, X_, config_.scenario.stance.face);
   const control::ControlStatus& st = controller_->Status();
 
   // the partner: what it sees and feels, then where it pulls its hand

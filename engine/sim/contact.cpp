@@ -5,8 +5,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
-#include "sticky/sim/partner.h"
 #include "bullet_convert.h"
+#include "sticky/sim/partner.h"
 
 namespace sticky::sim {
 namespace {

@@ -108,8 +108,8 @@ void ApplySets(const scenarios::Scenario& s, game::SessionConfig* cfg) {
 Setup MakeSetup(const Options& opt) {
   const char* env = std::getenv("STICKY_ASSETS");
   const std::string assets = env && *env ? env : STICKY_ASSETS_DIR;
-  const scenarios::Scenario scenario = scenarios::LoadScenario(
-      scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
+  const scenarios::Scenario scenario =
+      scenarios::LoadScenario(scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
   Setup su{sim::RobotModel::Load(assets + "/robots/humanoid.urdf"), {}, {}, 0, 0};
   su.on.scenario = scenario;
   su.on.seed = scenario.seed;
@@ -215,8 +215,7 @@ Breakdown RunTimedCopy(const Setup& su, const game::SessionConfig& cfg, Recordin
   sim::PartnerHand& hand = s.Hand();
   control::Controller& controller = s.Controller();
   const game::SessionConfig& c = s.Config();
-  scenarios::PartnerScript script(c.scenario, c.partner.radius, c.partner.stiffness,
-                                  c.partner_csv);
+  scenarios::PartnerScript script(c.scenario, c.partner.radius, c.partner.stiffness, c.partner_csv);
   std::mt19937_64 rng(c.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   Eigen::Vector3d tremor = Eigen::Vector3d::Zero();
@@ -430,7 +429,9 @@ double Median(std::vector<double> v) {
   const size_t m = v.size() / 2;
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
-double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+double Min(const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+}
 
 // the runs of one row
 struct Row {
@@ -466,9 +467,9 @@ void PrintRow(const Row& row, const Setup& su) {
     all += buf;
   }
   std::printf("%-32s %6.2f %6.2f  %6.2f %6.2f  %6.1f %6.1f  %6.2f  %6.1f%%  %4.2f  [%s]\n",
-              row.name.c_str(), med, best, med * us, best * us, su.seconds / med,
-              su.seconds / best, Median(row.Cpus()) * us, 100.0 * row.runs.front().contact,
-              row.runs.front().points, all.c_str());
+              row.name.c_str(), med, best, med * us, best * us, su.seconds / med, su.seconds / best,
+              Median(row.Cpus()) * us, 100.0 * row.runs.front().contact, row.runs.front().points,
+              all.c_str());
 }
 
 double ClockOverheadNs() {
@@ -552,15 +553,16 @@ int main(int argc, char** argv) {
   }
 
   PrintHeader();
-  for (const Row* r : {&game_on, &replay_on, &game_off, &replay_off, &hold_on, &hold_off,
-                       &hold_free})
+  for (const Row* r :
+       {&game_on, &replay_on, &game_off, &replay_off, &hold_on, &hold_off, &hold_free})
     PrintRow(*r, su);
   const double a = Median(game_on.Walls()), b = Median(replay_on.Walls());
   const double a_min = Min(game_on.Walls()), b_min = Min(replay_on.Walls());
   const double a2 = Median(game_off.Walls()), b2 = Median(replay_off.Walls());
-  std::printf("\ninterleaved: both loops in one process, alternating every %llu steps; us per "
-              "step, median of the reps (ratio: median of the per-rep ratios)\n",
-              static_cast<unsigned long long>(kChunk));
+  std::printf(
+      "\ninterleaved: both loops in one process, alternating every %llu steps; us per "
+      "step, median of the reps (ratio: median of the per-rep ratios)\n",
+      static_cast<unsigned long long>(kChunk));
   auto pair = [&](const char* name, const std::vector<std::pair<double, double>>& v) {
     std::vector<double> x, y, r;
     for (const auto& [p, q] : v) {
@@ -577,12 +579,13 @@ int main(int argc, char** argv) {
   pair("(a') game | (b') replay, no anchors", pair_off);
   pair("(b) replay | (b') replay: anchors", pair_anchor);
   const double a_cpu = Median(game_on.Cpus()), b_cpu = Median(replay_on.Cpus());
-  std::printf("\noverhead (a)/(b) - 1:   %5.1f%% of medians, %5.1f%% of minima, %5.1f%% of CPU "
-              "medians\n",
-              100.0 * (a / b - 1.0), 100.0 * (a_min / b_min - 1.0), 100.0 * (a_cpu / b_cpu - 1.0));
+  std::printf(
+      "\noverhead (a)/(b) - 1:   %5.1f%% of medians, %5.1f%% of minima, %5.1f%% of CPU "
+      "medians\n",
+      100.0 * (a / b - 1.0), 100.0 * (a_min / b_min - 1.0), 100.0 * (a_cpu / b_cpu - 1.0));
   std::printf("overhead (a')/(b') - 1: %5.1f%% of medians\n", 100.0 * (a2 / b2 - 1.0));
-  std::printf("friction anchors cost:  game %.2fx, replay %.2fx, hold %.2fx (medians)\n",
-              a / a2, b / b2, Median(hold_on.Walls()) / Median(hold_off.Walls()));
+  std::printf("friction anchors cost:  game %.2fx, replay %.2fx, hold %.2fx (medians)\n", a / a2,
+              b / b2, Median(hold_on.Walls()) / Median(hold_off.Walls()));
   std::printf("joint limits cost:      hold %.2fx\n",
               Median(hold_on.Walls()) / Median(hold_free.Walls()));
   std::printf("construction:           game %.0f ms, replay %.0f ms (first rep)\n",
@@ -594,9 +597,10 @@ int main(int argc, char** argv) {
   const double learn_mean = br.learn_cycles ? br.update_learn / br.learn_cycles : 0.0;
   const double other_mean = br.update_other / static_cast<double>(br.steps - br.learn_cycles);
   const double learner = (learn_mean - other_mean) * static_cast<double>(br.learn_cycles);
-  std::printf("\n(c) breakdown of a game step (a copy of Session::Step's loop, anchors on, first "
-              "rep; steady_clock, %.0f ns per now(), 6 per step)\n",
-              ClockOverheadNs());
+  std::printf(
+      "\n(c) breakdown of a game step (a copy of Session::Step's loop, anchors on, first "
+      "rep; steady_clock, %.0f ns per now(), 6 per step)\n",
+      ClockOverheadNs());
   auto part = [&](const char* name, double sec) {
     std::printf("  %-48s %7.2f us  %5.1f%%\n", name, sec * us, 100.0 * sec / br.total);
   };
@@ -608,18 +612,18 @@ int main(int argc, char** argv) {
   part("MeasureContact", br.contact);
   part("total", br.total);
   std::printf("  Update: %.1f us on the %llu learner cycles, %.1f us on the others\n",
-              1e6 * learn_mean, static_cast<unsigned long long>(br.learn_cycles),
-              1e6 * other_mean);
+              1e6 * learn_mean, static_cast<unsigned long long>(br.learn_cycles), 1e6 * other_mean);
   std::printf("  overhead within this run, (total - World::Step) / World::Step: %.1f%%\n",
               100.0 * (br.total - br.step) / br.step);
 
-  std::printf("\nchecks: the timed copy ends where Session ends: %s; the replays end where the "
-              "games end: %s\n",
-              copy_ok ? "yes" : "NO", replay_ok ? "yes" : "NO");
+  std::printf(
+      "\nchecks: the timed copy ends where Session ends: %s; the replays end where the "
+      "games end: %s\n",
+      copy_ok ? "yes" : "NO", replay_ok ? "yes" : "NO");
   const double rtf = su.seconds / a;
-  std::printf("targets: RTF >= 120 on one core: %.0f (median of (a)), %s; overhead of controller, "
-              "learner and script <= 30%%: %.0f%% (interleaved (a)/(b)), %s\n",
-              rtf, rtf >= 120 ? "met" : "NOT met", 100.0 * over_i,
-              over_i <= 0.30 ? "met" : "NOT met");
+  std::printf(
+      "targets: RTF >= 120 on one core: %.0f (median of (a)), %s; overhead of controller, "
+      "learner and script <= 30%%: %.0f%% (interleaved (a)/(b)), %s\n",
+      rtf, rtf >= 120 ? "met" : "NOT met", 100.0 * over_i, over_i <= 0.30 ? "met" : "NOT met");
   return copy_ok && replay_ok ? 0 : 1;
 }

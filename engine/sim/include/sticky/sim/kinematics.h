@@ -51,7 +51,7 @@ class Kinematics {
 
  private:
   const RobotModel& model_;
-  std::vector<double> subtree_mass_;                 // of each link's subtree
+  std::vector<double> subtree_mass_;                   // of each link's subtree
   mutable std::vector<Eigen::Vector3d> first_moment_;  // scratch: sum m c_W of each subtree
 };
 
