@@ -280,32 +280,9 @@ std::set<std::string> Keys(const json& obj) {
 // ---------------------------------------------------------------------------------------
 // the fixture: a fresh folder per test
 
-class Cli : public ::testing::Test {
+class Cli : public sticky_test::ProgramTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "." + info->name();
-    for (char& c : name)
-      if (c == '/') c = '_';
-    const std::string tag = "sticky_cli_" + name + "_" + std::to_string(::getpid());
-    dir_ = fs::temp_directory_path() / tag;
-    io_ = fs::temp_directory_path() / (tag + "_io");
-    fs::remove_all(dir_);
-    fs::remove_all(io_);
-    fs::create_directories(dir_);
-    fs::create_directories(io_);
-    ASSERT_TRUE(fs::exists(kProgram)) << kProgram << " is not built";
-  }
-  void TearDown() override {
-    if (HasFailure()) {
-      std::cerr << "test files kept in " << dir_ << "\n";
-      return;
-    }
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-    fs::remove_all(io_, ec);
-  }
-  std::string P(const std::string& name) const { return (dir_ / name).string(); }
+  Cli() : ProgramTest("sticky_cli_") {}
   RunResult Sticky(const std::vector<std::string>& args) const { return RunProgram(io_, args); }
 
   /// Runs learn on input with extra args; asserts exit 0 and returns the summary.
@@ -327,20 +304,9 @@ class Cli : public ::testing::Test {
     }
     return out;
   }
-
-  fs::path dir_, io_;
 };
 
-/// The failing run's stderr: exactly one line that names what it must name.
-void ExpectOneLineError(const RunResult& r, const std::vector<std::string>& must_contain) {
-  EXPECT_EQ(r.rc, 2) << Describe(r);
-  EXPECT_TRUE(r.out.empty()) << "no JSON on failure\n" << Describe(r);
-  EXPECT_EQ(Lines(r.err), 1u) << "stderr must be one line\n" << Describe(r);
-  EXPECT_TRUE(!r.err.empty() && r.err.back() == '\n') << Describe(r);
-  for (const auto& s : must_contain)
-    EXPECT_NE(r.err.find(s), std::string::npos) << "stderr does not mention '" << s << "'\n"
-                                                << Describe(r);
-}
+using sticky_test::ExpectOneLineError;
 
 /// text contains the number n as a whole token after position from.
 bool MentionsNumber(const std::string& text, size_t from, long n) {

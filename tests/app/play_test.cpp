@@ -130,32 +130,9 @@ void ExpectSummaryTypes(const json& j) {
 // ---------------------------------------------------------------------------------------
 // the fixture: a fresh folder per test
 
-class Play : public ::testing::Test {
+class Play : public sticky_test::ProgramTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "." + info->name();
-    for (char& c : name)
-      if (c == '/') c = '_';
-    const std::string tag = "sticky_play_" + name + "_" + std::to_string(::getpid());
-    dir_ = fs::temp_directory_path() / tag;
-    io_ = fs::temp_directory_path() / (tag + "_io");
-    fs::remove_all(dir_);
-    fs::remove_all(io_);
-    fs::create_directories(dir_);
-    fs::create_directories(io_);
-    ASSERT_TRUE(fs::exists(sticky_test::Program())) << sticky_test::Program() << " is not built";
-  }
-  void TearDown() override {
-    if (HasFailure()) {
-      std::cerr << "test files kept in " << dir_ << "\n";
-      return;
-    }
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-    fs::remove_all(io_, ec);
-  }
-  std::string P(const std::string& name) const { return (dir_ / name).string(); }
+  Play() : ProgramTest("sticky_play_") {}
 
   /// sticky-hands play args --quiet
   RunResult Run(std::vector<std::string> args, const std::vector<std::string>& env = {}) const {
@@ -186,20 +163,9 @@ class Play : public ::testing::Test {
             << "left behind: " << e.path();
     }
   }
-
-  fs::path dir_, io_;
 };
 
-/// A refused run: exit 2, nothing on stdout, one line on stderr naming what it must.
-void ExpectUsageError(const RunResult& r, const std::vector<std::string>& must_contain) {
-  EXPECT_EQ(r.rc, 2) << Describe(r);
-  EXPECT_TRUE(r.out.empty()) << Describe(r);
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr must be one line\n"
-                                                             << Describe(r);
-  for (const auto& s : must_contain)
-    EXPECT_NE(r.err.find(s), std::string::npos) << "stderr does not mention '" << s << "'\n"
-                                                << Describe(r);
-}
+using sticky_test::ExpectOneLineError;
 
 /// The shipped file's text with line n (1-based) replaced by `line` ("" and erase: deleted).
 std::string WithLine(const std::string& text, size_t n, const std::string& line,
@@ -375,7 +341,7 @@ TEST_P(PlayBadSet, ExitsWithCodeTwoNamingTheParameterAndWritesNothing) {
   // a fresh folder
   const RunResult r =
       Run({"--scenario", "circle", "--seconds", "4", "--out", P("fresh"), "--set", b.set});
-  ExpectUsageError(r, {b.named});
+  ExpectOneLineError(r, {b.named});
   ExpectNothingWritten(P("fresh"));
   // a folder with an earlier run's log: left as it was
   fs::create_directories(P("earlier"));
@@ -383,7 +349,7 @@ TEST_P(PlayBadSet, ExitsWithCodeTwoNamingTheParameterAndWritesNothing) {
   WriteFile(P("earlier/log.csv"), earlier);
   const RunResult again =
       Run({"--scenario", "circle", "--seconds", "4", "--out", P("earlier"), "--set", b.set});
-  ExpectUsageError(again, {b.named});
+  ExpectOneLineError(again, {b.named});
   EXPECT_EQ(ReadFile(P("earlier/log.csv")), earlier);
   EXPECT_FALSE(fs::exists(P("earlier/summary.json")));
 }
@@ -412,35 +378,35 @@ const char* const kSmallScenario =
 TEST_F(Play, ScenarioWithAnUnknownKeyNamesTheFileAndLine) {
   WriteFile(P("unknown-key.toml"), WithLine(kSmallScenario, 7, "wobble = 0.10"));
   const RunResult r = Run({"--scenario", P("unknown-key.toml"), "--out", P("out")});
-  ExpectUsageError(r, {P("unknown-key.toml") + ":7:", "wobble"});
+  ExpectOneLineError(r, {P("unknown-key.toml") + ":7:", "wobble"});
   ExpectNothingWritten(P("out"));
 }
 
 TEST_F(Play, ScenarioWithASyntaxErrorNamesTheFileAndLine) {
   WriteFile(P("syntax.toml"), WithLine(kSmallScenario, 5, "at = = 0"));
   const RunResult r = Run({"--scenario", P("syntax.toml"), "--out", P("out")});
-  ExpectUsageError(r, {P("syntax.toml") + ":5:"});
+  ExpectOneLineError(r, {P("syntax.toml") + ":5:"});
   ExpectNothingWritten(P("out"));
   // an unterminated string
   WriteFile(P("string.toml"), WithLine(kSmallScenario, 6, "mode = \"lead"));
   const RunResult s = Run({"--scenario", P("string.toml"), "--out", P("out")});
-  ExpectUsageError(s, {P("string.toml") + ":6:"});
+  ExpectOneLineError(s, {P("string.toml") + ":6:"});
   ExpectNothingWritten(P("out"));
 }
 
 TEST_F(Play, ScenarioSetWithABadValueNamesTheFileLineAndParameter) {
   WriteFile(P("set.toml"), WithLine(kSmallScenario, 3, "[set]\noffset = 7\n"));
   const RunResult r = Run({"--scenario", P("set.toml"), "--out", P("out")});
-  ExpectUsageError(r, {P("set.toml") + ":4:", "offset"});
+  ExpectOneLineError(r, {P("set.toml") + ":4:", "offset"});
   ExpectNothingWritten(P("out"));
 }
 
 TEST_F(Play, MissingScenarioIsNamed) {
   const RunResult r = Run({"--scenario", "no-such-scenario", "--out", P("out")});
-  ExpectUsageError(r, {"no-such-scenario", "circle"});  // and the known ones
+  ExpectOneLineError(r, {"no-such-scenario", "circle"});  // and the known ones
   ExpectNothingWritten(P("out"));
   const RunResult f = Run({"--scenario", P("absent.toml"), "--out", P("out")});
-  ExpectUsageError(f, {P("absent.toml")});
+  ExpectOneLineError(f, {P("absent.toml")});
   ExpectNothingWritten(P("out"));
 }
 
@@ -460,7 +426,7 @@ TEST_F(Play, StickyAssetsChoosesTheScenarioFolder) {
   EXPECT_EQ(ParseLog(ReadFile(P("out/log.csv"))).rows.size(), 30u);
   // the shipped ones are not there
   const RunResult c = Run({"--scenario", "circle", "--out", P("out2")}, env);
-  ExpectUsageError(c, {"circle", "mine"});
+  ExpectOneLineError(c, {"circle", "mine"});
 }
 
 // =======================================================================================
@@ -469,7 +435,7 @@ TEST_F(Play, StickyAssetsChoosesTheScenarioFolder) {
 TEST_F(Play, UrdfThatIsNotXmlIsNamed) {
   WriteFile(P("robot.urdf"), "this is not a robot {\n");
   const RunResult r = Run({"--scenario", "circle", "--urdf", P("robot.urdf"), "--out", P("out")});
-  ExpectUsageError(r, {P("robot.urdf")});
+  ExpectOneLineError(r, {P("robot.urdf")});
   ExpectNothingWritten(P("out"));
 }
 
@@ -480,13 +446,13 @@ TEST_F(Play, UrdfWithABrokenJointNamesTheFileLineAndJoint) {
   // an unknown joint type: the joint's line
   WriteFile(P("type.urdf"), WithLine(urdf, n, "  <joint name=\"neck_pan\" type=\"wobbly\">"));
   const RunResult r = Run({"--scenario", "circle", "--urdf", P("type.urdf"), "--out", P("out")});
-  ExpectUsageError(r, {P("type.urdf") + ":" + std::to_string(n) + ":", "neck_pan", "wobbly"});
+  ExpectOneLineError(r, {P("type.urdf") + ":" + std::to_string(n) + ":", "neck_pan", "wobbly"});
   ExpectNothingWritten(P("out"));
   // no parent link: the program names the file and the joint, not a line
   ASSERT_NE(LineOf(urdf, "<parent link=\"torso\"/>"), 0u);
   WriteFile(P("parent.urdf"), WithLine(urdf, n + 1, "", true));
   const RunResult p = Run({"--scenario", "circle", "--urdf", P("parent.urdf"), "--out", P("out")});
-  ExpectUsageError(p, {P("parent.urdf"), "neck_pan"});
+  ExpectOneLineError(p, {P("parent.urdf"), "neck_pan"});
   ExpectNothingWritten(P("out"));
 }
 
@@ -541,7 +507,7 @@ std::string RecordedCircle() {
 
 TEST_F(Play, RecordedScenarioNeedsARecording) {
   const RunResult r = Run({"--scenario", "recorded", "--seconds", "10", "--out", P("out")});
-  ExpectUsageError(r, {"recorded.toml", "recording", "--partner-csv"});
+  ExpectOneLineError(r, {"recorded.toml", "recording", "--partner-csv"});
   ExpectNothingWritten(P("out"));
 }
 
@@ -561,11 +527,11 @@ TEST_F(Play, MalformedRecordingNamesTheFileAndLine) {
   WriteFile(P("hand.csv"), WithLine(RecordedCircle(), 5, "0.03,abc,0.28,0.30"));
   const RunResult r = Run({"--scenario", "recorded", "--partner-csv", P("hand.csv"), "--seconds",
                            "10", "--out", P("out")});
-  ExpectUsageError(r, {P("hand.csv") + ":5"});
+  ExpectOneLineError(r, {P("hand.csv") + ":5"});
   ExpectNothingWritten(P("out"));
   const RunResult m = Run({"--scenario", "recorded", "--partner-csv", P("absent.csv"), "--seconds",
                            "10", "--out", P("out")});
-  ExpectUsageError(m, {P("absent.csv")});
+  ExpectOneLineError(m, {P("absent.csv")});
   ExpectNothingWritten(P("out"));
 }
 
@@ -589,7 +555,7 @@ TEST_F(Play, SavedMemoryCarriesIntoTheNextGame) {
   // the memory's structure is fixed
   auto voxel = load;
   voxel.insert(voxel.end(), {"--set", "voxel=0.05", "--out", P("voxel")});
-  ExpectUsageError(Run(voxel), {P("mem.bin"), "voxel"});
+  ExpectOneLineError(Run(voxel), {P("mem.bin"), "voxel"});
   ExpectNothingWritten(P("voxel"));
 }
 
@@ -603,7 +569,7 @@ TEST_F(Play, CorruptedMemoryIsRefusedAndNothingIsWritten) {
   WriteFile(P("flipped.bin"), flipped);
   const RunResult r = Run({"--scenario", "circle", "--seconds", "4", "--load-memory",
                            P("flipped.bin"), "--out", P("out")});
-  ExpectUsageError(r, {P("flipped.bin")});
+  ExpectOneLineError(r, {P("flipped.bin")});
   // named once, not "file: file: ..."
   EXPECT_EQ(r.err.find(P("flipped.bin")), r.err.rfind(P("flipped.bin"))) << Describe(r);
   ExpectNothingWritten(P("out"));
@@ -611,7 +577,7 @@ TEST_F(Play, CorruptedMemoryIsRefusedAndNothingIsWritten) {
   WriteFile(P("short.bin"), mem.substr(0, mem.size() / 3));
   const RunResult s = Run({"--scenario", "circle", "--seconds", "4", "--load-memory",
                            P("short.bin"), "--out", P("out")});
-  ExpectUsageError(s, {P("short.bin")});
+  ExpectOneLineError(s, {P("short.bin")});
   ExpectNothingWritten(P("out"));
 }
 
@@ -619,13 +585,13 @@ TEST_F(Play, CorruptedMemoryIsRefusedAndNothingIsWritten) {
 TEST_F(Play, SaveMemoryIntoAMissingFolderFailsBeforeTheRun) {
   const RunResult r = Run({"--scenario", "circle", "--seconds", "86400", "--save-memory",
                            P("no/such/mem.bin"), "--out", P("out")});
-  ExpectUsageError(r, {P("no/such/mem.bin")});
+  ExpectOneLineError(r, {P("no/such/mem.bin")});
   EXPECT_FALSE(fs::exists(P("out"))) << "the output folder was created";
   // a folder where the file should go
   fs::create_directories(P("mem.bin"));
   const RunResult f = Run({"--scenario", "circle", "--seconds", "86400", "--save-memory",
                            P("mem.bin"), "--out", P("out")});
-  ExpectUsageError(f, {P("mem.bin")});
+  ExpectOneLineError(f, {P("mem.bin")});
   EXPECT_FALSE(fs::exists(P("out"))) << "the output folder was created";
 }
 
@@ -635,20 +601,20 @@ TEST_F(Play, SaveMemoryIntoAMissingFolderFailsBeforeTheRun) {
 TEST_F(Play, OutUnderARegularFileIsRefused) {
   WriteFile(P("file"), "a file, not a folder\n");
   const RunResult r = Run({"--scenario", "circle", "--seconds", "4", "--out", P("file/sub")});
-  ExpectUsageError(r, {P("file/sub"), "cannot create"});
+  ExpectOneLineError(r, {P("file/sub"), "cannot create"});
   EXPECT_EQ(ReadFile(P("file")), "a file, not a folder\n");
 }
 
 TEST_F(Play, OutputThatIsAFolderIsRefusedBeforeTheRun) {
   fs::create_directories(P("out/log.csv"));
   const RunResult r = Run({"--scenario", "circle", "--seconds", "86400", "--out", P("out")});
-  ExpectUsageError(r, {P("out/log.csv")});
+  ExpectOneLineError(r, {P("out/log.csv")});
   EXPECT_FALSE(fs::exists(P("out/summary.json")));
 }
 
 TEST_F(Play, EmptyOutIsRefused) {
   const RunResult r = Run({"--scenario", "circle", "--seconds", "1", "--out", ""});
-  ExpectUsageError(r, {"--out"});
+  ExpectOneLineError(r, {"--out"});
 }
 
 }  // namespace

@@ -8,10 +8,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -117,6 +119,55 @@ inline RunResult RunProgram(const std::filesystem::path& io_dir,
 inline std::string Describe(const RunResult& r) {
   return "exit " + std::to_string(r.rc) + "\n--- stdout:\n" + r.out.substr(0, 2000) +
          "\n--- stderr:\n" + r.err.substr(0, 2000);
+}
+
+/// A fixture with a fresh pair of folders per test, removed afterwards unless the test
+/// failed: dir_ for the test's files, io_ for the program's stdout and stderr. The folders'
+/// names start with `prefix` and name the test and the process.
+class ProgramTest : public ::testing::Test {
+ protected:
+  explicit ProgramTest(std::string prefix) : prefix_(std::move(prefix)) {}
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "." + info->name();
+    for (char& c : name)
+      if (c == '/') c = '_';
+    const std::string tag = prefix_ + name + "_" + std::to_string(::getpid());
+    dir_ = std::filesystem::temp_directory_path() / tag;
+    io_ = std::filesystem::temp_directory_path() / (tag + "_io");
+    std::filesystem::remove_all(dir_);
+    std::filesystem::remove_all(io_);
+    std::filesystem::create_directories(dir_);
+    std::filesystem::create_directories(io_);
+    ASSERT_TRUE(std::filesystem::exists(Program())) << Program() << " is not built";
+  }
+  void TearDown() override {
+    if (HasFailure()) {
+      std::cerr << "test files kept in " << dir_ << "\n";
+      return;
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+    std::filesystem::remove_all(io_, ec);
+  }
+  /// A path in the test's folder.
+  std::string P(const std::string& name) const { return (dir_ / name).string(); }
+
+  std::string prefix_;
+  std::filesystem::path dir_, io_;
+};
+
+/// A refused run: exit 2, nothing on stdout, exactly one line on stderr naming each of
+/// must_contain.
+inline void ExpectOneLineError(const RunResult& r, const std::vector<std::string>& must_contain) {
+  EXPECT_EQ(r.rc, 2) << Describe(r);
+  EXPECT_TRUE(r.out.empty()) << "no output on failure\n" << Describe(r);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr must be one line\n"
+                                                             << Describe(r);
+  EXPECT_TRUE(!r.err.empty() && r.err.back() == '\n') << Describe(r);
+  for (const auto& s : must_contain)
+    EXPECT_NE(r.err.find(s), std::string::npos) << "stderr does not mention '" << s << "'\n"
+                                                << Describe(r);
 }
 
 }  // namespace sticky_test
