@@ -2,19 +2,15 @@
 
 #include <sstream>
 
+#include "sticky/control/params.h"
+
 namespace sticky::app {
 
 learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::string& params_file,
                                        const std::vector<std::string>& sets) {
   try {
     if (!params_file.empty()) base = learning::LoadParamsFile(params_file, base);
-    std::vector<std::pair<std::string, std::string>> pairs;
-    for (const auto& s : sets) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw UsageError("--set " + s + ": expected NAME=VALUE");
-      pairs.emplace_back(s.substr(0, eq), s.substr(eq + 1));
-    }
+    const auto pairs = SplitSets(sets);
     // the variant preset first, so that single options set beside it stay
     for (const auto& [n, v] : pairs)
       if (n == "variant") base.Set(n, v);
@@ -27,16 +23,44 @@ learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::
   return base;
 }
 
-std::string ParamHelp() {
+std::vector<std::pair<std::string, std::string>> SplitSets(const std::vector<std::string>& sets) {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--set " + s + ": expected NAME=VALUE");
+    pairs.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+  }
+  return pairs;
+}
+
+namespace {
+
+// one line per parameter: name, what it is, range and default
+template <class Params>
+std::string TableText(const std::string& title, const std::vector<learning::ParamInfo>& table) {
   std::ostringstream os;
-  os << "Learner parameters (--set NAME=VALUE, or NAME = VALUE lines in a TOML --params file):\n";
-  const learning::LearnerParams defaults;
-  for (const auto& p : learning::ParamTable()) {
-    std::string def = defaults.Get(p.name);
+  os << title << "\n";
+  const Params defaults;
+  for (const auto& p : table) {
     os << "  " << p.name << std::string(p.name.size() < 20 ? 20 - p.name.size() : 1, ' ') << p.doc
-       << "; " << p.range << ", default " << def << "\n";
+       << "; " << p.range << ", default " << defaults.Get(p.name) << "\n";
   }
   return os.str();
+}
+
+}  // namespace
+
+std::string ParamHelp() {
+  return TableText<learning::LearnerParams>(
+      "Learner parameters (--set NAME=VALUE, or NAME = VALUE lines in a TOML --params file):",
+      learning::ParamTable());
+}
+
+std::string ControlParamHelp() {
+  return TableText<control::ControlParams>(
+      "Controller parameters of play (--set NAME=VALUE, or a scenario's [set] table):",
+      control::ControlParamTable());
 }
 
 }  // namespace sticky::app

@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sticky/learning/params.h"
@@ -19,7 +20,12 @@ class UsageError : public std::runtime_error {
 learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::string& params_file,
                                        const std::vector<std::string>& sets);
 
-/// The parameter table as text for --help.
+/// --set arguments split into (NAME, VALUE); throws UsageError for one without NAME=.
+std::vector<std::pair<std::string, std::string>> SplitSets(const std::vector<std::string>& sets);
+
+/// The learner's parameter table as text for --help.
 std::string ParamHelp();
+/// The controller's parameter table as text for --help.
+std::string ControlParamHelp();
 
 }  // namespace sticky::app

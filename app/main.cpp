@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   AddDemoCommand(app, demo);
   PlayOptions play;
   AddPlayCommand(app, play);
-  auto* params = app.add_subcommand("params", "List the learner parameters, ranges and defaults");
+  auto* params = app.add_subcommand(
+      "params", "List the learner's and the controller's parameters, ranges and defaults");
   TrajectoryOptions traj;
   AddTrajectoryCommand(app, traj);
   try {
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("trajectory")) return RunTrajectory(traj);
     if (app.got_subcommand("play")) return RunPlay(play);
     if (params->parsed()) {
-      std::cout << ParamHelp();
+      std::cout << ParamHelp() << "\n" << ControlParamHelp();
       return 0;
     }
   } catch (const UsageError& e) {

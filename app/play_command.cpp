@@ -23,17 +23,10 @@ namespace sticky::app {
 namespace {
 
 std::string ControlHelp() {
-  std::ostringstream os;
-  os << "Controller parameters (--set NAME=VALUE, or a scenario's [set] table):\n";
-  const control::ControlParams defaults;
-  for (const auto& p : control::ControlParamTable()) {
-    os << "  " << p.name << std::string(p.name.size() < 20 ? 20 - p.name.size() : 1, ' ') << p.doc
-       << "; " << p.range << ", default " << defaults.Get(p.name) << "\n";
-  }
-  os << "The learner's parameters are those of `sticky-hands params`; in the game the learner "
-        "runs the improved variant with arbiter = 0 (when the robot leads, the arbiter would "
-        "score the learner against its own predictions).\n";
-  return os.str();
+  return ControlParamHelp() +
+         "The learner's parameters are those of `sticky-hands params`; in the game the learner "
+         "runs the improved variant with arbiter = 0 (when the robot leads, the arbiter would "
+         "score the learner against its own predictions).\n";
 }
 
 // one NAME=VALUE to the learner or the controller; `variant` first is the caller's job
@@ -124,13 +117,7 @@ int RunPlay(const PlayOptions& opt) {
                       std::to_string(i < scenario.set_lines.size() ? scenario.set_lines[i] : 0) +
                       ": ");
     ApplySets(scenario.set, where, cfg.learner, cfg.control);
-    std::vector<std::pair<std::string, std::string>> pairs;
-    for (const auto& s : opt.sets) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw UsageError("--set " + s + ": expected NAME=VALUE");
-      pairs.emplace_back(s.substr(0, eq), s.substr(eq + 1));
-    }
+    const auto pairs = SplitSets(opt.sets);
     ApplySets(pairs, std::vector<std::string>(pairs.size(), "--set: "), cfg.learner, cfg.control);
     try {
       cfg.learner.Validate();

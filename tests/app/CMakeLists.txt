@@ -1,6 +1,6 @@
 # tests for app: end-to-end runs of the sticky-hands program (STICKY_BIN_DIR/sticky-hands)
 sticky_add_test(cli_test SOURCES cli_test.cpp
-  LIBS sticky_learning nlohmann_json::nlohmann_json LABELS app)
+  LIBS sticky_learning sticky_control nlohmann_json::nlohmann_json LABELS app)
 # the tests run the program: build it first
 add_dependencies(cli_test sticky-hands)
 sticky_add_test(play_test SOURCES play_test.cpp LIBS nlohmann_json::nlohmann_json LABELS app)

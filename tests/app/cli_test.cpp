@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run_program.h"
+#include "sticky/control/params.h"
 #include "sticky/learning/params.h"
 
 namespace {
@@ -1182,19 +1183,29 @@ TEST_F(Cli, LearnHelpListsTheParameterNames) {
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
 }
 
-TEST_F(Cli, ParamsListsEveryParameterWithItsDefault) {
-  const RunResult r = Sticky({"params"});
-  ASSERT_EQ(r.rc, 0) << Describe(r);
-  const auto names = ListedNames(r.out);
-  const sticky::learning::LearnerParams defaults;
-  for (const auto& p : sticky::learning::ParamTable()) {
-    EXPECT_TRUE(names.count(p.name)) << p.name << " is not listed in\n" << r.out;
-    for (const auto& line : SplitLines(r.out))
+// the learner's and the controller's parameters, each with its own default
+template <class Params>
+void ExpectListedWithDefaults(const std::string& out, const std::set<std::string>& names,
+                              const std::vector<sticky::learning::ParamInfo>& table) {
+  const Params defaults;
+  for (const auto& p : table) {
+    EXPECT_TRUE(names.count(p.name)) << p.name << " is not listed in\n" << out;
+    for (const auto& line : SplitLines(out))
       if (std::regex_search(line, std::regex("^\\s+" + p.name + "\\s"))) {
         EXPECT_NE(line.find("default " + defaults.Get(p.name)), std::string::npos) << line;
       }
   }
-  EXPECT_GE(names.size(), 25u);
+}
+
+TEST_F(Cli, ParamsListsEveryParameterWithItsDefault) {
+  const RunResult r = Sticky({"params"});
+  ASSERT_EQ(r.rc, 0) << Describe(r);
+  const auto names = ListedNames(r.out);
+  ExpectListedWithDefaults<sticky::learning::LearnerParams>(r.out, names,
+                                                            sticky::learning::ParamTable());
+  ExpectListedWithDefaults<sticky::control::ControlParams>(r.out, names,
+                                                           sticky::control::ControlParamTable());
+  EXPECT_GE(names.size(), 25u + 30u);
 }
 
 TEST_F(Cli, TopLevelHelpListsTheSubcommands) {
