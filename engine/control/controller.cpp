@@ -72,7 +72,6 @@ Controller::Controller(const sim::RobotModel& model, const ControlParams& params
       knots_(params.shift_threshold, params.shift_decay, dt),
       dt_(dt),
       gravity_(gravity_W),
-      palm_link_(model.LinkIndex("l_palm")),
       center_link_(model.LinkIndex("l_palm_center")),
       shoulder_link_(model.DofLinkIndex(model.DofIndex("l_shoulder_flex"))),
       arm_(model.ChainDofs(model.LinkIndex("l_palm_center"))),
@@ -138,12 +137,12 @@ void Controller::EnterFreeze(double t, const FreezeEvent& e) {
   status_.freeze.t = t;
   ++status_.freezes;
   hold_ = status_.hand;
-  knots_.Reset(hold_);  // the knots are cleared
+  hold_posture_pending_ = true;  // a freeze by hand comes between cycles: Update takes q
+  knots_.Reset(hold_);           // the knots are cleared
   saccade_until_ = -1.0;
 }
 
-void Controller::Learn(double t, const Eigen::Vector3d& hand) {
-  (void)hand;
+void Controller::Learn(double t) {
   const Eigen::Vector3d mean = sum_ / static_cast<double>(period_cycles_);
   sum_.setZero();
   cycle_ = 0;
@@ -213,7 +212,7 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
 
   // the learner's period: the mean of the hand over it
   sum_ += x;
-  if (++cycle_ >= period_cycles_) Learn(t, x);
+  if (++cycle_ >= period_cycles_) Learn(t);
 
   // the suggested point and the hand's target
   Suggestion s;
@@ -335,12 +334,16 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
     status_.hand_error = (target - x).norm();
     status_.hand_speed = v.norm();
     if (CheckSafety(t)) {
-      q_hold_ = q;
       target = hold_;
       s.v.setZero();
       status_.target = target;
-      qr = qa;
     }
+  }
+  // a freeze holds the posture it came in: this cycle's
+  if (status_.mode == Mode::kFrozen && hold_posture_pending_) {
+    q_hold_ = q;
+    qr = qa;
+    hold_posture_pending_ = false;
   }
   const bool frozen = status_.mode == Mode::kFrozen;
 
@@ -389,12 +392,12 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
     status_.gaze_point = face ? face_W : x;
     gaze_.Targets(X_WL, status_.gaze_point, params_.gaze_head_share, &gaze_q_);
   }
-  for (int k = 0; k < model_.NumDofs(); ++k) {
-    if (!gaze_.IsGazeDof(k)) continue;
-    const bool neck = k == gaze_.Neck().pan_dof || k == gaze_.Neck().tilt_dof;
-    const double kp = neck ? params_.neck_kp : params_.eye_kp;
-    const double kd = neck ? params_.neck_kd : params_.eye_kd;
-    tau_(k) += kp * (gaze_q_(k) - q(k)) - kd * qd(k);
+  auto pd = [&](int k, double kp, double kd) { tau_(k) += kp * (gaze_q_(k) - q(k)) - kd * qd(k); };
+  pd(gaze_.Neck().pan_dof, params_.neck_kp, params_.neck_kd);
+  pd(gaze_.Neck().tilt_dof, params_.neck_kp, params_.neck_kd);
+  for (const PanTilt& e : {gaze_.LeftEye(), gaze_.RightEye()}) {
+    pd(e.pan_dof, params_.eye_kp, params_.eye_kd);
+    pd(e.tilt_dof, params_.eye_kp, params_.eye_kd);
   }
   if (!tau_.allFinite()) tau_.setZero();  // never hand Bullet a NaN (the state was bad)
   return tau_;

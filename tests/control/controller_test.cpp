@@ -121,6 +121,40 @@ TEST_F(ControllerTest, AFreezeHoldsUntilResumed) {
   EXPECT_EQ(c.Status().mode, Mode::kPlaying);
 }
 
+// a freeze by hand holds the posture it comes in, like a safety freeze: away from the rest
+// posture, both give the same torques (no null-space pull back to the rest posture)
+TEST_F(ControllerTest, AFreezeByHandHoldsThePostureItCameIn) {
+  Eigen::VectorXd q1 = rest_;
+  q1(model_.DofIndex("l_humeral_rot")) += 0.2;
+  q1(model_.DofIndex("l_wrist_rot")) -= 0.2;
+  const sim::LinkFrames X1 = kin_.Forward(q1);
+  Controller by_hand(model_, {}, lp_, rest_, kDt), tripped(model_, {}, lp_, rest_, kDt);
+  by_hand.Update(0.0, q1, Still(), X1, face_);
+  by_hand.Freeze(0.0);
+  Eigen::VectorXd fast = Still();
+  fast(model_.DofIndex("l_elbow")) = 3.0;
+  tripped.Update(0.0, q1, fast, X1, face_);
+  ASSERT_EQ(by_hand.Status().mode, Mode::kFrozen);
+  ASSERT_EQ(tripped.Status().mode, Mode::kFrozen);
+  // the arm's torques (the gaze holds whatever it last aimed at, which differs here)
+  auto arm = [&](const Eigen::VectorXd& tau) {
+    Eigen::VectorXd out(static_cast<Eigen::Index>(by_hand.ArmDofs().size()));
+    for (size_t i = 0; i < by_hand.ArmDofs().size(); ++i)
+      out(static_cast<Eigen::Index>(i)) = tau(by_hand.ArmDofs()[i]);
+    return out;
+  };
+  const Eigen::VectorXd a = arm(by_hand.Update(kDt, q1, Still(), X1, face_));
+  const Eigen::VectorXd b = arm(tripped.Update(kDt, q1, Still(), X1, face_));
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12) << a.transpose() << "\n" << b.transpose();
+  // and not what pulls toward the rest posture
+  ControlParams p;
+  p.offset = 0;
+  Controller still(model_, p, lp_, rest_, kDt);
+  still.Update(0.0, q1, Still(), X1, face_);
+  const Eigen::VectorXd c = arm(still.Update(kDt, q1, Still(), X1, face_));
+  EXPECT_GT((a - c).cwiseAbs().maxCoeff(), 1e-3);
+}
+
 TEST_F(ControllerTest, ANaNStateFreezesAndTheTorquesStayFinite) {
   Controller c(model_, {}, lp_, rest_, kDt);
   Eigen::VectorXd qd = Still();

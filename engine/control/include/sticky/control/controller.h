@@ -112,7 +112,7 @@ class Controller {
 
  private:
   void Start(double t, const Eigen::Vector3d& hand);
-  void Learn(double t, const Eigen::Vector3d& hand);
+  void Learn(double t);
   bool CheckSafety(double t);
   void EnterFreeze(double t, const FreezeEvent& e);
 
@@ -124,9 +124,7 @@ class Controller {
   KnotPath knots_;
   double dt_;
   Eigen::Vector3d gravity_;
-  int palm_link_, center_link_, shoulder_link_;
-  Eigen::Vector3d p_LP_ = Eigen::Vector3d::Zero();  // palm centre in the palm link
-  Eigen::Vector3d n_L_ = Eigen::Vector3d::UnitZ();  // palm normal in the palm link
+  int center_link_, shoulder_link_;
   std::vector<int> arm_;
   Eigen::VectorXd q_rest_, q_hold_, gaze_q_, tau_;
   Eigen::VectorXd lower_, upper_;
@@ -137,10 +135,11 @@ class Controller {
   int period_cycles_ = 50;  // cycles per learner period
   Eigen::Vector3d sum_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();  // where a lost or frozen hand holds
-  double unpushed_ = 0.0, pushed_ = 0.0;            // lost detection timers
+  bool hold_posture_pending_ = false;     // frozen: take the posture of the next cycle as q_hold_
+  double unpushed_ = 0.0, pushed_ = 0.0;  // lost detection timers
   bool has_settled_ = false;  // lost: the hand has come to rest where it holds, at settled_at_
   Eigen::Vector3d settled_at_ = Eigen::Vector3d::Zero();
-  bool weak_ = false;  // the push has been below resume_push since weak_from_
+  bool weak_ = false;  // the push has been below weak_push since weak_from_
   Eigen::Vector3d weak_from_ = Eigen::Vector3d::Zero(), weak_hand_ = Eigen::Vector3d::Zero();
   double saccade_until_ = -1.0;
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
