@@ -18,6 +18,8 @@ constexpr double kStanceSeconds = 6.0;
 constexpr double kNearerSeconds = 3.0;
 // the integral of the recentring: its time constant (s) and its largest offset (m)
 constexpr double kRecentreSeconds = 2.0, kRecentreMax = 0.05;
+// m: following, a hand this near the palm's centre (sideways) is left where it is
+constexpr double kBeside = 0.02;
 
 // the part of d sideways to the unit normal n, at most `limit` long
 Eigen::Vector3d ClampSideways(const Eigen::Vector3d& d, const Eigen::Vector3d& n, double limit) {
@@ -226,28 +228,28 @@ Eigen::Vector3d PartnerScript::PathPoint(int segment, double t) const {
   return c;
 }
 
+// follow: press lightly along the normal and yield sideways, the hand's target beside it
+// where it is. A target fixed to the palm would pull the hand toward the palm's centre; with
+// the friction sticking, that pull drags the palm along, the target with it: a runaway
+// (measured). v_T: sideways the hand's own velocity, along the normal the palm's. A hand
+// farther than kBeside off (coming back from away) is brought to the palm.
+PartnerScript::Target PartnerScript::Follow(int k, const PartnerSense& s,
+                                            const Eigen::Vector3d& n) const {
+  const double push = scenario_.PushOf(k);
+  const double push_f =
+      std::clamp(push + scenario_.stance_stiffness * nearer_, 0.0, 3.0 * push + 5.0);
+  const Eigen::Vector3d off = s.hand_W - s.palm_W;
+  const Eigen::Vector3d side = ClampSideways(off, n, kBeside);
+  const bool beside = (off - n * n.dot(off)).norm() <= kBeside;
+  const Eigen::Vector3d& v = beside ? s.hand_v_W : s.palm_v_W;
+  return {s.palm_W + side + n * (radius_ - push_f / stiffness_),
+          v - n * n.dot(v) + n * n.dot(s.palm_v_W), s.palm_W};
+}
+
 PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eigen::Vector3d& n,
                                          double t) const {
   const Segment& seg = scenario_.segments[static_cast<size_t>(k)];
   const Plan& plan = plan_[static_cast<size_t>(k)];
-  const Eigen::Vector3d press = n * (radius_ - scenario_.PushOf(k) / stiffness_);
-  // follow: press lightly along the normal and yield sideways, the hand's target beside it
-  // where it is. A target fixed to the palm would pull the hand toward the palm's centre; with
-  // the friction sticking, that pull drags the palm along, the target with it: a runaway
-  // (measured). v_T: sideways the hand's own velocity, along the normal the palm's.
-  const double push = scenario_.PushOf(k);
-  const double nearer = nearer_;
-  const double push_f =
-      std::clamp(push + scenario_.stance_stiffness * nearer, 0.0, 3.0 * push + 5.0);
-  const Eigen::Vector3d press_f = n * (radius_ - push_f / stiffness_);
-  // (within drag_limit of the palm's centre; a hand farther off, coming back from away,
-  // is brought to the palm)
-  const Eigen::Vector3d off = s.hand_W - s.palm_W;
-  const Eigen::Vector3d side = ClampSideways(off, n, scenario_.drag_limit);
-  const bool beside = (off - n * n.dot(off)).norm() <= scenario_.drag_limit;
-  const Eigen::Vector3d v_side = beside ? Eigen::Vector3d(s.hand_v_W - n * n.dot(s.hand_v_W))
-                                        : Eigen::Vector3d(s.palm_v_W - n * n.dot(s.palm_v_W));
-  const Target follow{s.palm_W + side + press_f, v_side + n * n.dot(s.palm_v_W), s.palm_W};
   switch (seg.mode) {
     case PartnerMode::kLead: {
       const Eigen::Vector3d c = PathPoint(k, t);
@@ -259,10 +261,11 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
       // the palm within minutes (measured)
       const Eigen::Vector3d d = s.palm_W - s.hand_W;
       const Eigen::Vector3d tangential = d - n * n.dot(d);
+      const Eigen::Vector3d press = n * (radius_ - scenario_.PushOf(k) / stiffness_);
       return {c + press + scenario_.recenter_gain * tangential + recentre_, v, c};
     }
     case PartnerMode::kFollow:
-      return follow;
+      return Follow(k, s, n);
     case PartnerMode::kAway:
       return {plan.palm0 + plan.n0 * (radius_ + seg.away_distance), Eigen::Vector3d::Zero(),
               s.palm_W};
@@ -270,13 +273,14 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
       const Eigen::Vector3d hold = plan.palm0 - plan.n0 * (seg.shove_distance - radius_);
       const double x = (t - seg.at - seg.shove_seconds) / kRelease;
       if (x <= 0) return {hold, Eigen::Vector3d::Zero(), s.palm_W};
+      const Target follow = Follow(k, s, n);
       if (x >= 1) return follow;
       const Eigen::Vector3d gap = follow.p - hold;
       return {hold + Smooth(x) * gap, Smooth(x) * follow.v + SmoothRate(x) / kRelease * gap,
               s.palm_W};
     }
   }
-  return follow;
+  return Follow(k, s, n);
 }
 
 PartnerScript::Target PartnerScript::Blended(int k, const PartnerSense& s, const Eigen::Vector3d& n,
@@ -314,36 +318,27 @@ PartnerCommand PartnerScript::Step(const PartnerSense& sense, double dt) {
     p.palm0 = sense.palm_W;
     p.n0 = n;
   }
+  const bool leading = scenario_.segments[static_cast<size_t>(k)].mode == PartnerMode::kLead;
+  const double step = std::isfinite(dt) && dt > 0 ? dt : 0.0;
   // the palm's mean while leading: where the game is, for following
   if (!have_stance_) {
     stance_ = sense.palm_W;
     have_stance_ = true;
-  } else if (scenario_.segments[static_cast<size_t>(k)].mode == PartnerMode::kLead) {
-    const double a =
-        std::clamp((std::isfinite(dt) && dt > 0 ? dt : 0.0) / kStanceSeconds, 0.0, 1.0);
-    stance_ += a * (sense.palm_W - stance_);
+  } else if (leading) {
+    stance_ += std::min(step / kStanceSeconds, 1.0) * (sense.palm_W - stance_);
   }
   // how much nearer than the game's place the palm has come, low-passed so that the partner
   // answers a drift of the pair, not the loop's own motion along the normal
-  {
-    const double a =
-        std::clamp((std::isfinite(dt) && dt > 0 ? dt : 0.0) / kNearerSeconds, 0.0, 1.0);
-    if (scenario_.segments[static_cast<size_t>(k)].mode == PartnerMode::kLead) {
-      nearer_ = 0.0;
-    } else {
-      nearer_ += a * (n.dot(sense.palm_W - stance_) - nearer_);
-    }
-  }
-  {
-    // the recentring's integral: how far off the palm's middle the hand has been
+  nearer_ = leading ? 0.0
+                    : nearer_ + std::min(step / kNearerSeconds, 1.0) *
+                                    (n.dot(sense.palm_W - stance_) - nearer_);
+  // the recentring's integral: how far off the palm's middle the hand has been
+  if (sense.in_contact && leading) {
     const Eigen::Vector3d d = sense.palm_W - sense.hand_W;
-    const Eigen::Vector3d tangential = d - n * n.dot(d);
-    const double a = (std::isfinite(dt) && dt > 0 ? dt : 0.0) / kRecentreSeconds;
-    if (sense.in_contact && scenario_.segments[static_cast<size_t>(k)].mode == PartnerMode::kLead)
-      recentre_ += a * tangential;
-    recentre_ -= n * n.dot(recentre_);
-    if (recentre_.norm() > kRecentreMax) recentre_ *= kRecentreMax / recentre_.norm();
+    recentre_ += (step / kRecentreSeconds) * (d - n * n.dot(d));
   }
+  recentre_ -= n * n.dot(recentre_);
+  if (recentre_.norm() > kRecentreMax) recentre_ *= kRecentreMax / recentre_.norm();
   const Target tg = Blended(k, sense, n, t);
   if (!Finite(tg.p) || !Finite(tg.v) || !Finite(tg.path_point)) return last_;
   last_.p_WT = tg.p;

@@ -2,13 +2,15 @@
 // coupling spring pulls its hand (a sphere of radius r on a spring of stiffness k).
 //
 // lead    the intended contact point c(t) goes round the segment's path; the hand target is
-//         p_T = c + n (r - push / k) + recenter_gain * (palm - hand, tangential to the palm),
-//         so the sphere presses with about `push` N when the palm is at c; v_T = dc/dt.
+//         p_T = c + n (r - push / k) + recenter_gain * (palm - hand, tangential to the palm)
+//         + that tangential offset's integral over 2 s (at most 5 cm), so the sphere presses
+//         with about `push` N when the palm is at c and keeps to the palm's middle; v_T = dc/dt.
 // follow  p_T = palm + side + n (r - push' / k): pushing lightly along the normal, yielding
-//         sideways (side: the hand's own offset from the palm's centre, v_T sideways its own
-//         velocity); push' = push + stance_stiffness * (how far the palm has come toward the
-//         partner, along n, from the palm's mean over the last 6 s of leading, low-passed over
-//         3 s so that a drift is answered, not the loop's own motion), within [0, 3 push + 5 N].
+//         sideways (side: the hand's own offset from the palm's centre, at most 2 cm, v_T
+//         sideways its own velocity; a hand farther off is brought to the palm); push' = push +
+//         stance_stiffness * (how far the palm has come toward the partner, along n, from the
+//         palm's mean over the last 6 s of leading, low-passed over 3 s so that a drift is
+//         answered, not the loop's own motion), within [0, 3 push + 5 N].
 // away    p_T = palm0 + n0 (r + away_distance), v_T = 0 (palm0, n0: at the segment's start).
 // shove   p_T = palm0 - n0 (shove_distance - r) for shove_seconds (about k shove_distance N),
 //         then following, the release smoothed over 0.2 s.
@@ -108,6 +110,7 @@ class PartnerScript {
   double PhaseIn(size_t k, double tau) const;
   Eigen::Vector3d RecordingAt(const Recording& rec, const PathSpec& path, double phase) const;
   Target Raw(int k, const PartnerSense& s, const Eigen::Vector3d& n, double t) const;
+  Target Follow(int k, const PartnerSense& s, const Eigen::Vector3d& n) const;
   Target Blended(int k, const PartnerSense& s, const Eigen::Vector3d& n, double t) const;
 
   Scenario scenario_;

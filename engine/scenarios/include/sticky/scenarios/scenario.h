@@ -127,7 +127,6 @@ struct Scenario {
   uint64_t seed = 1;           ///< default seed
   double push = 4.0;           ///< N, default light push
   double recenter_gain = 0.5;  ///< how strongly the hand keeps to the palm's middle (0..1)
-  double drag_limit = 0.02;
   /// N/m: following, the partner pushes harder by this much per metre the robot's palm comes
   /// nearer than where the game was (the palm's mean over the last lap led): a person keeps its
   /// arm at a comfortable reach. 0: a constant push, with which any difference from the
