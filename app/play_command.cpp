@@ -214,7 +214,7 @@ int RunPlay(const PlayOptions& opt) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  const game::Summary& s = session->GetSummary();
+  const game::Summary s = session->GetSummary();
   nlohmann::ordered_json j;
   j["scenario"] = scenario.name;
   j["scenario_file"] = scenario.source;

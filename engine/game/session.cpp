@@ -103,10 +103,9 @@ bool Session::Step() {
   world_->Step();
   contact_ = sim::MeasureContact(*world_, palm_link_, *hand_);
 
-  // totals
+  // totals (the derived ones are worked out in GetSummary)
   Summary& s = summary_;
   ++s.steps;
-  s.seconds = world_->Time();
   if (!q.allFinite() || !qd.allFinite() || !hand_->Position().allFinite() ||
       !std::isfinite(contact_.normal_force))
     s.finite = false;
@@ -116,27 +115,13 @@ bool Session::Step() {
     force_sq_ += contact_.normal_force * contact_.normal_force;
   }
   s.force_max_n = std::max(s.force_max_n, contact_.normal_force);
-  s.contact_fraction = static_cast<double>(contact_steps_) / static_cast<double>(s.steps);
-  if (contact_steps_ > 0) {
-    s.force_mean_n = force_sum_ / static_cast<double>(contact_steps_);
-    s.force_rms_n = std::sqrt(force_sq_ / static_cast<double>(contact_steps_));
-  }
   if (st.mode != control::Mode::kFrozen) {
     s.peak_joint_error = std::max(s.peak_joint_error, st.joint_error);
     s.peak_hand_error = std::max(s.peak_hand_error, st.hand_error);
     s.peak_joint_speed = std::max(s.peak_joint_speed, st.joint_speed);
     s.peak_hand_speed = std::max(s.peak_hand_speed, st.hand_speed);
   }
-  s.knot_shifts = st.shifts;
-  s.losses = st.losses;
-  if (st.freezes > freezes_seen_) {
-    freezes_seen_ = st.freezes;
-    s.freezes = st.freezes;
-    s.freeze_events.push_back(st.freeze);
-  }
-  s.prototypes = controller_->GetLearner().memory().Size();
-  s.matched_fraction =
-      st.learner_steps > 0 ? static_cast<double>(st.matched_steps) / st.learner_steps : 0.0;
+  if (st.freezes > static_cast<int>(s.freeze_events.size())) s.freeze_events.push_back(st.freeze);
 
   // the log window
   ++window_steps_;
@@ -155,11 +140,29 @@ bool Session::Step() {
   row_.knot_shift = window_shifts_;
   row_.gaze = st.gaze;
   row_.mode = st.mode;
-  row_.prototypes = s.prototypes;
+  row_.prototypes = controller_->GetLearner().memory().Size();
   row_.push = st.push;
   window_steps_ = window_contact_ = window_shifts_ = 0;
   window_force_ = 0;
   return true;
+}
+
+Summary Session::GetSummary() const {
+  Summary s = summary_;
+  const control::ControlStatus& st = controller_->Status();
+  s.seconds = world_->Time();
+  if (s.steps > 0) s.contact_fraction = static_cast<double>(contact_steps_) / s.steps;
+  if (contact_steps_ > 0) {
+    s.force_mean_n = force_sum_ / static_cast<double>(contact_steps_);
+    s.force_rms_n = std::sqrt(force_sq_ / static_cast<double>(contact_steps_));
+  }
+  s.knot_shifts = st.shifts;
+  s.freezes = st.freezes;
+  s.losses = st.losses;
+  s.prototypes = controller_->GetLearner().memory().Size();
+  s.matched_fraction =
+      st.learner_steps > 0 ? static_cast<double>(st.matched_steps) / st.learner_steps : 0.0;
+  return s;
 }
 
 std::string Session::CsvHeader() {

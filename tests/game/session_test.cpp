@@ -31,7 +31,7 @@ class SessionTest : public ::testing::Test {
 TEST_F(SessionTest, TheTaughtCircleKeepsALightContact) {
   Session s(model_, Config("circle"));
   while (s.Time() < 120.0 - 1e-9) s.Step();
-  const Summary& sum = s.GetSummary();
+  const Summary sum = s.GetSummary();
   std::printf(
       "circle, 120 s: contact %.4f, force mean %.2f N, rms %.2f N, max %.2f N, "
       "matched %.3f, %zu prototypes\n",

@@ -96,7 +96,7 @@ class Session {
   bool Step();
   double Time() const;
   const LogRow& LastRow() const { return row_; }
-  const Summary& GetSummary() const { return summary_; }
+  Summary GetSummary() const;
 
   const SessionConfig& Config() const { return config_; }
   control::Controller& Controller() { return *controller_; }
@@ -135,7 +135,6 @@ class Session {
   double window_force_ = 0;
   uint64_t contact_steps_ = 0;
   double force_sum_ = 0, force_sq_ = 0;
-  int freezes_seen_ = 0;
   LogRow row_;
   Summary summary_;
 };
