@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "postures.h"
+
 namespace sticky::sim {
 namespace {
 
@@ -56,17 +58,9 @@ class IkTest : public ::testing::Test {
   std::vector<int> arm_;
 };
 
-// a posture to start from: the arm forward, elbow bent
+// a posture to start from: the arm forward, elbow bent, the rest at mid-range
 Eigen::VectorXd Ready(const RobotModel& m) {
-  Eigen::VectorXd q = m.MidRange();
-  q(m.DofIndex("l_shoulder_flex")) = 0.6;
-  q(m.DofIndex("l_shoulder_abd")) = 0.3;
-  q(m.DofIndex("l_humeral_rot")) = 0.2;
-  q(m.DofIndex("l_elbow")) = 1.6;
-  q(m.DofIndex("l_wrist_rot")) = 0.3;
-  q(m.DofIndex("l_wrist_flex")) = -0.8;
-  q(m.DofIndex("l_wrist_dev")) = 0.0;
-  return q;
+  return ArmForward(m, m.MidRange());
 }
 
 TEST_F(IkTest, ReachesRandomReachableTargets) {

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "postures.h"
+
 #include "sticky/sim/contact.h"
 #include "sticky/sim/kinematics.h"
 #include "sticky/sim/world.h"
@@ -21,16 +23,9 @@ namespace {
 
 const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
 
-// the sticky-hands posture of world_test: palm turned forward
+// the sticky-hands posture: palm turned forward
 Eigen::VectorXd Ready(const RobotModel& m) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(m.NumDofs());
-  q(m.DofIndex("l_shoulder_flex")) = 0.6;
-  q(m.DofIndex("l_shoulder_abd")) = 0.3;
-  q(m.DofIndex("l_humeral_rot")) = 0.2;
-  q(m.DofIndex("l_elbow")) = 1.6;
-  q(m.DofIndex("l_wrist_rot")) = 0.3;
-  q(m.DofIndex("l_wrist_flex")) = -0.8;
-  return q;
+  return ArmForward(m, Eigen::VectorXd::Zero(m.NumDofs()));
 }
 
 // gravity compensation plus a joint PD hold at q0: stiff on the shoulder and elbow, softer

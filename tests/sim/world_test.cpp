@@ -15,6 +15,8 @@
 #include <btBulletDynamicsCommon.h>
 #include <gtest/gtest.h>
 
+#include "postures.h"
+
 #include "kdl_reference.h"
 
 namespace sticky::sim {
@@ -35,7 +37,7 @@ Eigen::VectorXd RandomConfig(const RobotModel& m, std::mt19937_64& rng, double m
   return q;
 }
 
-// a sticky-hands posture: upper arm forward and out, elbow bent, palm turned forward
+// a sticky-hands posture (postures.h), the head tilted and the eyes turned
 Eigen::VectorXd Ready(const RobotModel& m) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(m.NumDofs());
   q(m.DofIndex("neck_tilt")) = 0.3;
@@ -43,13 +45,7 @@ Eigen::VectorXd Ready(const RobotModel& m) {
   q(m.DofIndex("r_eye_pan")) = 0.25;
   q(m.DofIndex("l_eye_tilt")) = 0.2;
   q(m.DofIndex("r_eye_tilt")) = 0.2;
-  q(m.DofIndex("l_shoulder_flex")) = 0.6;
-  q(m.DofIndex("l_shoulder_abd")) = 0.3;
-  q(m.DofIndex("l_humeral_rot")) = 0.2;
-  q(m.DofIndex("l_elbow")) = 1.6;
-  q(m.DofIndex("l_wrist_rot")) = 0.3;
-  q(m.DofIndex("l_wrist_flex")) = -0.8;
-  return q;
+  return ArmForward(m, q);
 }
 
 class WorldTest : public ::testing::Test {
