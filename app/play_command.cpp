@@ -259,7 +259,12 @@ int RunPlay(const PlayOptions& opt) {
     throw UsageError(e.what());
   }
   std::cout << text;
-  return s.finite ? 0 : 1;
+  if (!s.finite) {
+    std::cerr << "sticky-hands: error: the simulation's state became non-finite (NaN or "
+                 "infinite); the log and summary are written, see \"finite\"\n";
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace sticky::app
