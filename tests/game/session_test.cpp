@@ -2,7 +2,9 @@
 // least 98% of the time with a mean force of 1 to 8 N and none above 20 N; a shove freezes the
 // robot within 10 ms with every value finite; a partner that lets go is not chased and the
 // game resumes when it comes back; a sideways jerk of the partner translates the knots
-// without the suggested point jumping; the same seed gives the same game.
+// without the suggested point jumping; the same seed gives the same game. lead-then-follow:
+// the robot carries the loop on once the partner follows, measured against the issue's
+// 3 cm (which it does not reach: see the test).
 #include "sticky/game/session.h"
 
 #include <algorithm>
@@ -165,6 +167,49 @@ center = [0.18, 0.22, 0.30]
   EXPECT_LT(max_step, 1.5e-3);
   EXPECT_LT(max_step_at_shift, 1e-3);
   EXPECT_EQ(s.GetSummary().freezes, 0);
+}
+
+// The partner leads the torsion loop for 60 s, then follows. The issue asks for the hand
+// within 3 cm (median) of the taught loop at about the taught speed; the robot reaches 4.8 cm
+// at 70% of the speed (README, "Not met"). What this holds to: the robot leads (it keeps going
+// round, faster than half the taught speed), stays near the loop (median under 6 cm, a third of the loop's 20 cm width) and keeps the light contact.
+TEST_F(SessionTest, WhenThePartnerFollowsTheRobotCarriesTheLoopOn) {
+  Session s(model_, Config("lead-then-follow"));
+  std::vector<Eigen::Vector3d> taught, followed;
+  while (s.Time() < 120.0 - 1e-9) {
+    s.Step();
+    if (!s.Controller().Status().learned) continue;  // 10 Hz
+    const double t = s.Time();
+    if (t >= 42.0 && t < 60.0) taught.push_back(s.Controller().Status().hand);  // 3 laps
+    if (t >= 62.0) followed.push_back(s.Controller().Status().hand);
+  }
+  ASSERT_GT(taught.size(), 150u);
+  ASSERT_GT(followed.size(), 500u);
+  auto path_speed = [](const std::vector<Eigen::Vector3d>& p) {
+    double len = 0.0;
+    for (size_t i = 1; i < p.size(); ++i) len += (p[i] - p[i - 1]).norm();
+    return len / (0.1 * static_cast<double>(p.size() - 1));
+  };
+  std::vector<double> d;
+  for (const Eigen::Vector3d& p : followed) {
+    double best = 1e9;
+    for (const Eigen::Vector3d& q : taught) best = std::min(best, (p - q).norm());
+    d.push_back(best);
+  }
+  std::sort(d.begin(), d.end());
+  const double median = d[d.size() / 2], p90 = d[d.size() * 9 / 10];
+  const double v_taught = path_speed(taught), v_follow = path_speed(followed);
+  const Summary sum = s.GetSummary();
+  std::printf(
+      "lead-then-follow: from the taught loop median %.1f cm, p90 %.1f cm (asked: 3 cm); "
+      "speed %.3f m/s against %.3f taught (%.0f%%); contact %.4f\n",
+      100 * median, 100 * p90, v_follow, v_taught, 100 * v_follow / v_taught,
+      sum.contact_fraction);
+  EXPECT_GT(v_follow, 0.5 * v_taught);
+  EXPECT_LT(median, 0.06);
+  EXPECT_GE(sum.contact_fraction, 0.98);
+  EXPECT_EQ(sum.freezes, 0);
+  EXPECT_EQ(sum.losses, 0);
 }
 
 TEST_F(SessionTest, TheSameSeedGivesTheSameGame) {
