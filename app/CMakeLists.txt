@@ -1,3 +1,5 @@
+add_subdirectory(render)
+
 add_executable(sticky-hands main.cpp cli_common.cpp learn_command.cpp demo_command.cpp
   trajectory_command.cpp play_command.cpp)
 target_link_libraries(sticky-hands PRIVATE sticky_learning sticky_io sticky_scenarios sticky_game

@@ -1,0 +1,1 @@
+# Tests of engine/scene (no GL).
