@@ -65,6 +65,15 @@ Prediction Learner::Extrapolate(const TrajectoryState& s) const {
 }
 
 Learner::Candidates Learner::Propose(const TrajectoryState& s) {
+  bool searched = false, cut = false;
+  Candidates c = Proposed(s, &searched, &cut);
+  if (searched) ++stats_.searches;
+  if (cut) ++stats_.cut;
+  return c;
+}
+
+Learner::Candidates Learner::Proposed(const TrajectoryState& s, bool* searched,
+                                      bool* cut) const {
   Candidates c;
   c.extrapolated = Extrapolate(s);
   if (s.points < 2) return c;
@@ -76,8 +85,8 @@ Learner::Candidates Learner::Propose(const TrajectoryState& s) {
   // the paper searches with P'_{j-1} (position p'_{j-1}); the project with p'_j
   const Vec3& query = params_.literal_match ? s.p1 : s.p0;
   const SearchResult r = memory_.Search(query, u, Bounds::kPredict, params_.search_budget);
-  ++stats_.searches;
-  if (r.cut) ++stats_.cut;
+  *searched = true;
+  *cut = r.cut;
   if (!r.found()) return c;
 
   const Prototype P = memory_.Get(r.slot).proto;
@@ -116,20 +125,48 @@ Prediction Learner::PredictNext() {
   return Choose(*next_);
 }
 
-std::vector<Prediction> Learner::Predict(int horizon) {
-  std::vector<Prediction> out;
-  if (stats_.samples == 0 || horizon <= 0) return out;
-  out.reserve(static_cast<size_t>(horizon));
+template <class StepFn>
+void Learner::RollForward(int horizon, StepFn step, std::vector<Prediction>* out) const {
+  out->clear();
+  if (stats_.samples == 0 || horizon <= 0) return;
+  out->reserve(static_cast<size_t>(horizon));
   TrajectoryState s = Start();
   for (int h = 1; h <= horizon; ++h) {
-    const Prediction p = h == 1 ? PredictNext() : Step(s);
-    out.push_back(p);
+    const Prediction p = step(s, h);
+    out->push_back(p);
     s.p2 = s.p1;
     s.p1 = s.p0;
     s.p0 = p.p;
     s.points = std::min(s.points + 1, 3);
   }
+}
+
+std::vector<Prediction> Learner::Predict(int horizon) {
+  std::vector<Prediction> out;
+  RollForward(
+      horizon,
+      [this](const TrajectoryState& s, int h) { return h == 1 ? PredictNext() : Step(s); },
+      &out);
   return out;
+}
+
+std::vector<Prediction> Learner::Rollout(int horizon) const {
+  std::vector<Prediction> out;
+  Rollout(horizon, &out);
+  return out;
+}
+
+void Learner::Rollout(int horizon, std::vector<Prediction>* out) const {
+  // the cached first step, when there is one, is what Propose(Start()) gives: memory and the
+  // state have not changed since it was made (Observe, Restart and SetParams drop it)
+  RollForward(
+      horizon,
+      [this](const TrajectoryState& s, int h) {
+        if (h == 1 && next_) return Choose(*next_);
+        bool searched = false, cut = false;
+        return Choose(Proposed(s, &searched, &cut));
+      },
+      out);
 }
 
 void Learner::Restart() {

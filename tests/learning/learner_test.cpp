@@ -414,6 +414,35 @@ TEST(Learner, IsDeterministic) {
   EXPECT_FALSE(a == c);
 }
 
+// the const rollout (for drawing the path ahead) gives what Predict gives and changes nothing:
+// not the search counters, not the cached prediction; with and without a cached first step
+TEST_P(Variants, RolloutIsPredictWithoutTheSideEffects) {
+  Learner L(Params());
+  EXPECT_TRUE(L.Rollout(10).empty());
+  const auto loop = Loop(40.0, 0.002, 5);
+  int compared = 0, matched = 0, counted = 0;
+  for (size_t k = 0; k < loop.size(); ++k) {
+    L.Observe(loop[k]);
+    if (k % 7 == 3) L.PredictNext();  // sometimes a cached first step
+    if (k % 5 != 0) continue;
+    const Learner before = L;
+    const std::vector<Prediction> r = L.Rollout(20);
+    ASSERT_TRUE(L == before) << k;
+    Learner copy = L;
+    const std::vector<Prediction> p = copy.Predict(20);
+    ASSERT_EQ(r.size(), 20u);
+    ASSERT_EQ(r, p) << k;
+    ++compared;
+    matched += r.back().matched ? 1 : 0;
+    // Predict itself does count its searches (so the comparison above means something)
+    counted += copy.stats().searches > L.stats().searches ? 1 : 0;
+  }
+  EXPECT_GT(compared, 50);
+  EXPECT_GT(matched, 0);  // memory was used along the rollouts
+  EXPECT_GT(counted, 0);
+  EXPECT_TRUE(L.Rollout(0).empty());
+}
+
 TEST(Learner, SetParamsRefusesStructuralChanges) {
   Learner L{LearnerParams()};
   const auto samples = Loop(20.0, 0.002, 13);

@@ -58,6 +58,11 @@ class Learner {
   /// Rolls predictions forward h = 1..horizon, searching memory at every step and learning
   /// nothing. Empty before the first sample.
   std::vector<Prediction> Predict(int horizon);
+  /// Exactly what Predict(horizon) would give now, changing nothing (no search counters, no
+  /// cached prediction): for drawing the path ahead from a const learner.
+  std::vector<Prediction> Rollout(int horizon) const;
+  /// The same into *out (cleared first; no allocation once it has the capacity).
+  void Rollout(int horizon, std::vector<Prediction>* out) const;
   /// One prediction step of eqs 6-7 (or extrapolation) from an arbitrary state.
   Prediction Step(const TrajectoryState& s);
 
@@ -104,6 +109,11 @@ class Learner {
     bool operator==(const Candidates&) const = default;
   };
   Candidates Propose(const TrajectoryState& s);
+  // Propose without counting: `searched` and `cut` say what the search did
+  Candidates Proposed(const TrajectoryState& s, bool* searched, bool* cut) const;
+  // the rollout of Predict and Rollout: step(s, h) gives the prediction h from state s
+  template <class StepFn>
+  void RollForward(int horizon, StepFn step, std::vector<Prediction>* out) const;
   Prediction Choose(const Candidates& c) const;
   Prediction Extrapolate(const TrajectoryState& s) const;
   Vec3 Capped(const Vec3& step) const;
