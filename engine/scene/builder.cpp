@@ -234,9 +234,10 @@ void SceneBuilder::AddPartner(const game::Session& s, const Eigen::Vector3d& han
   const double radius = const_cast<game::Session&>(s).Hand().Params().radius;
   f->solids.push_back(Sphere(hand_W, radius, palette_.partner));
 
-  // the body stands behind its face and shoulders, away from the robot (forward is the
-  // robot's way toward the partner); the shoulders' midline passes through the face
-  const Eigen::Vector3d forward = s.Controller().Forward().normalized();
+  // the body stands behind its face and shoulders, away from the robot along W's z (forward,
+  // toward the partner: the partner faces the robot whichever way the palm is turned); the
+  // shoulders' midline passes through the face
+  const Eigen::Vector3d forward = Eigen::Vector3d::UnitZ();
   const double half_width = std::max(0.12, std::abs(stance.shoulder.x() - stance.face.x()));
   const double torso_height = 0.5, torso_depth = 0.2;
   Solid torso;

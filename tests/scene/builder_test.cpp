@@ -186,6 +186,14 @@ TEST_F(BuilderTest, ThePartnersHandAndArm) {
   EXPECT_NEAR(upper.scale.z(), builder_.marks().upper_arm, 1e-9);
   EXPECT_NEAR(fore.scale.z(), builder_.marks().forearm, 1e-9);
   EXPECT_LT(End(upper, +1).y(), 0.5 * (stance.shoulder.y() + session_->Hand().Position().y()));
+  // the body behind the face (away from the robot), the head on top of it
+  const Solid &torso = f.solids[1], &head = f.solids[2];
+  EXPECT_EQ(torso.shape, Primitive::kBox);
+  EXPECT_EQ(head.shape, Primitive::kSphere);
+  EXPECT_GT(torso.X_WS.translation().z(), stance.face.z());
+  EXPECT_GT(head.X_WS.translation().z(), stance.face.z());
+  EXPECT_GT(head.X_WS.translation().y(), torso.X_WS.translation().y() + 0.5 * torso.scale.y());
+  EXPECT_NEAR(torso.X_WS.translation().x(), stance.face.x(), 1e-9);
 }
 
 TEST(PartnerArm, BendsDownAndOutOrReachesStraight) {
@@ -397,6 +405,9 @@ TEST_F(BuilderTest, AMemoryAloneDrawsItsCloudAndCube) {
   EXPECT_EQ(f.prototypes.points.size(), l.memory().Size());
   EXPECT_TRUE(f.solids.empty());
   EXPECT_EQ(f.lines.size(), 2u);  // the cube and the floor
+  SceneFrame g;
+  builder_.FillMemory(l, &g);
+  EXPECT_TRUE(Same(f, g));
   EXPECT_FALSE(f.has_partner);
   EXPECT_FALSE(f.frozen);
   SceneOptions o = Nothing();

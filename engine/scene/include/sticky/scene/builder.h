@@ -4,9 +4,11 @@
 // frame is refilled in place: once its vectors have grown, filling allocates nothing.
 //
 // Order of a frame's solids (the tests and the renderer's tint rely on it): the robot's
-// shapes first, in Shapes() order, then the partner, the contact, the knots and the
-// suggested point. The cloud's points follow the memory's heap array (PrototypeMemory::
-// HeapArray()), one per live prototype.
+// shapes first, in Shapes() order; then the partner (hand, torso, head, upper arm, forearm),
+// the contact (marker, arrow shaft, arrow head), the knots and the suggested point. Lines:
+// the knots' polyline, the gaze rays (left eye, right eye), the predicted path, the workspace
+// cube, the floor grid, each when shown. The cloud's points follow the memory's heap array
+// (PrototypeMemory::HeapArray()), one per live prototype.
 #pragma once
 
 #include <vector>
@@ -84,6 +86,8 @@ class SceneBuilder {
   /// A memory with no game (a learner loaded from a file): the prototype cloud, the workspace
   /// cube and the floor grid, as the options say; nothing else.
   void FillMemory(const learning::Learner& l, const SceneOptions& o, SceneFrame* f);
+  /// The same with every switch on: the cloud, the cube and the floor.
+  void FillMemory(const learning::Learner& l, SceneFrame* f) { FillMemory(l, SceneOptions{}, f); }
 
   const std::vector<LinkShape>& Shapes() const { return shapes_; }
   /// The floor grid's height (W y): the lowest point of the root link's shapes.
