@@ -1,0 +1,430 @@
+#include "sticky/render/renderer.h"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "gl_util.h"
+#include "meshes.h"
+#include "sticky/render/shaders.h"
+#include "text.h"
+
+namespace sticky::render {
+namespace {
+
+using internal::OverlayVertex;
+using internal::Program;
+
+// a solid with alpha at or above this is opaque (drawn first, writing depth)
+constexpr float kOpaqueAlpha = 0.999f;
+// the frozen banner: a red band across the top, its height a share of the image's
+constexpr float kBannerShare = 0.09f;
+constexpr float kBannerMinPx = 24.0f;
+const scene::Colour kBannerColour{0.78f, 0.08f, 0.08f, 0.88f};
+
+struct LineVertex {
+  float x, y, z, r, g, b, a, width;
+};
+
+void* Offset(size_t bytes) { return reinterpret_cast<void*>(bytes); }
+
+void AppendLine(const scene::Polyline& line, std::vector<LineVertex>* out) {
+  const auto& c = line.colour;
+  auto put = [&](const Eigen::Vector3f& p) {
+    out->push_back({p.x(), p.y(), p.z(), c.x(), c.y(), c.z(), c.w(), line.width_px});
+  };
+  const size_t n = line.points.size();
+  if (line.segments) {
+    for (size_t i = 0; i + 1 < n; i += 2) {
+      put(line.points[i]);
+      put(line.points[i + 1]);
+    }
+  } else {
+    for (size_t i = 0; i + 1 < n; ++i) {
+      put(line.points[i]);
+      put(line.points[i + 1]);
+    }
+  }
+}
+
+// a 2D segment as a quad width_px across
+void AppendLine2D(const scene::Line2D& line, std::vector<OverlayVertex>* out) {
+  Eigen::Vector2f d = line.b - line.a;
+  const float len = d.norm();
+  d = len > 1e-6f ? Eigen::Vector2f(d / len) : Eigen::Vector2f(1.0f, 0.0f);
+  const Eigen::Vector2f n = 0.5f * std::max(line.width_px, 1.0f) * Eigen::Vector2f(-d.y(), d.x());
+  const auto& c = line.colour;
+  auto v = [&](const Eigen::Vector2f& p) {
+    return OverlayVertex{p.x(), p.y(), -1, -1, c.x(), c.y(), c.z(), c.w()};
+  };
+  const OverlayVertex a0 = v(line.a - n), a1 = v(line.a + n), b0 = v(line.b - n),
+                      b1 = v(line.b + n);
+  out->insert(out->end(), {a0, b0, b1, a0, b1, a1});
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  Program mesh{"mesh", shaders::kMeshVert, shaders::kMeshFrag};
+  Program line{"line", shaders::kLineVert, shaders::kFlatFrag, shaders::kLineGeom};
+  Program points{"points", shaders::kPointsVert, shaders::kPointsFrag};
+  Program ticks{"ticks", shaders::kTicksVert, shaders::kFlatFrag};
+  Program overlay{"overlay", shaders::kOverlayVert, shaders::kOverlayFrag};
+  internal::Font font;
+
+  // the four unit meshes in one buffer: where each starts and how many vertices it has
+  GLuint mesh_vao = 0, mesh_vbo = 0;
+  std::array<GLint, 4> mesh_first{}, mesh_count{};
+  GLuint line_vao = 0, line_vbo = 0;
+  GLuint point_vao = 0, tick_vao = 0, corner_vbo = 0, cloud_vbo = 0;
+  GLuint overlay_vao = 0, overlay_vbo = 0;
+
+  // uniform locations
+  GLint mesh_model_view, mesh_projection, mesh_normal, mesh_colour, mesh_light, mesh_ortho;
+  GLint line_vp, line_viewport;
+  GLint points_vp, points_viewport, points_size;
+  GLint ticks_vp, ticks_scale;
+  GLint overlay_viewport, overlay_font;
+
+  // scratch kept between frames so a steady scene allocates nothing
+  std::vector<LineVertex> line_vertices;
+  std::vector<OverlayVertex> overlay_vertices;
+  std::vector<const scene::Solid*> blended;
+
+  Impl();
+  ~Impl();
+  void DrawOverlayVertices(int width, int height, int* draw_calls);
+};
+
+Renderer::Impl::Impl() {
+  mesh_model_view = mesh.Uniform("u_model_view");
+  mesh_projection = mesh.Uniform("u_projection");
+  mesh_normal = mesh.Uniform("u_normal_matrix");
+  mesh_colour = mesh.Uniform("u_colour");
+  mesh_light = mesh.Uniform("u_light_dir");
+  mesh_ortho = mesh.Uniform("u_orthographic");
+  line_vp = line.Uniform("u_view_projection");
+  line_viewport = line.Uniform("u_viewport");
+  points_vp = points.Uniform("u_view_projection");
+  points_viewport = points.Uniform("u_viewport");
+  points_size = points.Uniform("u_size_px");
+  ticks_vp = ticks.Uniform("u_view_projection");
+  ticks_scale = ticks.Uniform("u_tick_scale");
+  overlay_viewport = overlay.Uniform("u_viewport");
+  overlay_font = overlay.Uniform("u_font");
+
+  // meshes: position at 0, normal at 1
+  std::vector<float> all;
+  for (int s = 0; s < 4; ++s) {
+    const std::vector<float> m = internal::UnitMesh(static_cast<scene::Primitive>(s));
+    mesh_first[s] = static_cast<GLint>(all.size() / 6);
+    mesh_count[s] = static_cast<GLint>(m.size() / 6);
+    all.insert(all.end(), m.begin(), m.end());
+  }
+  glGenVertexArrays(1, &mesh_vao);
+  glGenBuffers(1, &mesh_vbo);
+  glBindVertexArray(mesh_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(float)),
+               all.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), Offset(0));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), Offset(3 * sizeof(float)));
+
+  // lines: position, colour, width
+  glGenVertexArrays(1, &line_vao);
+  glGenBuffers(1, &line_vbo);
+  glBindVertexArray(line_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), Offset(0));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(LineVertex), Offset(3 * sizeof(float)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(LineVertex), Offset(7 * sizeof(float)));
+
+  // the cloud: the points as they are in scene::CloudPoint, one instance each
+  const scene::CloudPoint probe;
+  const auto base = reinterpret_cast<const char*>(&probe);
+  const size_t off_p = static_cast<size_t>(reinterpret_cast<const char*>(&probe.p) - base);
+  const size_t off_v = static_cast<size_t>(reinterpret_cast<const char*>(&probe.v) - base);
+  const size_t off_rgba = static_cast<size_t>(reinterpret_cast<const char*>(&probe.rgba) - base);
+  const auto stride = static_cast<GLsizei>(sizeof(scene::CloudPoint));
+  const float corners[8] = {-1, -1, 1, -1, -1, 1, 1, 1};
+  glGenBuffers(1, &corner_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, corner_vbo);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(corners), corners, GL_STATIC_DRAW);
+  glGenBuffers(1, &cloud_vbo);
+  glGenVertexArrays(1, &point_vao);
+  glGenVertexArrays(1, &tick_vao);
+  for (GLuint vao : {point_vao, tick_vao}) {
+    glBindVertexArray(vao);
+    if (vao == point_vao) {
+      glBindBuffer(GL_ARRAY_BUFFER, corner_vbo);
+      glEnableVertexAttribArray(0);
+      glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), Offset(0));
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, cloud_vbo);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_p));
+    glVertexAttribDivisor(1, 1);
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, Offset(off_rgba));
+    glVertexAttribDivisor(2, 1);
+    if (vao == tick_vao) {
+      glEnableVertexAttribArray(3);
+      glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_v));
+      glVertexAttribDivisor(3, 1);
+    }
+  }
+
+  // overlays: pixels, uv, colour
+  glGenVertexArrays(1, &overlay_vao);
+  glGenBuffers(1, &overlay_vbo);
+  glBindVertexArray(overlay_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex), Offset(0));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex),
+                        Offset(2 * sizeof(float)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex),
+                        Offset(4 * sizeof(float)));
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+
+  const std::string errors = internal::TakeGlErrors();
+  if (!errors.empty()) throw RenderError("GL: setting up the renderer failed (" + errors + ")");
+}
+
+Renderer::Impl::~Impl() {
+  const GLuint vaos[] = {mesh_vao, line_vao, point_vao, tick_vao, overlay_vao};
+  const GLuint vbos[] = {mesh_vbo, line_vbo, corner_vbo, cloud_vbo, overlay_vbo};
+  glDeleteVertexArrays(5, vaos);
+  glDeleteBuffers(5, vbos);
+}
+
+void Renderer::Impl::DrawOverlayVertices(int width, int height, int* draw_calls) {
+  if (overlay_vertices.empty()) return;
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  overlay.Use();
+  glUniform2f(overlay_viewport, static_cast<float>(width), static_cast<float>(height));
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, font.Texture());
+  glUniform1i(overlay_font, 0);
+  glBindVertexArray(overlay_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
+  glBufferData(GL_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(overlay_vertices.size() * sizeof(OverlayVertex)),
+               overlay_vertices.data(), GL_STREAM_DRAW);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(overlay_vertices.size()));
+  ++*draw_calls;
+  glBindVertexArray(0);
+}
+
+Renderer::Renderer(const RenderStyle& style) : style_(style) {
+  // with no current context glGetString gives nothing (and most other calls would crash)
+  if (glGetString(GL_VERSION) == nullptr) {
+    throw RenderError(
+        "GL: no current OpenGL context (create an EglContext or a window's context first)");
+  }
+  if (epoxy_gl_version() < 33) {
+    throw RenderError("GL: the context is OpenGL " + std::to_string(epoxy_gl_version() / 10) +
+                      "." + std::to_string(epoxy_gl_version() % 10) +
+                      ", the renderer needs 3.3 core (Mesa's llvmpipe gives 4.5)");
+  }
+  impl_ = std::make_unique<Impl>();
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera, int width,
+                    int height) {
+  if (width <= 0 || height <= 0) {
+    throw RenderError("Renderer::Draw: the viewport is " + std::to_string(width) + " x " +
+                      std::to_string(height) + " pixels; it needs at least 1 x 1");
+  }
+  Impl& r = *impl_;
+  stats_ = DrawStats{};
+  const float w = static_cast<float>(width), h = static_cast<float>(height);
+
+  glViewport(0, 0, width, height);
+  const scene::Colour& bg = style_.background;
+  glClearColor(bg.x(), bg.y(), bg.z(), bg.w());
+  glDepthMask(GL_TRUE);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+
+  const Eigen::Matrix4f view = camera.View();
+  const Eigen::Matrix4f projection = camera.Projection(static_cast<double>(width) / height);
+  const Eigen::Matrix4f view_projection = projection * view;
+  Eigen::Vector3f light = style_.light_dir_eye;
+  light = light.norm() > 1e-6f ? Eigen::Vector3f(light.normalized()) : Eigen::Vector3f::UnitZ();
+
+  // solids: one draw each (a few dozen a frame), the mesh chosen by its range in one buffer
+  r.mesh.Use();
+  glUniformMatrix4fv(r.mesh_projection, 1, GL_FALSE, projection.data());
+  glUniform3fv(r.mesh_light, 1, light.data());
+  glUniform1i(r.mesh_ortho, camera.orthographic ? 1 : 0);
+  glBindVertexArray(r.mesh_vao);
+  auto draw_solid = [&](const scene::Solid& s) {
+    Eigen::Matrix4d model = s.X_WS.matrix();
+    model.topLeftCorner<3, 3>() *= s.scale.asDiagonal();
+    const Eigen::Matrix4f model_view = view * model.cast<float>();
+    const Eigen::Matrix3f linear = model_view.topLeftCorner<3, 3>();
+    // a solid flattened to nothing has no normals and shows nothing
+    if (std::abs(linear.determinant()) < 1e-15f) return;
+    const Eigen::Matrix3f normal = linear.inverse().transpose();
+    glUniformMatrix4fv(r.mesh_model_view, 1, GL_FALSE, model_view.data());
+    glUniformMatrix3fv(r.mesh_normal, 1, GL_FALSE, normal.data());
+    glUniform4fv(r.mesh_colour, 1, s.colour.data());
+    const auto k = static_cast<size_t>(s.shape);
+    glDrawArrays(GL_TRIANGLES, r.mesh_first[k], r.mesh_count[k]);
+    ++stats_.draw_calls;
+    ++stats_.solids;
+  };
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glDisable(GL_BLEND);
+  r.blended.clear();
+  for (const scene::Solid& s : frame.solids) {
+    if (s.colour.w() >= kOpaqueAlpha) {
+      draw_solid(s);
+    } else {
+      r.blended.push_back(&s);
+    }
+  }
+
+  // lines: widened by the geometry shader, so no culling; blended for their alpha
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  r.line_vertices.clear();
+  for (const scene::Polyline& l : frame.lines) {
+    if (!l.on_top) AppendLine(l, &r.line_vertices);
+  }
+  const size_t depth_tested = r.line_vertices.size();
+  for (const scene::Polyline& l : frame.lines) {
+    if (l.on_top) AppendLine(l, &r.line_vertices);
+  }
+  if (!r.line_vertices.empty()) {
+    r.line.Use();
+    glUniformMatrix4fv(r.line_vp, 1, GL_FALSE, view_projection.data());
+    glUniform2f(r.line_viewport, w, h);
+    glBindVertexArray(r.line_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, r.line_vbo);
+    glBufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(r.line_vertices.size() * sizeof(LineVertex)),
+                 r.line_vertices.data(), GL_STREAM_DRAW);
+    if (depth_tested > 0) {
+      glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(depth_tested));
+      ++stats_.draw_calls;
+    }
+    if (r.line_vertices.size() > depth_tested) {
+      glDisable(GL_DEPTH_TEST);
+      glDrawArrays(GL_LINES, static_cast<GLint>(depth_tested),
+                   static_cast<GLsizei>(r.line_vertices.size() - depth_tested));
+      glEnable(GL_DEPTH_TEST);
+      ++stats_.draw_calls;
+    }
+    stats_.line_vertices = static_cast<int>(r.line_vertices.size());
+  }
+
+  // the cloud: the points uploaded as they are, one instanced draw for the sprites and one
+  // for the ticks, however many there are
+  const scene::PointCloud& cloud = frame.prototypes;
+  if (!cloud.points.empty()) {
+    const auto n = static_cast<GLsizei>(cloud.points.size());
+    glBindBuffer(GL_ARRAY_BUFFER, r.cloud_vbo);
+    glBufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(cloud.points.size() * sizeof(scene::CloudPoint)),
+                 cloud.points.data(), GL_STREAM_DRAW);
+    if (cloud.ticks) {
+      r.ticks.Use();
+      glUniformMatrix4fv(r.ticks_vp, 1, GL_FALSE, view_projection.data());
+      glUniform1f(r.ticks_scale, cloud.tick_scale);
+      glBindVertexArray(r.tick_vao);
+      glDrawArraysInstanced(GL_LINES, 0, 2, n);
+      ++stats_.draw_calls;
+    }
+    r.points.Use();
+    glUniformMatrix4fv(r.points_vp, 1, GL_FALSE, view_projection.data());
+    glUniform2f(r.points_viewport, w, h);
+    glUniform1f(r.points_size, std::max(cloud.size_px, 1.0f));
+    glBindVertexArray(r.point_vao);
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n);
+    ++stats_.draw_calls;
+    stats_.points = static_cast<int>(n);
+  }
+
+  // see-through solids last, farthest first, testing depth but not writing it
+  if (!r.blended.empty()) {
+    auto depth = [&](const scene::Solid* s) {
+      const Eigen::Vector4f p(static_cast<float>(s->X_WS.translation().x()),
+                              static_cast<float>(s->X_WS.translation().y()),
+                              static_cast<float>(s->X_WS.translation().z()), 1.0f);
+      return (view * p).z();
+    };
+    std::stable_sort(r.blended.begin(), r.blended.end(),
+                     [&](const scene::Solid* a, const scene::Solid* b) {
+                       return depth(a) < depth(b);
+                     });
+    r.mesh.Use();
+    glBindVertexArray(r.mesh_vao);
+    glEnable(GL_CULL_FACE);
+    glDepthMask(GL_FALSE);
+    for (const scene::Solid* s : r.blended) draw_solid(*s);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_CULL_FACE);
+  }
+  glBindVertexArray(0);
+
+  if (frame.frozen) {
+    const float band = std::max(kBannerMinPx, kBannerShare * h);
+    r.overlay_vertices.clear();
+    internal::AppendRect({0.0f, 0.0f}, {w, band}, kBannerColour, &r.overlay_vertices);
+    scene::Text2D text;
+    text.text = frame.banner.empty() ? std::string("FROZEN") : frame.banner;
+    text.at = {0.5f * w, 0.5f * band};
+    text.align = 0.5f;
+    text.height_px = std::round(0.6f * band);
+    // a long banner shrinks to fit the width
+    const float text_w = r.font.Width(text.text, text.height_px);
+    if (text_w > 0.96f * w) text.height_px *= 0.96f * w / text_w;
+    text.colour = {1.0f, 1.0f, 1.0f, 1.0f};
+    r.font.Append(text, &r.overlay_vertices);
+    r.DrawOverlayVertices(width, height, &stats_.draw_calls);
+    glEnable(GL_DEPTH_TEST);
+  }
+}
+
+void Renderer::DrawOverlay(const scene::Overlay& overlay, int width, int height) {
+  if (width <= 0 || height <= 0) {
+    throw RenderError("Renderer::DrawOverlay: the viewport is " + std::to_string(width) +
+                      " x " + std::to_string(height) + " pixels; it needs at least 1 x 1");
+  }
+  Impl& r = *impl_;
+  glViewport(0, 0, width, height);
+  r.overlay_vertices.clear();
+  for (const scene::Rect2D& rect : overlay.rects) {
+    internal::AppendRect(rect.min, rect.max, rect.colour, &r.overlay_vertices);
+  }
+  for (const scene::Line2D& line : overlay.lines) AppendLine2D(line, &r.overlay_vertices);
+  for (const scene::Text2D& text : overlay.texts) r.font.Append(text, &r.overlay_vertices);
+  int calls = 0;
+  r.DrawOverlayVertices(width, height, &calls);
+  stats_.draw_calls += calls;
+}
+
+}  // namespace sticky::render
