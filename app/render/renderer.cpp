@@ -72,8 +72,8 @@ void AppendLine2D(const scene::Line2D& line, std::vector<OverlayVertex>* out) {
 struct Renderer::Impl {
   Program mesh{"mesh", shaders::kMeshVert, shaders::kMeshFrag};
   Program line{"line", shaders::kLineVert, shaders::kFlatFrag, shaders::kLineGeom};
-  Program points{"points", shaders::kPointsVert, shaders::kPointsFrag};
-  Program ticks{"ticks", shaders::kTicksVert, shaders::kFlatFrag};
+  Program cloud{"cloud", shaders::kCloudVert, shaders::kCloudFrag};
+  Program ticks{"ticks", shaders::kCloudVert, shaders::kFlatFrag, shaders::kCloudGeom};
   Program overlay{"overlay", shaders::kOverlayVert, shaders::kOverlayFrag};
   internal::Font font;
 
@@ -81,14 +81,13 @@ struct Renderer::Impl {
   GLuint mesh_vao = 0, mesh_vbo = 0;
   std::array<GLint, 4> mesh_first{}, mesh_count{};
   GLuint line_vao = 0, line_vbo = 0;
-  GLuint point_vao = 0, tick_vao = 0, corner_vbo = 0, cloud_vbo = 0;
+  GLuint cloud_vao = 0, cloud_vbo = 0;
   GLuint overlay_vao = 0, overlay_vbo = 0;
 
   // uniform locations
   GLint mesh_model_view, mesh_projection, mesh_normal, mesh_colour, mesh_light, mesh_ortho;
   GLint line_vp, line_viewport;
-  GLint points_vp, points_viewport, points_size;
-  GLint ticks_vp, ticks_scale;
+  GLint cloud_vp, cloud_size, ticks_vp, ticks_scale;
   GLint overlay_viewport, overlay_font;
 
   // scratch kept between frames so a steady scene allocates nothing
@@ -110,9 +109,8 @@ Renderer::Impl::Impl() {
   mesh_ortho = mesh.Uniform("u_orthographic");
   line_vp = line.Uniform("u_view_projection");
   line_viewport = line.Uniform("u_viewport");
-  points_vp = points.Uniform("u_view_projection");
-  points_viewport = points.Uniform("u_viewport");
-  points_size = points.Uniform("u_size_px");
+  cloud_vp = cloud.Uniform("u_view_projection");
+  cloud_size = cloud.Uniform("u_size_px");
   ticks_vp = ticks.Uniform("u_view_projection");
   ticks_scale = ticks.Uniform("u_tick_scale");
   overlay_viewport = overlay.Uniform("u_viewport");
@@ -149,40 +147,23 @@ Renderer::Impl::Impl() {
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(LineVertex), Offset(7 * sizeof(float)));
 
-  // the cloud: the points as they are in scene::CloudPoint, one instance each
+  // the cloud: the points as they are in scene::CloudPoint, one vertex each
   const scene::CloudPoint probe;
   const auto base = reinterpret_cast<const char*>(&probe);
   const size_t off_p = static_cast<size_t>(reinterpret_cast<const char*>(&probe.p) - base);
   const size_t off_v = static_cast<size_t>(reinterpret_cast<const char*>(&probe.v) - base);
   const size_t off_rgba = static_cast<size_t>(reinterpret_cast<const char*>(&probe.rgba) - base);
   const auto stride = static_cast<GLsizei>(sizeof(scene::CloudPoint));
-  const float corners[8] = {-1, -1, 1, -1, -1, 1, 1, 1};
-  glGenBuffers(1, &corner_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, corner_vbo);
-  glBufferData(GL_ARRAY_BUFFER, sizeof(corners), corners, GL_STATIC_DRAW);
+  glGenVertexArrays(1, &cloud_vao);
   glGenBuffers(1, &cloud_vbo);
-  glGenVertexArrays(1, &point_vao);
-  glGenVertexArrays(1, &tick_vao);
-  for (GLuint vao : {point_vao, tick_vao}) {
-    glBindVertexArray(vao);
-    if (vao == point_vao) {
-      glBindBuffer(GL_ARRAY_BUFFER, corner_vbo);
-      glEnableVertexAttribArray(0);
-      glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), Offset(0));
-    }
-    glBindBuffer(GL_ARRAY_BUFFER, cloud_vbo);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_p));
-    glVertexAttribDivisor(1, 1);
-    glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, Offset(off_rgba));
-    glVertexAttribDivisor(2, 1);
-    if (vao == tick_vao) {
-      glEnableVertexAttribArray(3);
-      glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_v));
-      glVertexAttribDivisor(3, 1);
-    }
-  }
+  glBindVertexArray(cloud_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, cloud_vbo);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_p));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, Offset(off_rgba));
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_v));
 
   // overlays: pixels, uv, colour
   glGenVertexArrays(1, &overlay_vao);
@@ -205,10 +186,10 @@ Renderer::Impl::Impl() {
 }
 
 Renderer::Impl::~Impl() {
-  const GLuint vaos[] = {mesh_vao, line_vao, point_vao, tick_vao, overlay_vao};
-  const GLuint vbos[] = {mesh_vbo, line_vbo, corner_vbo, cloud_vbo, overlay_vbo};
-  glDeleteVertexArrays(5, vaos);
-  glDeleteBuffers(5, vbos);
+  const GLuint vaos[] = {mesh_vao, line_vao, cloud_vao, overlay_vao};
+  const GLuint vbos[] = {mesh_vbo, line_vbo, cloud_vbo, overlay_vbo};
+  glDeleteVertexArrays(4, vaos);
+  glDeleteBuffers(4, vbos);
 }
 
 void Renderer::Impl::DrawOverlayVertices(int width, int height, int* draw_calls) {
@@ -307,7 +288,8 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     }
   }
 
-  // lines: widened by the geometry shader, so no culling; blended for their alpha
+  // lines: widened by the geometry shader, so no culling; blended for their alpha. All are
+  // uploaded now, the ones on top drawn last
   glDisable(GL_CULL_FACE);
   glEnable(GL_BLEND);
   r.line_vertices.clear();
@@ -320,6 +302,7 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   }
   if (!r.line_vertices.empty()) {
     r.line.Use();
+    // set for the lines on top too, drawn later with this program
     glUniformMatrix4fv(r.line_vp, 1, GL_FALSE, view_projection.data());
     glUniform2f(r.line_viewport, w, h);
     glBindVertexArray(r.line_vao);
@@ -331,21 +314,17 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
       glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(depth_tested));
       ++stats_.draw_calls;
     }
-    if (r.line_vertices.size() > depth_tested) {
-      glDisable(GL_DEPTH_TEST);
-      glDrawArrays(GL_LINES, static_cast<GLint>(depth_tested),
-                   static_cast<GLsizei>(r.line_vertices.size() - depth_tested));
-      glEnable(GL_DEPTH_TEST);
-      ++stats_.draw_calls;
-    }
     stats_.line_vertices = static_cast<int>(r.line_vertices.size());
   }
 
-  // the cloud: the points uploaded as they are, one instanced draw for the sprites and one
-  // for the ticks, however many there are
+  // the cloud: the points uploaded as they are and drawn as GL_POINTS, one draw for the
+  // ticks (a geometry shader makes each a line) and one for the round sprites, however many
+  // there are (instancing a quad a point cost several times this on llvmpipe, which pays
+  // per instance)
   const scene::PointCloud& cloud = frame.prototypes;
   if (!cloud.points.empty()) {
     const auto n = static_cast<GLsizei>(cloud.points.size());
+    glBindVertexArray(r.cloud_vao);
     glBindBuffer(GL_ARRAY_BUFFER, r.cloud_vbo);
     glBufferData(GL_ARRAY_BUFFER,
                  static_cast<GLsizeiptr>(cloud.points.size() * sizeof(scene::CloudPoint)),
@@ -354,16 +333,15 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
       r.ticks.Use();
       glUniformMatrix4fv(r.ticks_vp, 1, GL_FALSE, view_projection.data());
       glUniform1f(r.ticks_scale, cloud.tick_scale);
-      glBindVertexArray(r.tick_vao);
-      glDrawArraysInstanced(GL_LINES, 0, 2, n);
+      glDrawArrays(GL_POINTS, 0, n);
       ++stats_.draw_calls;
     }
-    r.points.Use();
-    glUniformMatrix4fv(r.points_vp, 1, GL_FALSE, view_projection.data());
-    glUniform2f(r.points_viewport, w, h);
-    glUniform1f(r.points_size, std::max(cloud.size_px, 1.0f));
-    glBindVertexArray(r.point_vao);
-    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n);
+    r.cloud.Use();
+    glUniformMatrix4fv(r.cloud_vp, 1, GL_FALSE, view_projection.data());
+    glUniform1f(r.cloud_size, std::max(cloud.size_px, 1.0f));
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    glDrawArrays(GL_POINTS, 0, n);
+    glDisable(GL_PROGRAM_POINT_SIZE);
     ++stats_.draw_calls;
     stats_.points = static_cast<int>(n);
   }
@@ -387,6 +365,16 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     for (const scene::Solid* s : r.blended) draw_solid(*s);
     glDepthMask(GL_TRUE);
     glDisable(GL_CULL_FACE);
+  }
+  // lines on top (the gaze ray through the head) over everything in the scene
+  if (r.line_vertices.size() > depth_tested) {
+    r.line.Use();
+    glBindVertexArray(r.line_vao);
+    glDisable(GL_DEPTH_TEST);
+    glDrawArrays(GL_LINES, static_cast<GLint>(depth_tested),
+                 static_cast<GLsizei>(r.line_vertices.size() - depth_tested));
+    glEnable(GL_DEPTH_TEST);
+    ++stats_.draw_calls;
   }
   glBindVertexArray(0);
 

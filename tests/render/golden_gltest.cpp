@@ -1,0 +1,134 @@
+// The test scene against a committed picture (tests/data/golden), and a moved solid changing
+// the picture only where it was and is.
+#include <cstdlib>
+#include <iostream>
+
+#include "gl_test_util.h"
+#include "test_scenes.h"
+
+namespace sticky::render {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::GlTest;
+
+constexpr int kWidth = 320, kHeight = 240;
+// tolerances: the same Mesa draws the same pixels, another version may move a few edges
+constexpr int kMaxChannelDifference = 96;
+constexpr double kMeanChannelDifference = 0.6;
+
+fs::path GoldenPath(const std::string& name) {
+  return fs::path(STICKY_SOURCE_DIR) / "tests" / "data" / "golden" / (name + ".png");
+}
+
+bool UpdateGoldens() {
+  const char* v = std::getenv("STICKY_UPDATE_GOLDENS");
+  return v != nullptr && std::string(v) == "1";
+}
+
+// Compares with the golden (or rewrites it when asked); on a mismatch leaves the actual
+// picture and the difference in the build folder and says where.
+void ExpectMatchesGolden(const std::string& name, const Image& actual) {
+  const fs::path golden = GoldenPath(name);
+  if (UpdateGoldens()) {
+    WritePng(golden.string(), actual);
+    std::cout << "updated " << golden << "\n";
+    return;
+  }
+  ASSERT_TRUE(fs::exists(golden)) << golden
+                                  << " is missing: run with STICKY_UPDATE_GOLDENS=1 to make it";
+  const Image expected = ReadPng(golden.string());
+  ASSERT_EQ(expected.width, actual.width);
+  ASSERT_EQ(expected.height, actual.height);
+  const testing::Difference d = testing::Compare(expected, actual);
+  std::cout << name << ": max channel difference " << d.max << ", mean " << d.mean << "\n";
+  if (d.max > kMaxChannelDifference || d.mean > kMeanChannelDifference) {
+    const fs::path actual_path = testing::OutputDir() / (name + "_actual.png");
+    const fs::path diff_path = testing::OutputDir() / (name + "_diff.png");
+    WritePng(actual_path.string(), actual);
+    WritePng(diff_path.string(), d.image);
+    ADD_FAILURE() << name << " differs from " << golden << ": max " << d.max << " (tolerance "
+                  << kMaxChannelDifference << "), mean " << d.mean << " (tolerance "
+                  << kMeanChannelDifference << ")\n  actual: " << actual_path
+                  << "\n  difference: " << diff_path
+                  << "\n  (STICKY_UPDATE_GOLDENS=1 rewrites the golden if the change is meant)";
+  }
+}
+
+struct Box2 {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  bool Empty() const { return x1 < x0; }
+  void Add(int x, int y) {
+    x0 = std::min(x0, x);
+    y0 = std::min(y0, y);
+    x1 = std::max(x1, x);
+    y1 = std::max(y1, y);
+  }
+};
+
+// the pixels a box solid covers: its corners projected (a box's outline is their hull)
+void AddProjectedBox(const scene::Solid& s, const scene::Camera& camera, Box2* box) {
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d corner(i & 1 ? 0.5 : -0.5, i & 2 ? 0.5 : -0.5, i & 4 ? 0.5 : -0.5);
+    Eigen::Vector3d px;
+    ASSERT_TRUE(camera.Project(s.X_WS * corner.cwiseProduct(s.scale), kWidth, kHeight, &px));
+    box->Add(static_cast<int>(std::floor(px.x())), static_cast<int>(std::floor(px.y())));
+  }
+}
+
+using GoldenTest = GlTest;
+
+TEST_F(GoldenTest, SceneMatchesGolden) {
+  const scene::SceneFrame frame = testing::TestScene();
+  const Image image = Render(frame, testing::TestCamera(), kWidth, kHeight);
+  WritePng((testing::OutputDir() / "scene.png").string(), image);
+  const DrawStats& stats = SharedRenderer().Stats();
+  EXPECT_EQ(stats.solids, 5);
+  EXPECT_EQ(stats.points, 300);
+  EXPECT_EQ(stats.line_vertices, 2 * 60 + 2);
+  ExpectMatchesGolden("scene", image);
+}
+
+TEST_F(GoldenTest, FrozenSceneMatchesGolden) {
+  scene::SceneFrame frame = testing::TestScene();
+  frame.frozen = true;
+  frame.banner = "FROZEN: hand_speed 0.61 m/s > 0.6";
+  const Image image = Render(frame, testing::TestCamera(), kWidth, kHeight);
+  WritePng((testing::OutputDir() / "scene_frozen.png").string(), image);
+  ExpectMatchesGolden("scene_frozen", image);
+}
+
+TEST_F(GoldenTest, MovingOneSolidChangesOnlyWhereItWasAndIs) {
+  const scene::Camera camera = testing::TestCamera();
+  const scene::SceneFrame before = testing::TestScene();
+  scene::SceneFrame after = before;
+  after.solids[0].X_WS.translation() += Eigen::Vector3d(-0.06, 0.1, 0.0);
+  const Image a = Render(before, camera, kWidth, kHeight);
+  const Image b = Render(after, camera, kWidth, kHeight);
+  WritePng((testing::OutputDir() / "scene_moved.png").string(), b);
+
+  Box2 changed;
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      const uint8_t* p = a.At(x, y);
+      if (testing::Distance(b.At(x, y), p[0], p[1], p[2]) > 4) changed.Add(x, y);
+    }
+  }
+  Box2 expected;
+  AddProjectedBox(before.solids[0], camera, &expected);
+  AddProjectedBox(after.solids[0], camera, &expected);
+  ASSERT_FALSE(changed.Empty()) << "moving the box changed nothing";
+  std::cout << "changed x " << changed.x0 << ".." << changed.x1 << ", y " << changed.y0
+            << ".." << changed.y1 << "; projected x " << expected.x0 << ".." << expected.x1
+            << ", y " << expected.y0 << ".." << expected.y1 << "\n";
+  // the changed pixels are the two outlines' bounding box, give or take the edge's
+  // antialiasing
+  constexpr int kSlack = 2;
+  EXPECT_NEAR(changed.x0, expected.x0, kSlack);
+  EXPECT_NEAR(changed.x1, expected.x1, kSlack);
+  EXPECT_NEAR(changed.y0, expected.y0, kSlack);
+  EXPECT_NEAR(changed.y1, expected.y1, kSlack);
+}
+
+}  // namespace
+}  // namespace sticky::render
