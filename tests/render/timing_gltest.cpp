@@ -30,7 +30,7 @@ TEST_F(TimingTest, DrawAt720pWith20000PointsAnd40Solids) {
   Renderer& renderer = SharedRenderer();
   const scene::Camera camera = testing::TestCamera();
   // the median Draw of `f` into `target`, after a warm-up
-  auto median_ms = [&](const scene::SceneFrame& f, OffscreenTarget& target) {
+  auto median_ms = [&](const scene::SceneFrame& f, OffscreenTarget& target, int frames) {
     auto once = [&] {
       const auto t0 = std::chrono::steady_clock::now();
       target.Bind();
@@ -41,12 +41,12 @@ TEST_F(TimingTest, DrawAt720pWith20000PointsAnd40Solids) {
     };
     for (int i = 0; i < 2; ++i) once();
     std::vector<double> ms;
-    for (int i = 0; i < 9; ++i) ms.push_back(once());
+    for (int i = 0; i < frames; ++i) ms.push_back(once());
     std::sort(ms.begin(), ms.end());
     return ms[ms.size() / 2];
   };
   OffscreenTarget target(kWidth, kHeight, 4);
-  const double full = median_ms(frame, target);
+  const double full = median_ms(frame, target, 9);
   const DrawStats stats = renderer.Stats();
   const auto t0 = std::chrono::steady_clock::now();
   const Image image = target.Read();
@@ -61,12 +61,12 @@ TEST_F(TimingTest, DrawAt720pWith20000PointsAnd40Solids) {
   scene::SceneFrame cloud_only = frame;
   cloud_only.solids.clear();
   cloud_only.lines.clear();
-  const double without_cloud = median_ms(no_cloud, target);
-  const double without_ticks = median_ms(no_ticks, target);
-  const double only_cloud = median_ms(cloud_only, target);
-  const double empty = median_ms(scene::SceneFrame{}, target);
+  const double without_cloud = median_ms(no_cloud, target, 5);
+  const double without_ticks = median_ms(no_ticks, target, 5);
+  const double only_cloud = median_ms(cloud_only, target, 5);
+  const double empty = median_ms(scene::SceneFrame{}, target, 5);
   OffscreenTarget single(kWidth, kHeight, 0);
-  const double full_single = median_ms(frame, single);
+  const double full_single = median_ms(frame, single, 5);
   std::cout << "Draw 1280x720 x4 MSAA, " << stats.solids << " solids, " << stats.points
             << " points, " << stats.draw_calls << " draw calls: median " << full
             << " ms; resolve + read " << read_ms << " ms\n"
