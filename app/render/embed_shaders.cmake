@@ -1,0 +1,21 @@
+# Writes a header holding each shader file's text as a constant, so the library needs no
+# shader path at run time. Run as: cmake -DOUT=<header> -DSHADERS="<a;b;...>" -P this-file
+set(body "// Generated from shaders/ by app/render/embed_shaders.cmake: do not edit.\n")
+string(APPEND body "#pragma once\n\nnamespace sticky::render::shaders {\n")
+foreach(file IN LISTS SHADERS)
+  get_filename_component(name "${file}" NAME)
+  # mesh.vert -> kMeshVert
+  string(REPLACE "." "_" ident "${name}")
+  string(REPLACE "_" ";" parts "${ident}")
+  set(ident "k")
+  foreach(part IN LISTS parts)
+    string(SUBSTRING "${part}" 0 1 first)
+    string(SUBSTRING "${part}" 1 -1 rest)
+    string(TOUPPER "${first}" first)
+    string(APPEND ident "${first}${rest}")
+  endforeach()
+  file(READ "${file}" text)
+  string(APPEND body "\n// ${name}\ninline constexpr const char ${ident}[] = R\"sticky_glsl(${text})sticky_glsl\";\n")
+endforeach()
+string(APPEND body "\n}  // namespace sticky::render::shaders\n")
+file(WRITE "${OUT}" "${body}")
