@@ -1,5 +1,6 @@
 #include "cli_common.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "sticky/control/params.h"
@@ -61,6 +62,29 @@ std::string ControlParamHelp() {
   return TableText<control::ControlParams>(
       "Controller parameters of play (--set NAME=VALUE, or a scenario's [set] table):",
       control::ControlParamTable());
+}
+
+CLI::Validator FiniteRange(double lo, double hi) {
+  std::ostringstream desc;
+  desc << "FLOAT in [" << lo << " - " << hi << "]";
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0.0;
+        size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return "\"" + text + "\" is not a number";
+        }
+        if (used != text.size() || !std::isfinite(v)) return "\"" + text + "\" is not a finite number";
+        if (v < lo || v > hi) {
+          std::ostringstream os;
+          os << "Value " << text << " not in range " << lo << " to " << hi;
+          return os.str();
+        }
+        return std::string();
+      },
+      desc.str());
 }
 
 }  // namespace sticky::app

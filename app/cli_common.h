@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "sticky/learning/params.h"
 
 namespace sticky::app {
@@ -22,6 +24,10 @@ learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::
 
 /// --set arguments split into (NAME, VALUE); throws UsageError for one without NAME=.
 std::vector<std::pair<std::string, std::string>> SplitSets(const std::vector<std::string>& sets);
+
+/// A number within [lo, hi]: CLI::Range lets "nan" through (every comparison with NaN is
+/// false), this does not, nor "inf".
+CLI::Validator FiniteRange(double lo, double hi);
 
 /// The learner's parameter table as text for --help.
 std::string ParamHelp();

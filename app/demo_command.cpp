@@ -1,5 +1,7 @@
 #include "demo_command.h"
 
+#include "cli_common.h"
+
 #include <cstdio>
 
 #include "sticky/learning/evaluate.h"
@@ -14,14 +16,14 @@ void AddDemoCommand(CLI::App& app, DemoOptions& opt) {
       "Learn a noisy 3D loop with torsion, predict it and generate it from memory, "
       "with the paper's method and the improved one side by side");
   cmd->add_option("--seconds", opt.seconds, "seconds of loop to learn")
-      ->check(CLI::Range(10.0, 3600.0))
+      ->check(FiniteRange(10.0, 3600.0))
       ->capture_default_str();
   cmd->add_option("--noise", opt.noise, "sensor noise, m (standard deviation per axis)")
-      ->check(CLI::Range(0.0, 0.05))
+      ->check(FiniteRange(0.0, 0.05))
       ->capture_default_str();
   cmd->add_option("--seed", opt.seed, "noise seed")->capture_default_str();
   cmd->add_option("--generate", opt.generate, "seconds generated from memory afterwards")
-      ->check(CLI::Range(0.0, 3600.0))
+      ->check(FiniteRange(0.0, 3600.0))
       ->capture_default_str();
 }
 

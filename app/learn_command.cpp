@@ -28,7 +28,7 @@ void AddLearnCommand(CLI::App& app, LearnOptions& opt) {
   cmd->add_option("--params", opt.params_file, "TOML file of NAME = VALUE parameters")
       ->check(CLI::ExistingFile);
   cmd->add_option("--rate", opt.rate, "learner rate, Hz (input is resampled to it)")
-      ->check(CLI::Range(0.1, 1000.0))
+      ->check(FiniteRange(0.1, 1000.0))
       ->capture_default_str();
   cmd->add_option("--load-memory", opt.load_memory, "start from a saved learner state")
       ->check(CLI::ExistingFile);
@@ -39,11 +39,11 @@ void AddLearnCommand(CLI::App& app, LearnOptions& opt) {
       ->expected(3);
   cmd->add_option("--time-scale", opt.time_scale,
                   "multiply the input's times before resampling (3 plays it three times slower)")
-      ->check(CLI::Range(0.01, 100.0))
+      ->check(FiniteRange(0.01, 100.0))
       ->capture_default_str();
   auto* gen = cmd->add_option("--generate", opt.generate,
                               "after the input, feed predictions back for SECONDS (Fig. 5)")
-                  ->check(CLI::Range(0.0, 1e6));
+                  ->check(FiniteRange(0.0, 1e6));
   auto* gen_out = cmd->add_option("--generated", opt.generated, "write the generated t,x,y,z here");
   gen->needs(gen_out);
   gen_out->needs(gen);

@@ -15,13 +15,13 @@ void AddTrajectoryCommand(CLI::App& app, TrajectoryOptions& opt) {
       ->check(CLI::IsMember(scenarios::BuiltinNames()))
       ->capture_default_str();
   cmd->add_option("--seconds", opt.seconds, "duration")
-      ->check(CLI::Range(0.1, 1e5))
+      ->check(FiniteRange(0.1, 1e5))
       ->capture_default_str();
   cmd->add_option("--rate", opt.rate, "samples per second")
-      ->check(CLI::Range(0.1, 1000.0))
+      ->check(FiniteRange(0.1, 1000.0))
       ->capture_default_str();
   cmd->add_option("--noise", opt.noise, "sensor noise, m (standard deviation per axis)")
-      ->check(CLI::Range(0.0, 0.1))
+      ->check(FiniteRange(0.0, 0.1))
       ->capture_default_str();
   cmd->add_option("--seed", opt.seed, "noise seed")->capture_default_str();
   cmd->add_option("--out", opt.out, "output CSV (default: standard output)");

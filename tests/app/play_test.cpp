@@ -617,4 +617,13 @@ TEST_F(Play, EmptyOutIsRefused) {
   ExpectOneLineError(r, {"--out"});
 }
 
+TEST_F(Play, NonFiniteNumbersAreRefused) {
+  // CLI11's Range lets NaN through (every comparison with it is false)
+  for (const char* v : {"nan", "inf", "-inf", "1e999"}) {
+    ExpectOneLineError(Run({"--scenario", "circle", "--seconds", v, "--out", P("out")}),
+                       {"--seconds", v});
+    EXPECT_FALSE(fs::exists(P("out"))) << v;
+  }
+}
+
 }  // namespace
