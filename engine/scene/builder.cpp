@@ -175,7 +175,7 @@ void SceneBuilder::Fill(const game::Session& s, const SceneOptions& o, SceneFram
   const control::Controller& c = s.Controller();
   const control::ControlStatus& st = c.Status();
   // Session has no const Hand(); reading where the sphere is changes nothing
-  const sim::PartnerHand& hand = const_cast<game::Session&>(s).Hand();
+  const sim::PartnerHand& hand = s.Hand();
   const Eigen::Vector3d partner_W = hand.Position();
 
   f->t = s.Time();
@@ -231,7 +231,7 @@ void SceneBuilder::AddRobot(SceneFrame* f) const {
 void SceneBuilder::AddPartner(const game::Session& s, const Eigen::Vector3d& hand_W,
                               SceneFrame* f) const {
   const scenarios::Stance& stance = s.Config().scenario.stance;
-  const double radius = const_cast<game::Session&>(s).Hand().Params().radius;
+  const double radius = s.Hand().Params().radius;
   f->solids.push_back(Sphere(hand_W, radius, palette_.partner));
 
   // the body stands behind its face and shoulders, away from the robot along W's z (forward,

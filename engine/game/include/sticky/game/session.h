@@ -104,6 +104,7 @@ class Session {
   sim::World& World() { return *world_; }
   const sim::World& World() const { return *world_; }
   sim::PartnerHand& Hand() { return *hand_; }
+  const sim::PartnerHand& Hand() const { return *hand_; }
   const scenarios::PartnerCommand& Partner() const { return command_; }
   const sim::ContactReading& Contact() const { return contact_; }
   const Eigen::VectorXd& RestPosture() const { return q_rest_; }
