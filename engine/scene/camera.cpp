@@ -47,8 +47,12 @@ Camera Camera::Preset(ViewPreset v) {
       c.target.y() = 0.2;
       break;
     case ViewPreset::kThreeQuarter:
-      c.yaw = 0.6;
-      c.pitch = 0.3;
+      // from the robot's left and a little in front: the robot, the partner and the hands
+      // between them side by side, neither body hiding the other
+      c.yaw = 1.05;
+      c.pitch = 0.32;
+      c.target = Eigen::Vector3d(0.12, 0.28, 0.42);
+      c.distance = 2.0;
       break;
   }
   return c;

@@ -66,7 +66,8 @@ TEST(Camera, PresetsFaceTheWayTheySay) {
   const Eigen::Vector3d eye = tq.Eye() - tq.target;
   EXPECT_GT(eye.x(), 0.0);
   EXPECT_GT(eye.y(), 0.0);
-  EXPECT_GT(eye.z(), eye.x());  // more front than side
+  EXPECT_GT(eye.z(), 0.0);      // in front of the robot
+  EXPECT_GT(eye.x(), eye.z());  // more from its left than from the front
   EXPECT_GT(Px(tq, tq.target + x).x(), 0.5 * kW + 5);
   EXPECT_LT(Px(tq, tq.target + y).y(), 0.5 * kH - 10);
   // a point nearer the eye is nearer in depth
