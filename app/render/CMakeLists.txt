@@ -11,7 +11,7 @@ set(shader_dir ${CMAKE_SOURCE_DIR}/shaders)
 set(shader_files
   ${shader_dir}/mesh.vert ${shader_dir}/mesh.frag
   ${shader_dir}/line.vert ${shader_dir}/line.geom ${shader_dir}/flat.frag
-  ${shader_dir}/cloud.vert ${shader_dir}/cloud.geom ${shader_dir}/cloud.frag
+  ${shader_dir}/cloud.vert ${shader_dir}/cloud.frag ${shader_dir}/tick.vert
   ${shader_dir}/overlay.vert ${shader_dir}/overlay.frag)
 set(shader_header ${CMAKE_CURRENT_BINARY_DIR}/generated/sticky/render/shaders.h)
 add_custom_command(

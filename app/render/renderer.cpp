@@ -27,6 +27,12 @@ constexpr float kBannerShare = 0.09f;
 constexpr float kBannerMinPx = 24.0f;
 const scene::Colour kBannerColour{0.78f, 0.08f, 0.08f, 0.88f};
 
+// a tick's end: position and packed RGBA8 (16 bytes)
+struct TickVertex {
+  float x, y, z;
+  uint32_t rgba;
+};
+
 struct LineVertex {
   float x, y, z, r, g, b, a, width;
 };
@@ -73,7 +79,7 @@ struct Renderer::Impl {
   Program mesh{"mesh", shaders::kMeshVert, shaders::kMeshFrag};
   Program line{"line", shaders::kLineVert, shaders::kFlatFrag, shaders::kLineGeom};
   Program cloud{"cloud", shaders::kCloudVert, shaders::kCloudFrag};
-  Program ticks{"ticks", shaders::kCloudVert, shaders::kFlatFrag, shaders::kCloudGeom};
+  Program ticks{"ticks", shaders::kTickVert, shaders::kFlatFrag};
   Program overlay{"overlay", shaders::kOverlayVert, shaders::kOverlayFrag};
   internal::Font font;
 
@@ -82,17 +88,19 @@ struct Renderer::Impl {
   std::array<GLint, 4> mesh_first{}, mesh_count{};
   GLuint line_vao = 0, line_vbo = 0;
   GLuint cloud_vao = 0, cloud_vbo = 0;
+  GLuint tick_vao = 0, tick_vbo = 0;
   GLuint overlay_vao = 0, overlay_vbo = 0;
 
   // uniform locations
   GLint mesh_model_view, mesh_projection, mesh_normal, mesh_colour, mesh_light, mesh_ortho;
   GLint line_vp, line_viewport;
-  GLint cloud_vp, cloud_size, ticks_vp, ticks_scale;
+  GLint cloud_vp, cloud_size, ticks_vp;
   GLint overlay_viewport, overlay_font;
 
   // scratch kept between frames so a steady scene allocates nothing
   std::vector<LineVertex> line_vertices;
   std::vector<OverlayVertex> overlay_vertices;
+  std::vector<TickVertex> tick_vertices;
   std::vector<const scene::Solid*> blended;
 
   Impl();
@@ -112,7 +120,6 @@ Renderer::Impl::Impl() {
   cloud_vp = cloud.Uniform("u_view_projection");
   cloud_size = cloud.Uniform("u_size_px");
   ticks_vp = ticks.Uniform("u_view_projection");
-  ticks_scale = ticks.Uniform("u_tick_scale");
   overlay_viewport = overlay.Uniform("u_viewport");
   overlay_font = overlay.Uniform("u_font");
 
@@ -165,6 +172,17 @@ Renderer::Impl::Impl() {
   glEnableVertexAttribArray(3);
   glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_v));
 
+  // the ticks: two ends a prototype, position and packed colour
+  glGenVertexArrays(1, &tick_vao);
+  glGenBuffers(1, &tick_vbo);
+  glBindVertexArray(tick_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, tick_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(TickVertex), Offset(0));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(TickVertex),
+                        Offset(3 * sizeof(float)));
+
   // overlays: pixels, uv, colour
   glGenVertexArrays(1, &overlay_vao);
   glGenBuffers(1, &overlay_vbo);
@@ -186,10 +204,10 @@ Renderer::Impl::Impl() {
 }
 
 Renderer::Impl::~Impl() {
-  const GLuint vaos[] = {mesh_vao, line_vao, cloud_vao, overlay_vao};
-  const GLuint vbos[] = {mesh_vbo, line_vbo, cloud_vbo, overlay_vbo};
-  glDeleteVertexArrays(4, vaos);
-  glDeleteBuffers(4, vbos);
+  const GLuint vaos[] = {mesh_vao, line_vao, cloud_vao, tick_vao, overlay_vao};
+  const GLuint vbos[] = {mesh_vbo, line_vbo, cloud_vbo, tick_vbo, overlay_vbo};
+  glDeleteVertexArrays(5, vaos);
+  glDeleteBuffers(5, vbos);
 }
 
 void Renderer::Impl::DrawOverlayVertices(int width, int height, int* draw_calls) {
@@ -317,25 +335,39 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     stats_.line_vertices = static_cast<int>(r.line_vertices.size());
   }
 
-  // the cloud: the points uploaded as they are and drawn as GL_POINTS, one draw for the
-  // ticks (a geometry shader makes each a line) and one for the round sprites, however many
-  // there are (instancing a quad a point cost several times this on llvmpipe, which pays
-  // per instance)
+  // the cloud: the points uploaded as they are and drawn as GL_POINTS in one draw, the
+  // ticks as 1 px GL_LINES in another, however many there are (instancing a quad a point,
+  // or a geometry shader making the ticks, cost several times this on llvmpipe)
   const scene::PointCloud& cloud = frame.prototypes;
   if (!cloud.points.empty()) {
     const auto n = static_cast<GLsizei>(cloud.points.size());
+    if (cloud.ticks) {
+      r.tick_vertices.resize(2 * cloud.points.size());
+      for (size_t i = 0; i < cloud.points.size(); ++i) {
+        const scene::CloudPoint& c = cloud.points[i];
+        // a little darker than the sprite
+        uint32_t rgba = c.rgba & 0xff000000u;
+        for (int k = 0; k < 3; ++k)
+          rgba |= (((c.rgba >> (8 * k)) & 0xffu) * 7u / 10u) << (8 * k);
+        const Eigen::Vector3f e = c.p + cloud.tick_scale * c.v;
+        r.tick_vertices[2 * i] = {c.p.x(), c.p.y(), c.p.z(), rgba};
+        r.tick_vertices[2 * i + 1] = {e.x(), e.y(), e.z(), rgba};
+      }
+      glBindVertexArray(r.tick_vao);
+      glBindBuffer(GL_ARRAY_BUFFER, r.tick_vbo);
+      glBufferData(GL_ARRAY_BUFFER,
+                   static_cast<GLsizeiptr>(r.tick_vertices.size() * sizeof(TickVertex)),
+                   r.tick_vertices.data(), GL_STREAM_DRAW);
+      r.ticks.Use();
+      glUniformMatrix4fv(r.ticks_vp, 1, GL_FALSE, view_projection.data());
+      glDrawArrays(GL_LINES, 0, 2 * n);
+      ++stats_.draw_calls;
+    }
     glBindVertexArray(r.cloud_vao);
     glBindBuffer(GL_ARRAY_BUFFER, r.cloud_vbo);
     glBufferData(GL_ARRAY_BUFFER,
                  static_cast<GLsizeiptr>(cloud.points.size() * sizeof(scene::CloudPoint)),
                  cloud.points.data(), GL_STREAM_DRAW);
-    if (cloud.ticks) {
-      r.ticks.Use();
-      glUniformMatrix4fv(r.ticks_vp, 1, GL_FALSE, view_projection.data());
-      glUniform1f(r.ticks_scale, cloud.tick_scale);
-      glDrawArrays(GL_POINTS, 0, n);
-      ++stats_.draw_calls;
-    }
     r.cloud.Use();
     glUniformMatrix4fv(r.cloud_vp, 1, GL_FALSE, view_projection.data());
     glUniform1f(r.cloud_size, std::max(cloud.size_px, 1.0f));
