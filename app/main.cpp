@@ -8,6 +8,7 @@
 #include "demo_command.h"
 #include "learn_command.h"
 #include "play_command.h"
+#include "render_command.h"
 #include "trajectory_command.h"
 
 int main(int argc, char** argv) {
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
   AddDemoCommand(app, demo);
   PlayOptions play;
   AddPlayCommand(app, play);
+  RenderOptions render;
+  AddRenderCommand(app, render);
   auto* params = app.add_subcommand(
       "params", "List the learner's and the controller's parameters, ranges and defaults");
   TrajectoryOptions traj;
@@ -40,6 +43,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("demo")) return RunDemo(demo);
     if (app.got_subcommand("trajectory")) return RunTrajectory(traj);
     if (app.got_subcommand("play")) return RunPlay(play);
+    if (app.got_subcommand("render")) return RunRender(render);
     if (params->parsed()) {
       std::cout << ParamHelp() << "\n" << ControlParamHelp();
       return 0;

@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
+#include "frame_output.h"
+#include "sticky/render/renderer.h"
 #include "sticky/control/params.h"
 #include "sticky/game/session.h"
 #include "sticky/io/trajectory.h"
@@ -71,7 +73,7 @@ void AddPlayCommand(CLI::App& app, PlayOptions& opt) {
                   "a scenario name (" + names.substr(names.empty() ? 0 : 1) + ") or a TOML file")
       ->required();
   cmd->add_option("--seconds", opt.seconds, "simulated seconds (default: the scenario's)")
-      ->check(CLI::Range(0.0, 86400.0));
+      ->check(FiniteRange(0.0, 86400.0));
   cmd->add_option("--out", opt.out, "folder for log.csv and summary.json")->capture_default_str();
   cmd->add_option("--seed", opt.seed, "the partner's tremor seed (default: the scenario's)")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 62));
@@ -84,6 +86,16 @@ void AddPlayCommand(CLI::App& app, PlayOptions& opt) {
   cmd->add_option("--save-memory", opt.save_memory, "save the learner's state at the end");
   cmd->add_option("--urdf", opt.urdf, "the robot (default: assets/robots/humanoid.urdf)");
   cmd->add_flag("--quiet", opt.quiet, "no progress line");
+  cmd->add_option("--frames", opt.frames,
+                  "write DIR/frames/00000.png ... at HZ frames per simulated second (EGL, no "
+                  "display needed)")
+      ->check(FiniteRange(0.01, 500.0));
+  cmd->add_option("--size", opt.size, "frame size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--view", opt.view, "camera: front, side, top or three-quarter")
+      ->capture_default_str();
+  cmd->add_option("--video", opt.video,
+                  "also (or, without --frames, only) an mp4 of the frames through ffmpeg "
+                  "(30 Hz unless --frames says)");
   cmd->footer(ControlHelp());
 }
 
@@ -176,6 +188,27 @@ int RunPlay(const PlayOptions& opt) {
       throw UsageError(e.what());
     }
   };
+  // the pictures: their settings checked, EGL started, before the run
+  std::unique_ptr<FrameOutput> frames;
+  uint64_t frame_every = 0;
+  if (opt.frames > 0 || !opt.video.empty()) {
+    FrameSettings frame_cfg;
+    frame_cfg.hz = opt.frames > 0 ? opt.frames : 30.0;
+    ParseSize(opt.size, &frame_cfg.width, &frame_cfg.height);
+    const auto view = scene::ParseView(opt.view);
+    if (!view)
+      throw UsageError("--view: \"" + opt.view + "\" is not front, side, top or three-quarter");
+    frame_cfg.view = *view;
+    if (opt.frames > 0) frame_cfg.frames_dir = opt.out + "/frames";
+    frame_cfg.video = opt.video;
+    frame_every = std::max<uint64_t>(
+        1, static_cast<uint64_t>(std::llround(1.0 / (frame_cfg.hz * session->World().Params().dt))));
+    try {
+      frames = std::make_unique<FrameOutput>(*model, frame_cfg, scenario.name);
+    } catch (const render::RenderError& e) {
+      throw UsageError(std::string("cannot render frames: ") + e.what());
+    }
+  }
   const auto log = open_output(log_path);
   const auto summary_file = open_output(summary_path);
   std::unique_ptr<io::AtomicFile> mem_file;
@@ -195,6 +228,7 @@ int RunPlay(const PlayOptions& opt) {
         chunk.clear();
       }
     }
+    if (frames && (k + 1) % frame_every == 0) frames->Capture(*session);
     const auto now = std::chrono::steady_clock::now();
     if (opt.realtime) {
       const auto due = wall0 + std::chrono::duration<double>(session->Time());
@@ -249,10 +283,15 @@ int RunPlay(const PlayOptions& opt) {
   j["matched_fraction"] = s.matched_fraction;
   j["finite"] = s.finite;
   j["memory_bytes"] = session->Controller().GetLearner().MemoryBytes();
+  if (frames) {
+    j["frames"] = frames->Frames();
+    j["frame_seconds"] = frames->RenderSeconds();
+  }
   const std::string text = j.dump(2) + "\n";
   if (mem_file) mem_file->Write(session->Controller().GetLearner().Serialize());
   summary_file->Write(text);
   try {
+    if (frames) frames->Commit();
     for (auto* f : {mem_file.get(), log.get(), summary_file.get()})
       if (f) f->Commit();
   } catch (const std::runtime_error& e) {

@@ -20,6 +20,12 @@ struct PlayOptions {
   std::string load_memory, save_memory;
   std::string urdf;  ///< "": assets/robots/humanoid.urdf
   bool quiet = false;
+  // pictures (EGL, no display): PNG frames at `frames` Hz of simulated time into DIR/frames,
+  // and/or an mp4 through ffmpeg
+  double frames = 0;  ///< 0: none (with --video alone: 30)
+  std::string size = "1280x720";
+  std::string view = "three-quarter";
+  std::string video;
 };
 
 void AddPlayCommand(CLI::App& app, PlayOptions& opt);

@@ -5,3 +5,7 @@ sticky_add_test(cli_test SOURCES cli_test.cpp
 add_dependencies(cli_test sticky-hands)
 sticky_add_test(play_test SOURCES play_test.cpp LIBS nlohmann_json::nlohmann_json LABELS app)
 add_dependencies(play_test sticky-hands)
+# the pictures of headless runs, through EGL (label gl: they need a context)
+sticky_add_test(frames_test SOURCES frames_test.cpp
+  LIBS sticky_render nlohmann_json::nlohmann_json LABELS gl)
+add_dependencies(frames_test sticky-hands)

@@ -1,0 +1,170 @@
+#include "frame_output.h"
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "cli_common.h"
+#include "sticky/render/offscreen.h"
+#include "sticky/render/renderer.h"
+
+namespace sticky::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// a path in single quotes for the shell
+std::string Quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+std::string TempName(const std::string& path) {
+  return path + ".tmp-" + std::to_string(static_cast<long>(getpid()));
+}
+
+}  // namespace
+
+void ParseSize(const std::string& text, int* width, int* height) {
+  const auto x = text.find('x');
+  auto number = [&](const std::string& s) {
+    if (s.empty() || s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos)
+      throw UsageError("--size: \"" + text + "\" is not WIDTHxHEIGHT (e.g. 1280x720)");
+    return std::stoi(s);
+  };
+  if (x == std::string::npos)
+    throw UsageError("--size: \"" + text + "\" is not WIDTHxHEIGHT (e.g. 1280x720)");
+  *width = number(text.substr(0, x));
+  *height = number(text.substr(x + 1));
+  if (*width < 16 || *height < 16 || *width > 8192 || *height > 8192)
+    throw UsageError("--size: " + text + " is outside 16x16 to 8192x8192");
+}
+
+std::string FindFfmpeg() {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (dir.empty()) continue;
+    const std::string exe = dir + "/ffmpeg";
+    if (access(exe.c_str(), X_OK) == 0 && fs::is_regular_file(exe)) return exe;
+  }
+  return "";
+}
+
+FrameOutput::FrameOutput(const sim::RobotModel& model, const FrameSettings& settings,
+                         const std::string& title)
+    : settings_(settings),
+      title_(title),
+      builder_(model),
+      camera_(scene::Camera::Preset(settings.view)) {
+  // the outputs first: a bad path or no ffmpeg fails before EGL starts
+  std::string ffmpeg;
+  if (!settings_.video.empty()) {
+    ffmpeg = FindFfmpeg();
+    if (ffmpeg.empty())
+      throw UsageError("--video: ffmpeg is not installed (apt-get install ffmpeg); --frames " +
+                       std::string("HZ alone writes PNG frames"));
+    if (settings_.width % 2 || settings_.height % 2)
+      throw UsageError("--video: the size must be even in both directions (H.264), not " +
+                       std::to_string(settings_.width) + "x" + std::to_string(settings_.height));
+    if (fs::is_directory(settings_.video)) throw UsageError(settings_.video + ": is a folder");
+    const fs::path parent = fs::path(settings_.video).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent))
+      throw UsageError(settings_.video + ": no such folder");
+  }
+  if (!settings_.frames_dir.empty()) {
+    if (fs::exists(settings_.frames_dir) && !fs::is_directory(settings_.frames_dir))
+      throw UsageError(settings_.frames_dir + ": exists and is not a folder");
+    tmp_dir_ = TempName(settings_.frames_dir);
+    std::error_code ec;
+    fs::remove_all(tmp_dir_, ec);
+    fs::create_directories(tmp_dir_, ec);
+    if (ec) throw UsageError(tmp_dir_ + ": cannot create the folder: " + ec.message());
+  }
+
+  egl_ = render::EglContext::Create();
+  renderer_ = std::make_unique<render::Renderer>();
+  target_ = std::make_unique<render::OffscreenTarget>(settings_.width, settings_.height, 4);
+
+  if (!ffmpeg.empty()) {
+    tmp_video_ = TempName(settings_.video);
+    std::ostringstream cmd;
+    cmd << Quoted(ffmpeg) << " -y -loglevel error -f rawvideo -pix_fmt rgba -s "
+        << settings_.width << "x" << settings_.height << " -framerate " << settings_.hz
+        << " -i - -c:v libx264 -pix_fmt yuv420p -f mp4 " << Quoted(tmp_video_);
+    // a dead ffmpeg must fail the write, not kill the program
+    std::signal(SIGPIPE, SIG_IGN);
+    ffmpeg_ = popen(cmd.str().c_str(), "w");
+    if (!ffmpeg_) throw UsageError("--video: cannot start ffmpeg");
+  }
+}
+
+FrameOutput::~FrameOutput() {
+  // not committed: take the temporary outputs away
+  if (ffmpeg_) pclose(ffmpeg_);
+  std::error_code ec;
+  if (!tmp_video_.empty()) fs::remove(tmp_video_, ec);
+  if (!tmp_dir_.empty()) fs::remove_all(tmp_dir_, ec);
+  // the GL objects go while the context is current
+  target_.reset();
+  renderer_.reset();
+  egl_.reset();
+}
+
+void FrameOutput::Capture(const game::Session& session) {
+  const auto t0 = std::chrono::steady_clock::now();
+  builder_.Fill(session, scene::SceneOptions{}, &frame_);
+  target_->Bind();
+  renderer_->Draw(frame_, camera_, settings_.width, settings_.height);
+  scene::Overlay overlay;
+  char line[160];
+  std::snprintf(line, sizeof line, "%s   t = %.2f s", title_.c_str(), session.Time());
+  const float h = std::max(12.0f, settings_.height / 40.0f);
+  overlay.texts.push_back({{0.6f * h, 1.0f * h}, line, {0.1f, 0.1f, 0.12f, 1.0f}, h, 0.0f});
+  renderer_->DrawOverlay(overlay, settings_.width, settings_.height);
+  const render::Image image = target_->Read();
+  if (!tmp_dir_.empty()) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/%05d.png", frames_);
+    render::WritePng(tmp_dir_ + name, image);
+  }
+  if (ffmpeg_ && std::fwrite(image.rgba.data(), 1, image.rgba.size(), ffmpeg_) != image.rgba.size())
+    throw UsageError("--video: ffmpeg stopped taking frames (see its message above)");
+  ++frames_;
+  render_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void FrameOutput::Commit() {
+  if (ffmpeg_) {
+    const int status = pclose(ffmpeg_);
+    ffmpeg_ = nullptr;
+    if (status != 0) throw UsageError("--video: ffmpeg failed (exit status " +
+                                      std::to_string(status) + ")");
+    std::error_code ec;
+    fs::rename(tmp_video_, settings_.video, ec);
+    if (ec) throw UsageError(settings_.video + ": cannot write: " + ec.message());
+    tmp_video_.clear();
+  }
+  if (!tmp_dir_.empty()) {
+    std::error_code ec;
+    fs::remove_all(settings_.frames_dir, ec);
+    fs::rename(tmp_dir_, settings_.frames_dir, ec);
+    if (ec) throw UsageError(settings_.frames_dir + ": cannot write: " + ec.message());
+    tmp_dir_.clear();
+  }
+}
+
+}  // namespace sticky::app

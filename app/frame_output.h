@@ -1,0 +1,73 @@
+// Pictures from a headless run: `play --frames HZ [--size WxH] [--view NAME] [--video F]`.
+// An EGL context with no display, the renderer, and where the frames go: PNGs into a
+// temporary folder renamed to DIR/frames at the end, and/or raw frames piped into ffmpeg
+// writing a temporary file renamed to the video's name at the end. A run that fails leaves
+// the previous frames and video as they were.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "sticky/game/session.h"
+#include "sticky/scene/builder.h"
+#include "sticky/scene/camera.h"
+#include "sticky/scene/scene.h"
+
+namespace sticky::render {
+class EglContext;
+class Renderer;
+class OffscreenTarget;
+}  // namespace sticky::render
+
+namespace sticky::app {
+
+struct FrameSettings {
+  double hz = 0;  ///< frames per simulated second; 0: no frames
+  int width = 1280, height = 720;
+  scene::ViewPreset view = scene::ViewPreset::kThreeQuarter;
+  std::string frames_dir;  ///< "" : no PNGs (video only)
+  std::string video;       ///< "" : no video
+};
+
+/// "1280x720" -> (1280, 720); throws UsageError naming the option for anything else or a
+/// size outside [16, 8192].
+void ParseSize(const std::string& text, int* width, int* height);
+/// The ffmpeg program on PATH, or "" when there is none.
+std::string FindFfmpeg();
+
+class FrameOutput {
+ public:
+  /// Starts EGL and the renderer and prepares the outputs (checked now: a bad path or a
+  /// missing ffmpeg fails before the run). Throws UsageError (bad input) or
+  /// render::RenderError (no EGL).
+  FrameOutput(const sim::RobotModel& model, const FrameSettings& settings,
+              const std::string& title);
+  ~FrameOutput();
+  FrameOutput(const FrameOutput&) = delete;
+  FrameOutput& operator=(const FrameOutput&) = delete;
+
+  /// Renders the session as it is now and writes the frame.
+  void Capture(const game::Session& session);
+  /// Moves the frames and the video into place. Throws UsageError when that fails.
+  void Commit();
+
+  int Frames() const { return frames_; }
+  double RenderSeconds() const { return render_seconds_; }
+
+ private:
+  FrameSettings settings_;
+  std::string title_;
+  std::unique_ptr<render::EglContext> egl_;
+  std::unique_ptr<render::Renderer> renderer_;
+  std::unique_ptr<render::OffscreenTarget> target_;
+  scene::SceneBuilder builder_;
+  scene::SceneFrame frame_;
+  scene::Camera camera_;
+  std::string tmp_dir_, tmp_video_;
+  FILE* ffmpeg_ = nullptr;
+  int frames_ = 0;
+  double render_seconds_ = 0;
+};
+
+}  // namespace sticky::app

@@ -1,0 +1,134 @@
+// bench_render: what a frame costs on this machine's llvmpipe (EGL, no display). See RESULTS.md.
+//
+//   ./build/bin/bench_render                  1280x720, 20,000 prototypes, 200 frames
+//   ./build/bin/bench_render --frames 500 --size 1920x1080 --prototypes 5000 --samples 1 --ticks 0
+//
+// The scene is a `circle` game after 5 s (robot, partner, knots, predicted path, gaze, force
+// arrow, workspace cube, grid) with the cloud replaced by a memory filled to --prototypes
+// from the drifting session bench_learner uses, seen from the three-quarter view. Times, per
+// frame, median and 90th percentile over the frames after 20 of warm-up:
+//   fill      SceneBuilder::Fill (the state to draw data, no GL)
+//   draw      Renderer::Draw into a 4x multisampled target, glFinish'ed
+//   read      the resolve and glReadPixels (what a PNG frame adds before encoding)
+//   png       WritePng of that frame (stb, into /tmp)
+// Plain main() and steady_clock (Google Benchmark adds nothing to a GL frame loop).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <epoxy/gl.h>
+
+#include "bench_common.h"
+#include "sticky/game/session.h"
+#include "sticky/render/offscreen.h"
+#include "sticky/render/renderer.h"
+#include "sticky/scene/builder.h"
+#include "sticky/scenarios/scenario.h"
+
+namespace {
+
+using namespace sticky;
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+struct Stat {
+  std::vector<double> v;
+  void Add(double x) { v.push_back(x); }
+  double Q(double q) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[static_cast<size_t>(q * (v.size() - 1))];
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 200, width = 1280, height = 720, samples = 4;
+  bool ticks = true;
+  size_t prototypes = 20000;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--prototypes")) prototypes = std::strtoul(argv[i + 1], nullptr, 10);
+    else if (!std::strcmp(argv[i], "--size")) std::sscanf(argv[i + 1], "%dx%d", &width, &height);
+    else if (!std::strcmp(argv[i], "--samples")) samples = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--ticks")) ticks = std::atoi(argv[i + 1]) != 0;
+    else {
+      std::fprintf(stderr, "usage: bench_render [--frames N] [--prototypes N] [--size WxH] [--samples N] [--ticks 0|1]\n");
+      return 2;
+    }
+  }
+  const char* env = std::getenv("STICKY_ASSETS");
+  const std::string assets = env && *env ? env : STICKY_ASSETS_DIR;
+  const sim::RobotModel model = sim::RobotModel::Load(assets + "/robots/humanoid.urdf");
+  game::SessionConfig cfg;
+  cfg.scenario = scenarios::LoadScenario(assets + "/scenarios/circle.toml");
+  game::Session session(model, cfg);
+  while (session.Time() < 5.0) session.Step();
+
+  // the cloud: a memory filled to the size asked
+  learning::Learner filled(game::SessionConfig::GameLearnerParams());
+  const auto drift = bench::DriftingSession(400000, 7, 1.0);
+  size_t next = 0;
+  if (!bench::FillTo(filled, drift, prototypes, &next)) {
+    std::fprintf(stderr, "bench_render: the memory never reached %zu prototypes\n", prototypes);
+    return 1;
+  }
+  scene::SceneFrame cloud;
+  scene::SceneBuilder(model).FillMemory(filled, &cloud);
+
+  std::unique_ptr<render::EglContext> egl;
+  try {
+    egl = render::EglContext::Create();
+  } catch (const render::RenderError& e) {
+    std::fprintf(stderr, "bench_render: %s\n", e.what());
+    return 1;
+  }
+  std::printf("%s\n%dx%d, %d samples, %zu prototypes%s, %d frames\n", egl->Describe().c_str(),
+              width, height, samples, cloud.prototypes.points.size(), ticks ? " with ticks" : "",
+              frames);
+  {
+    render::Renderer renderer;
+    render::OffscreenTarget target(width, height, samples);
+    cloud.prototypes.ticks = ticks;
+    scene::SceneBuilder builder(model);
+    scene::SceneFrame frame;
+    const scene::Camera cam = scene::Camera::Preset(scene::ViewPreset::kThreeQuarter);
+    Stat fill, draw, read, png;
+    const std::string png_path = "/tmp/bench_render_frame.png";
+    for (int k = 0; k < frames + 20; ++k) {
+      for (int s = 0; s < 17; ++s) session.Step();  // the game moves on (30 Hz of 500 Hz steps)
+      const auto t0 = Clock::now();
+      builder.Fill(session, scene::SceneOptions{}, &frame);
+      frame.prototypes = cloud.prototypes;  // (not timed: a copy the app does not make)
+      const auto t1 = Clock::now();
+      target.Bind();
+      renderer.Draw(frame, cam, width, height);
+      glFinish();
+      const auto t2 = Clock::now();
+      const render::Image image = target.Read();
+      const auto t3 = Clock::now();
+      if (k % 10 == 0) render::WritePng(png_path, image);
+      const auto t4 = Clock::now();
+      if (k < 20) continue;
+      fill.Add(Ms(t0, t1) - 0.0);
+      draw.Add(Ms(t1, t2));
+      read.Add(Ms(t2, t3));
+      if (k % 10 == 0) png.Add(Ms(t3, t4));
+    }
+    std::printf("per frame (ms)   median     p90\n");
+    std::printf("fill           %8.2f %8.2f\n", fill.Q(0.5), fill.Q(0.9));
+    std::printf("draw           %8.2f %8.2f   (%d draw calls, %d solids, %d points)\n",
+                draw.Q(0.5), draw.Q(0.9), renderer.Stats().draw_calls, renderer.Stats().solids,
+                renderer.Stats().points);
+    std::printf("read           %8.2f %8.2f\n", read.Q(0.5), read.Q(0.9));
+    std::printf("png            %8.2f %8.2f   (%s)\n", png.Q(0.5), png.Q(0.9), png_path.c_str());
+  }
+  return 0;
+}
