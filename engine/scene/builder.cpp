@@ -232,7 +232,7 @@ void SceneBuilder::AddPartner(const game::Session& s, const Eigen::Vector3d& han
                               SceneFrame* f) const {
   const scenarios::Stance& stance = s.Config().scenario.stance;
   const double radius = s.Hand().Params().radius;
-  f->solids.push_back(Sphere(hand_W, radius, palette_.partner));
+  f->solids.push_back(Sphere(hand_W, radius, palette_.partner_hand));
 
   // the body stands behind its face and shoulders, away from the robot along W's z (forward,
   // toward the partner: the partner faces the robot whichever way the palm is turned); the

@@ -29,7 +29,9 @@ struct Palette {
   /// Multiplies the URDF's own colours (LinkShape::colour): its grey body comes out a light
   /// grey-blue.
   Colour robot_tint{0.92f, 0.96f, 1.10f, 1.0f};
-  Colour partner{0.87f, 0.68f, 0.55f, 1.0f};       ///< skin, the hand and the arm
+  Colour partner{0.87f, 0.68f, 0.55f, 1.0f};       ///< skin, the arm and the head
+  /// the hand, see-through: the contact marker and the force arrow are inside it
+  Colour partner_hand{0.87f, 0.68f, 0.55f, 0.55f};
   Colour partner_body{0.45f, 0.52f, 0.60f, 1.0f};  ///< the torso (clothed)
   Colour contact{0.90f, 0.15f, 0.12f, 1.0f};       ///< the marker and the force arrow
   Colour knots{0.85f, 0.20f, 0.80f, 1.0f};
