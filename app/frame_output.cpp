@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <utility>
 #include <csignal>
 #include <cstdlib>
 #include <cstdio>
@@ -36,6 +41,87 @@ std::string TempName(const std::string& path) {
 }
 
 }  // namespace
+
+// Encodes and writes the PNGs on a thread of its own while the main thread simulates and
+// draws (encoding a 1280x720 frame costs several times drawing it). The queue holds a few
+// images: a writer slower than the game holds the game back instead of filling memory.
+class PngWriter {
+ public:
+  PngWriter() : thread_([this] { Run(); }) {}
+  ~PngWriter() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+  PngWriter(const PngWriter&) = delete;
+  PngWriter& operator=(const PngWriter&) = delete;
+
+  /// Queues the image for `path`, waiting while the queue is full. Throws UsageError with an
+  /// earlier write's failure.
+  void Push(std::string path, render::Image image) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return queue_.size() < kQueued || !error_.empty(); });
+    ThrowError();
+    queue_.emplace_back(std::move(path), std::move(image));
+    lock.unlock();
+    changed_.notify_all();
+  }
+  /// Waits until every queued image is written. Throws UsageError with a write's failure.
+  void Finish() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || !error_.empty(); });
+    ThrowError();
+  }
+
+ private:
+  static constexpr size_t kQueued = 3;
+
+  // (under the lock) the first failure, at every call after it: the writer stops there
+  void ThrowError() {
+    if (!error_.empty()) throw UsageError(error_);
+  }
+
+  void Run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (true) {
+      changed_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      std::pair<std::string, render::Image> job = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+      lock.unlock();
+      changed_.notify_all();
+      std::string error;
+      try {
+        render::WritePng(job.first, job.second, render::kFastPng);
+      } catch (const std::exception& e) {
+        // RenderError's message names the file and the reason
+        error = std::string("--frames: ") + e.what();
+      }
+      lock.lock();
+      busy_ = false;
+      if (!error.empty()) {
+        error_ = error;
+        queue_.clear();
+      }
+      changed_.notify_all();
+      if (!error_.empty()) {
+        changed_.wait(lock, [&] { return stop_; });
+        return;
+      }
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::pair<std::string, render::Image>> queue_;
+  bool busy_ = false, stop_ = false;
+  std::string error_;
+  std::thread thread_;  // last: it starts once the rest is ready
+};
 
 void ParseSize(const std::string& text, int* width, int* height) {
   const auto x = text.find('x');
@@ -93,6 +179,7 @@ FrameOutput::FrameOutput(const sim::RobotModel& model, const FrameSettings& sett
     fs::remove_all(tmp_dir_, ec);
     fs::create_directories(tmp_dir_, ec);
     if (ec) throw UsageError(tmp_dir_ + ": cannot create the folder: " + ec.message());
+    writer_ = std::make_unique<PngWriter>();
   }
 
   egl_ = render::EglContext::Create();
@@ -113,7 +200,8 @@ FrameOutput::FrameOutput(const sim::RobotModel& model, const FrameSettings& sett
 }
 
 FrameOutput::~FrameOutput() {
-  // not committed: take the temporary outputs away
+  // not committed: stop writing, then take the temporary outputs away
+  writer_.reset();
   if (ffmpeg_) pclose(ffmpeg_);
   std::error_code ec;
   if (!tmp_video_.empty()) fs::remove(tmp_video_, ec);
@@ -135,19 +223,23 @@ void FrameOutput::Capture(const game::Session& session) {
   const float h = std::max(12.0f, settings_.height / 40.0f);
   overlay.texts.push_back({{0.6f * h, 1.0f * h}, line, {0.1f, 0.1f, 0.12f, 1.0f}, h, 0.0f});
   renderer_->DrawOverlay(overlay, settings_.width, settings_.height);
-  const render::Image image = target_->Read();
-  if (!tmp_dir_.empty()) {
-    char name[32];
-    std::snprintf(name, sizeof name, "/%05d.png", frames_);
-    render::WritePng(tmp_dir_ + name, image);
-  }
+  render::Image image = target_->Read();
   if (ffmpeg_ && std::fwrite(image.rgba.data(), 1, image.rgba.size(), ffmpeg_) != image.rgba.size())
     throw UsageError("--video: ffmpeg stopped taking frames (see its message above)");
+  if (writer_) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/%05d.png", frames_);
+    writer_->Push(tmp_dir_ + name, std::move(image));
+  }
   ++frames_;
   render_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void FrameOutput::Commit() {
+  if (writer_) {
+    writer_->Finish();
+    writer_.reset();
+  }
   if (ffmpeg_) {
     const int status = pclose(ffmpeg_);
     ffmpeg_ = nullptr;

@@ -22,6 +22,8 @@ class OffscreenTarget;
 
 namespace sticky::app {
 
+class PngWriter;
+
 struct FrameSettings {
   double hz = 0;  ///< frames per simulated second; 0: no frames
   int width = 1280, height = 720;
@@ -47,9 +49,12 @@ class FrameOutput {
   FrameOutput(const FrameOutput&) = delete;
   FrameOutput& operator=(const FrameOutput&) = delete;
 
-  /// Renders the session as it is now and writes the frame.
+  /// Renders the session as it is now and writes the frame: the PNG on a writer thread
+  /// (at most a few frames behind, so memory stays bounded). Throws UsageError naming the
+  /// file when an earlier frame's PNG could not be written.
   void Capture(const game::Session& session);
-  /// Moves the frames and the video into place. Throws UsageError when that fails.
+  /// Waits for the last PNGs and moves the frames and the video into place. Throws
+  /// UsageError when that fails (a PNG's failure names the file).
   void Commit();
 
   int Frames() const { return frames_; }
@@ -65,6 +70,7 @@ class FrameOutput {
   scene::SceneFrame frame_;
   scene::Camera camera_;
   std::string tmp_dir_, tmp_video_;
+  std::unique_ptr<PngWriter> writer_;  // null without PNG frames
   FILE* ffmpeg_ = nullptr;
   int frames_ = 0;
   double render_seconds_ = 0;

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <mutex>
 
 #include "gl_util.h"
 
@@ -62,7 +63,7 @@ void WriteToSink(void* context, void* data, int size) {
 
 // -- PNG files
 
-void WritePng(const std::string& path, const Image& image) {
+void WritePng(const std::string& path, const Image& image, const PngEncoding& encoding) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgba.size() != 4 * static_cast<size_t>(image.width) * image.height) {
     throw RenderError("WritePng " + path + ": the image is " + std::to_string(image.width) +
@@ -84,8 +85,16 @@ void WritePng(const std::string& path, const Image& image) {
     throw RenderError("WritePng " + path + ": cannot open " + tmp + ": " + reason);
   }
   PngSink sink{file};
-  const int ok = stbi_write_png_to_func(WriteToSink, &sink, image.width, image.height, 4,
-                                        image.rgba.data(), 4 * image.width);
+  int ok = 0;
+  {
+    // stb reads its settings from globals: one encoding at a time, each with its own
+    static std::mutex stb_settings;
+    const std::lock_guard<std::mutex> lock(stb_settings);
+    stbi_write_png_compression_level = encoding.level;
+    stbi_write_force_png_filter = std::clamp(encoding.filter, -1, 4);
+    ok = stbi_write_png_to_func(WriteToSink, &sink, image.width, image.height, 4,
+                                image.rgba.data(), 4 * image.width);
+  }
   const bool closed = std::fclose(file) == 0;
   if (ok == 0 || sink.failed || !closed) {
     std::remove(tmp.c_str());

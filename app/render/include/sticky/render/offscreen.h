@@ -20,9 +20,21 @@ struct Image {
   }
 };
 
+/// How hard WritePng compresses: stb's zlib level (stb takes 5 at the least) and its row
+/// filter (-1: the best of PNG's five for each row, tried one by one; 0 to 4: that one for
+/// every row).
+struct PngEncoding {
+  int level = 8;
+  int filter = -1;
+};
+/// For frames of a run: about twice as fast as the default and 1-2% larger (the "sub" filter
+/// for every row, level 5; measured on 1280x720 game frames).
+inline constexpr PngEncoding kFastPng{5, 1};
+
 /// Writes a PNG through a temporary file renamed into place (a failed write leaves any old
-/// file as it was). Throws RenderError naming the path and the reason.
-void WritePng(const std::string& path, const Image& image);
+/// file as it was). Throws RenderError naming the path and the reason. Safe to call from
+/// several threads (stb's settings are global: the encodings take turns).
+void WritePng(const std::string& path, const Image& image, const PngEncoding& encoding = {});
 /// Reads a PNG as RGBA8. Throws RenderError naming the path and the reason.
 Image ReadPng(const std::string& path);
 
