@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -103,8 +104,30 @@ struct Renderer::Impl {
   std::vector<TickVertex> tick_vertices;
   std::vector<const scene::Solid*> blended;
 
+  // the cloud's layer: a framebuffer like the bound one (size, samples) holding the
+  // background and the cloud, and what it was drawn from
+  struct CloudLayer {
+    GLuint fbo = 0, colour = 0, depth = 0;
+    int width = 0, height = 0, samples = -1;
+    bool valid = false;  // holds the cloud the fields below describe
+    std::vector<scene::CloudPoint> points;
+    float size_px = 0, tick_scale = 0;
+    bool ticks = false;
+    Eigen::Matrix4f view_projection = Eigen::Matrix4f::Zero();
+    scene::Colour background = scene::Colour::Zero();
+  } layer;
+  bool cache = true;
+  // a framebuffer the layer cannot be copied into (its depth format differs): the cloud
+  // is drawn straight into it instead
+  GLint uncopyable_fbo = -1;
+
   Impl();
   ~Impl();
+  void DrawCloud(const scene::PointCloud& cloud, const Eigen::Matrix4f& view_projection,
+                 DrawStats* stats);
+  // makes the layer width x height with `samples`; false when the driver refuses
+  bool ResizeLayer(int width, int height, int samples);
+  void FreeLayer();
   void DrawOverlayVertices(int width, int height, int* draw_calls);
 };
 
@@ -203,7 +226,87 @@ Renderer::Impl::Impl() {
   if (!errors.empty()) throw RenderError("GL: setting up the renderer failed (" + errors + ")");
 }
 
+void Renderer::Impl::FreeLayer() {
+  if (layer.fbo != 0) glDeleteFramebuffers(1, &layer.fbo);
+  const GLuint rbos[] = {layer.colour, layer.depth};
+  glDeleteRenderbuffers(2, rbos);
+  layer.fbo = layer.colour = layer.depth = 0;
+  layer.width = layer.height = 0;
+  layer.samples = -1;
+  layer.valid = false;
+}
+
+bool Renderer::Impl::ResizeLayer(int width, int height, int samples) {
+  FreeLayer();
+  GLint bound = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+  glGenFramebuffers(1, &layer.fbo);
+  glGenRenderbuffers(1, &layer.colour);
+  glGenRenderbuffers(1, &layer.depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, layer.colour);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
+  glBindRenderbuffer(GL_RENDERBUFFER, layer.depth);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, width, height);
+  glBindRenderbuffer(GL_RENDERBUFFER, 0);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, layer.fbo);
+  glFramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                            layer.colour);
+  glFramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                            layer.depth);
+  const bool complete = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(bound));
+  if (!internal::TakeGlErrors().empty() || !complete) {
+    FreeLayer();
+    return false;
+  }
+  layer.width = width;
+  layer.height = height;
+  layer.samples = samples;
+  return true;
+}
+
+void Renderer::Impl::DrawCloud(const scene::PointCloud& pc,
+                               const Eigen::Matrix4f& view_projection, DrawStats* stats) {
+  const auto n = static_cast<GLsizei>(pc.points.size());
+  if (pc.ticks) {
+    tick_vertices.resize(2 * pc.points.size());
+    for (size_t i = 0; i < pc.points.size(); ++i) {
+      const scene::CloudPoint& c = pc.points[i];
+      // a little darker than the sprite
+      uint32_t rgba = c.rgba & 0xff000000u;
+      for (int k = 0; k < 3; ++k)
+        rgba |= (((c.rgba >> (8 * k)) & 0xffu) * 7u / 10u) << (8 * k);
+      const Eigen::Vector3f e = c.p + pc.tick_scale * c.v;
+      tick_vertices[2 * i] = {c.p.x(), c.p.y(), c.p.z(), rgba};
+      tick_vertices[2 * i + 1] = {e.x(), e.y(), e.z(), rgba};
+    }
+    glBindVertexArray(tick_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, tick_vbo);
+    glBufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(tick_vertices.size() * sizeof(TickVertex)),
+                 tick_vertices.data(), GL_STREAM_DRAW);
+    ticks.Use();
+    glUniformMatrix4fv(ticks_vp, 1, GL_FALSE, view_projection.data());
+    glDrawArrays(GL_LINES, 0, 2 * n);
+    ++stats->draw_calls;
+  }
+  glBindVertexArray(cloud_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, cloud_vbo);
+  glBufferData(GL_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(pc.points.size() * sizeof(scene::CloudPoint)),
+               pc.points.data(), GL_STREAM_DRAW);
+  cloud.Use();
+  glUniformMatrix4fv(cloud_vp, 1, GL_FALSE, view_projection.data());
+  glUniform1f(cloud_size, std::max(pc.size_px, 1.0f));
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  glDrawArrays(GL_POINTS, 0, n);
+  glDisable(GL_PROGRAM_POINT_SIZE);
+  ++stats->draw_calls;
+  glBindVertexArray(0);
+}
+
 Renderer::Impl::~Impl() {
+  FreeLayer();
   const GLuint vaos[] = {mesh_vao, line_vao, cloud_vao, tick_vao, overlay_vao};
   const GLuint vbos[] = {mesh_vbo, line_vbo, cloud_vbo, tick_vbo, overlay_vbo};
   glDeleteVertexArrays(5, vaos);
@@ -261,7 +364,6 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   const scene::Colour& bg = style_.background;
   glClearColor(bg.x(), bg.y(), bg.z(), bg.w());
   glDepthMask(GL_TRUE);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
@@ -271,6 +373,58 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   const Eigen::Matrix4f view_projection = projection * view;
   Eigen::Vector3f light = style_.light_dir_eye;
   light = light.norm() > 1e-6f ? Eigen::Vector3f(light.normalized()) : Eigen::Vector3f::UnitZ();
+
+  // the cloud first: the background and the cloud from the layer (drawn again when what it
+  // shows changed), copied in colour and depth; or, where the layer cannot be copied,
+  // straight into the framebuffer
+  const scene::PointCloud& cloud = frame.prototypes;
+  GLint target = 0, samples = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+  glGetIntegerv(GL_SAMPLES, &samples);
+  bool copied = false;
+  if (!cloud.points.empty() && target != r.uncopyable_fbo) {
+    Impl::CloudLayer& l = r.layer;
+    const bool fits = l.width == width && l.height == height && l.samples == samples;
+    if (fits || r.ResizeLayer(width, height, samples)) {
+      const size_t bytes = cloud.points.size() * sizeof(scene::CloudPoint);
+      const bool same = r.cache && l.valid && l.points.size() == cloud.points.size() &&
+                        std::memcmp(l.points.data(), cloud.points.data(), bytes) == 0 &&
+                        l.size_px == cloud.size_px && l.ticks == cloud.ticks &&
+                        l.tick_scale == cloud.tick_scale &&
+                        l.view_projection == view_projection && l.background == bg;
+      if (!same) {
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, l.fbo);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glDisable(GL_CULL_FACE);
+        glDisable(GL_BLEND);
+        r.DrawCloud(cloud, view_projection, &stats_);
+        l.points.assign(cloud.points.begin(), cloud.points.end());
+        l.size_px = cloud.size_px;
+        l.ticks = cloud.ticks;
+        l.tick_scale = cloud.tick_scale;
+        l.view_projection = view_projection;
+        l.background = bg;
+        l.valid = true;
+      }
+      GLint read = 0;
+      glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, l.fbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target));
+      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                        GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read));
+      copied = internal::TakeGlErrors().empty();
+      if (copied) {
+        stats_.cloud_cached = same;
+      } else {
+        // (a window's depth format unlike the layer's) from now on the cloud goes straight in
+        r.uncopyable_fbo = target;
+        r.FreeLayer();
+      }
+    }
+  }
+  if (!copied) glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (!cloud.points.empty()) stats_.points = static_cast<int>(cloud.points.size());
 
   // solids: one draw each (a few dozen a frame), the mesh chosen by its range in one buffer
   r.mesh.Use();
@@ -335,47 +489,9 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     stats_.line_vertices = static_cast<int>(r.line_vertices.size());
   }
 
-  // the cloud: the points uploaded as they are and drawn as GL_POINTS in one draw, the
-  // ticks as 1 px GL_LINES in another, however many there are (instancing a quad a point,
-  // or a geometry shader making the ticks, cost several times this on llvmpipe)
-  const scene::PointCloud& cloud = frame.prototypes;
-  if (!cloud.points.empty()) {
-    const auto n = static_cast<GLsizei>(cloud.points.size());
-    if (cloud.ticks) {
-      r.tick_vertices.resize(2 * cloud.points.size());
-      for (size_t i = 0; i < cloud.points.size(); ++i) {
-        const scene::CloudPoint& c = cloud.points[i];
-        // a little darker than the sprite
-        uint32_t rgba = c.rgba & 0xff000000u;
-        for (int k = 0; k < 3; ++k)
-          rgba |= (((c.rgba >> (8 * k)) & 0xffu) * 7u / 10u) << (8 * k);
-        const Eigen::Vector3f e = c.p + cloud.tick_scale * c.v;
-        r.tick_vertices[2 * i] = {c.p.x(), c.p.y(), c.p.z(), rgba};
-        r.tick_vertices[2 * i + 1] = {e.x(), e.y(), e.z(), rgba};
-      }
-      glBindVertexArray(r.tick_vao);
-      glBindBuffer(GL_ARRAY_BUFFER, r.tick_vbo);
-      glBufferData(GL_ARRAY_BUFFER,
-                   static_cast<GLsizeiptr>(r.tick_vertices.size() * sizeof(TickVertex)),
-                   r.tick_vertices.data(), GL_STREAM_DRAW);
-      r.ticks.Use();
-      glUniformMatrix4fv(r.ticks_vp, 1, GL_FALSE, view_projection.data());
-      glDrawArrays(GL_LINES, 0, 2 * n);
-      ++stats_.draw_calls;
-    }
-    glBindVertexArray(r.cloud_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, r.cloud_vbo);
-    glBufferData(GL_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(cloud.points.size() * sizeof(scene::CloudPoint)),
-                 cloud.points.data(), GL_STREAM_DRAW);
-    r.cloud.Use();
-    glUniformMatrix4fv(r.cloud_vp, 1, GL_FALSE, view_projection.data());
-    glUniform1f(r.cloud_size, std::max(cloud.size_px, 1.0f));
-    glEnable(GL_PROGRAM_POINT_SIZE);
-    glDrawArrays(GL_POINTS, 0, n);
-    glDisable(GL_PROGRAM_POINT_SIZE);
-    ++stats_.draw_calls;
-    stats_.points = static_cast<int>(n);
+  // the cloud after the opaque solids and lines when it could not come from the layer
+  if (!copied && !cloud.points.empty()) {
+    r.DrawCloud(cloud, view_projection, &stats_);
   }
 
   // see-through solids last, farthest first, testing depth but not writing it
@@ -427,6 +543,11 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     r.DrawOverlayVertices(width, height, &stats_.draw_calls);
     glEnable(GL_DEPTH_TEST);
   }
+}
+
+void Renderer::SetCloudCache(bool on) {
+  impl_->cache = on;
+  if (!on) impl_->layer.valid = false;
 }
 
 void Renderer::DrawOverlay(const scene::Overlay& overlay, int width, int height) {

@@ -30,6 +30,8 @@ struct DrawStats {
   int solids = 0;
   int line_vertices = 0;
   int points = 0;
+  /// The cloud came from the cached layer (drawn by an earlier frame), not drawn now.
+  bool cloud_cached = false;
 };
 
 class Renderer {
@@ -42,11 +44,22 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   /// Clears the bound framebuffer's (0, 0, width, height) viewport to the background and
-  /// draws the frame: opaque solids lit, then lines, the prototype cloud (instanced), blended
-  /// solids, and the frozen banner when the frame is frozen.
+  /// draws the frame: the prototype cloud, then opaque solids lit, lines, blended solids, and
+  /// the frozen banner when the frame is frozen.
+  ///
+  /// The cloud (tens of thousands of points and ticks, the costly part on a software
+  /// rasteriser) is drawn into a layer of its own, colour and depth, kept between frames
+  /// and copied into the bound framebuffer each frame: it is drawn again only when its
+  /// points, the camera, the size or the bound framebuffer's sample count change. The
+  /// layer's depth makes solids in front of or behind the points hide them as if drawn
+  /// together.
   void Draw(const scene::SceneFrame& frame, const scene::Camera& camera, int width, int height);
   /// Draws 2D rectangles, lines and text over what is there (no clear, no depth).
   void DrawOverlay(const scene::Overlay& overlay, int width, int height);
+
+  /// Off: the cloud is drawn into the layer every frame (the picture is the same; for
+  /// measuring and testing). On by default.
+  void SetCloudCache(bool on);
 
   const DrawStats& Stats() const { return stats_; }
   RenderStyle& Style() { return style_; }
