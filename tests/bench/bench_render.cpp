@@ -2,6 +2,9 @@
 //
 //   ./build/bin/bench_render                  1280x720, 20,000 prototypes, 200 frames
 //   ./build/bin/bench_render --frames 500 --size 1920x1080 --prototypes 5000 --samples 1 --ticks 0
+//   ./build/bin/bench_render --changing 1     one point moved each frame (the cloud's layer
+//                                             drawn again every frame, as while learning)
+//   ./build/bin/bench_render --cache 0        the layer drawn every frame (no reuse)
 //
 // The scene is a `circle` game after 5 s (robot, partner, knots, predicted path, gaze, force
 // arrow, workspace cube, grid) with the cloud replaced by a memory filled to --prototypes
@@ -10,7 +13,8 @@
 //   fill      SceneBuilder::Fill (the state to draw data, no GL)
 //   draw      Renderer::Draw into a 4x multisampled target, glFinish'ed
 //   read      the resolve and glReadPixels (what a PNG frame adds before encoding)
-//   png       WritePng of that frame (stb, into /tmp)
+//   png       WritePng of that frame (stb, into /tmp), the default encoding and kFastPng (the
+//             frames' encoding, on their writer thread)
 // Plain main() and steady_clock (Google Benchmark adds nothing to a GL frame loop).
 #include <algorithm>
 #include <chrono>
@@ -51,7 +55,7 @@ struct Stat {
 
 int main(int argc, char** argv) {
   int frames = 200, width = 1280, height = 720, samples = 4;
-  bool ticks = true;
+  bool ticks = true, changing = false, cache = true;
   size_t prototypes = 20000;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
@@ -59,8 +63,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--size")) std::sscanf(argv[i + 1], "%dx%d", &width, &height);
     else if (!std::strcmp(argv[i], "--samples")) samples = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--ticks")) ticks = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--changing")) changing = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--cache")) cache = std::atoi(argv[i + 1]) != 0;
     else {
-      std::fprintf(stderr, "usage: bench_render [--frames N] [--prototypes N] [--size WxH] [--samples N] [--ticks 0|1]\n");
+      std::fprintf(stderr, "usage: bench_render [--frames N] [--prototypes N] [--size WxH] [--samples N] [--ticks 0|1] [--changing 0|1] [--cache 0|1]\n");
       return 2;
     }
   }
@@ -90,22 +96,30 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_render: %s\n", e.what());
     return 1;
   }
-  std::printf("%s\n%dx%d, %d samples, %zu prototypes%s, %d frames\n", egl->Describe().c_str(),
-              width, height, samples, cloud.prototypes.points.size(), ticks ? " with ticks" : "",
-              frames);
+  std::printf("%s\n%dx%d, %d samples, %zu prototypes%s, %d frames%s%s\n",
+              egl->Describe().c_str(), width, height, samples, cloud.prototypes.points.size(),
+              ticks ? " with ticks" : "", frames, changing ? ", one point moved a frame" : "",
+              cache ? "" : ", no cloud cache");
   {
     render::Renderer renderer;
+    renderer.SetCloudCache(cache);
     render::OffscreenTarget target(width, height, samples);
     cloud.prototypes.ticks = ticks;
     scene::SceneBuilder builder(model);
     scene::SceneFrame frame;
     const scene::Camera cam = scene::Camera::Preset(scene::ViewPreset::kThreeQuarter);
-    Stat fill, draw, read, png;
+    Stat fill, draw, read, png, png_fast;
+    int cached = 0;
     const std::string png_path = "/tmp/bench_render_frame.png";
     for (int k = 0; k < frames + 20; ++k) {
       for (int s = 0; s < 17; ++s) session.Step();  // the game moves on (30 Hz of 500 Hz steps)
       const auto t0 = Clock::now();
       builder.Fill(session, scene::SceneOptions{}, &frame);
+      if (changing && !cloud.prototypes.points.empty()) {
+        // a blend moves one prototype a little (alternately there and back)
+        auto& p = cloud.prototypes.points[static_cast<size_t>(k) % cloud.prototypes.points.size()];
+        p.p.x() += (k % 2 ? -1e-4f : 1e-4f);
+      }
       frame.prototypes = cloud.prototypes;  // (not timed: a copy the app does not make)
       const auto t1 = Clock::now();
       target.Bind();
@@ -116,19 +130,26 @@ int main(int argc, char** argv) {
       const auto t3 = Clock::now();
       if (k % 10 == 0) render::WritePng(png_path, image);
       const auto t4 = Clock::now();
+      if (k % 10 == 0) render::WritePng(png_path, image, render::kFastPng);
+      const auto t5 = Clock::now();
       if (k < 20) continue;
       fill.Add(Ms(t0, t1) - 0.0);
+      cached += renderer.Stats().cloud_cached ? 1 : 0;
       draw.Add(Ms(t1, t2));
       read.Add(Ms(t2, t3));
       if (k % 10 == 0) png.Add(Ms(t3, t4));
+      if (k % 10 == 0) png_fast.Add(Ms(t4, t5));
     }
     std::printf("per frame (ms)   median     p90\n");
     std::printf("fill           %8.2f %8.2f\n", fill.Q(0.5), fill.Q(0.9));
     std::printf("draw           %8.2f %8.2f   (%d draw calls, %d solids, %d points)\n",
                 draw.Q(0.5), draw.Q(0.9), renderer.Stats().draw_calls, renderer.Stats().solids,
                 renderer.Stats().points);
+    std::printf("               the cloud's layer reused in %d of %d frames\n", cached, frames);
     std::printf("read           %8.2f %8.2f\n", read.Q(0.5), read.Q(0.9));
     std::printf("png            %8.2f %8.2f   (%s)\n", png.Q(0.5), png.Q(0.9), png_path.c_str());
+    std::printf("png fast       %8.2f %8.2f   (level %d, filter %d)\n", png_fast.Q(0.5),
+                png_fast.Q(0.9), render::kFastPng.level, render::kFastPng.filter);
   }
   return 0;
 }

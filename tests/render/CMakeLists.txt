@@ -3,8 +3,8 @@
 # can be made.
 sticky_add_test(render_gltest
   SOURCES offscreen_gltest.cpp golden_gltest.cpp projection_gltest.cpp overlay_gltest.cpp
-          timing_gltest.cpp
-  LIBS sticky_render
+          timing_gltest.cpp game_gltest.cpp
+  LIBS sticky_render sticky_scene sticky_scenarios
   LABELS gl)
 # where a failing golden comparison leaves the actual picture and the difference
 target_compile_definitions(render_gltest PRIVATE

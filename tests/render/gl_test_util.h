@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <string>
 
@@ -101,6 +102,50 @@ inline std::filesystem::path OutputDir() {
 /// The pixel's largest channel difference from `rgb`.
 inline int Distance(const uint8_t* px, int r, int g, int b) {
   return std::max({std::abs(px[0] - r), std::abs(px[1] - g), std::abs(px[2] - b)});
+}
+
+// -- goldens (tests/data/golden; STICKY_UPDATE_GOLDENS=1 rewrites them)
+
+// tolerances: the same Mesa draws the same pixels, another version may move a few edges
+inline constexpr int kMaxChannelDifference = 96;
+inline constexpr double kMeanChannelDifference = 0.6;
+
+inline std::filesystem::path GoldenPath(const std::string& name) {
+  return std::filesystem::path(STICKY_SOURCE_DIR) / "tests" / "data" / "golden" / (name + ".png");
+}
+
+inline bool UpdateGoldens() {
+  const char* v = std::getenv("STICKY_UPDATE_GOLDENS");
+  return v != nullptr && std::string(v) == "1";
+}
+
+// Compares with the golden (or rewrites it when asked); on a mismatch leaves the actual
+// picture and the difference in the build folder and says where.
+inline void ExpectMatchesGolden(const std::string& name, const Image& actual) {
+  const std::filesystem::path golden = GoldenPath(name);
+  if (UpdateGoldens()) {
+    WritePng(golden.string(), actual);
+    std::cout << "updated " << golden << "\n";
+    return;
+  }
+  ASSERT_TRUE(std::filesystem::exists(golden)) << golden
+                                  << " is missing: run with STICKY_UPDATE_GOLDENS=1 to make it";
+  const Image expected = ReadPng(golden.string());
+  ASSERT_EQ(expected.width, actual.width);
+  ASSERT_EQ(expected.height, actual.height);
+  const Difference d = Compare(expected, actual);
+  std::cout << name << ": max channel difference " << d.max << ", mean " << d.mean << "\n";
+  if (d.max > kMaxChannelDifference || d.mean > kMeanChannelDifference) {
+    const std::filesystem::path actual_path = OutputDir() / (name + "_actual.png");
+    const std::filesystem::path diff_path = OutputDir() / (name + "_diff.png");
+    WritePng(actual_path.string(), actual);
+    WritePng(diff_path.string(), d.image);
+    ADD_FAILURE() << name << " differs from " << golden << ": max " << d.max << " (tolerance "
+                  << kMaxChannelDifference << "), mean " << d.mean << " (tolerance "
+                  << kMeanChannelDifference << ")\n  actual: " << actual_path
+                  << "\n  difference: " << diff_path
+                  << "\n  (STICKY_UPDATE_GOLDENS=1 rewrites the golden if the change is meant)";
+  }
 }
 
 }  // namespace sticky::render::testing

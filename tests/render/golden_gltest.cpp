@@ -1,8 +1,5 @@
 // The test scene against a committed picture (tests/data/golden), and a moved solid changing
 // the picture only where it was and is.
-#include <cstdlib>
-#include <iostream>
-
 #include "gl_test_util.h"
 #include "test_scenes.h"
 
@@ -13,47 +10,7 @@ namespace fs = std::filesystem;
 using testing::GlTest;
 
 constexpr int kWidth = 320, kHeight = 240;
-// tolerances: the same Mesa draws the same pixels, another version may move a few edges
-constexpr int kMaxChannelDifference = 96;
-constexpr double kMeanChannelDifference = 0.6;
-
-fs::path GoldenPath(const std::string& name) {
-  return fs::path(STICKY_SOURCE_DIR) / "tests" / "data" / "golden" / (name + ".png");
-}
-
-bool UpdateGoldens() {
-  const char* v = std::getenv("STICKY_UPDATE_GOLDENS");
-  return v != nullptr && std::string(v) == "1";
-}
-
-// Compares with the golden (or rewrites it when asked); on a mismatch leaves the actual
-// picture and the difference in the build folder and says where.
-void ExpectMatchesGolden(const std::string& name, const Image& actual) {
-  const fs::path golden = GoldenPath(name);
-  if (UpdateGoldens()) {
-    WritePng(golden.string(), actual);
-    std::cout << "updated " << golden << "\n";
-    return;
-  }
-  ASSERT_TRUE(fs::exists(golden)) << golden
-                                  << " is missing: run with STICKY_UPDATE_GOLDENS=1 to make it";
-  const Image expected = ReadPng(golden.string());
-  ASSERT_EQ(expected.width, actual.width);
-  ASSERT_EQ(expected.height, actual.height);
-  const testing::Difference d = testing::Compare(expected, actual);
-  std::cout << name << ": max channel difference " << d.max << ", mean " << d.mean << "\n";
-  if (d.max > kMaxChannelDifference || d.mean > kMeanChannelDifference) {
-    const fs::path actual_path = testing::OutputDir() / (name + "_actual.png");
-    const fs::path diff_path = testing::OutputDir() / (name + "_diff.png");
-    WritePng(actual_path.string(), actual);
-    WritePng(diff_path.string(), d.image);
-    ADD_FAILURE() << name << " differs from " << golden << ": max " << d.max << " (tolerance "
-                  << kMaxChannelDifference << "), mean " << d.mean << " (tolerance "
-                  << kMeanChannelDifference << ")\n  actual: " << actual_path
-                  << "\n  difference: " << diff_path
-                  << "\n  (STICKY_UPDATE_GOLDENS=1 rewrites the golden if the change is meant)";
-  }
-}
+using testing::ExpectMatchesGolden;
 
 struct Box2 {
   int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
