@@ -8,7 +8,7 @@ packages=(cmake g++ make pkg-config python3
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   nlohmann-json3-dev libtomlplusplus-dev libnanoflann-dev
   libbullet-dev libbullet-extras-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
-  liborocos-kdl-dev
+  liborocos-kdl-dev libpng-dev
   libepoxy-dev libegl-dev libegl1-mesa-dev libgl-dev libgl1-mesa-dri libstb-dev libimgui-dev)
 
 missing=()

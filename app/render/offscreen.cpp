@@ -4,8 +4,8 @@
 // after epoxy: EGL's headers must not pull in another GL header first
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
+#include <png.h>
 #include <stb/stb_image.h>
-#include <stb/stb_image_write.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -15,7 +15,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <mutex>
 
 #include "gl_util.h"
 
@@ -45,18 +44,30 @@ std::string EglErrorName(EGLint e) {
   throw RenderError("EGL: " + what + " (" + EglErrorName(eglGetError()) + "); " + hint);
 }
 
-// stbi_write_png_to_func's sink: a FILE*, its failures remembered
-struct PngSink {
-  std::FILE* file;
-  bool failed = false;
-};
-
-void WriteToSink(void* context, void* data, int size) {
-  auto* sink = static_cast<PngSink*>(context);
-  if (size > 0 && std::fwrite(data, 1, static_cast<size_t>(size), sink->file) !=
-                      static_cast<size_t>(size)) {
-    sink->failed = true;
+// libpng reports errors by longjmp: this function holds nothing that needs destroying
+// between its setjmp and libpng's calls. False on any error (the file is then incomplete).
+bool EncodePng(std::FILE* file, const Image& image, int level, int filter) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (png == nullptr) return false;
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
   }
+  png_init_io(png, file);
+  png_set_compression_level(png, std::clamp(level, 0, 9));
+  static constexpr int kFilters[] = {PNG_FILTER_NONE, PNG_FILTER_SUB, PNG_FILTER_UP,
+                                     PNG_FILTER_AVG, PNG_FILTER_PAETH};
+  png_set_filter(png, 0, filter >= 0 && filter <= 4 ? kFilters[filter] : PNG_ALL_FILTERS);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
+               static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < image.height; ++y)
+    png_write_row(png, image.rgba.data() + 4 * static_cast<size_t>(y) * image.width);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
 }
 
 }  // namespace
@@ -84,19 +95,9 @@ void WritePng(const std::string& path, const Image& image, const PngEncoding& en
     std::remove(tmp.c_str());
     throw RenderError("WritePng " + path + ": cannot open " + tmp + ": " + reason);
   }
-  PngSink sink{file};
-  int ok = 0;
-  {
-    // stb reads its settings from globals: one encoding at a time, each with its own
-    static std::mutex stb_settings;
-    const std::lock_guard<std::mutex> lock(stb_settings);
-    stbi_write_png_compression_level = encoding.level;
-    stbi_write_force_png_filter = std::clamp(encoding.filter, -1, 4);
-    ok = stbi_write_png_to_func(WriteToSink, &sink, image.width, image.height, 4,
-                                image.rgba.data(), 4 * image.width);
-  }
+  const bool ok = EncodePng(file, image, encoding.level, encoding.filter);
   const bool closed = std::fclose(file) == 0;
-  if (ok == 0 || sink.failed || !closed) {
+  if (!ok || !closed) {
     std::remove(tmp.c_str());
     throw RenderError("WritePng " + path + ": writing " + tmp + " failed (disk full?)");
   }

@@ -13,7 +13,7 @@
 //   fill      SceneBuilder::Fill (the state to draw data, no GL)
 //   draw      Renderer::Draw into a 4x multisampled target, glFinish'ed
 //   read      the resolve and glReadPixels (what a PNG frame adds before encoding)
-//   png       WritePng of that frame (stb, into /tmp), the default encoding and kFastPng (the
+//   png       WritePng of that frame (libpng, into /tmp), the default encoding and kFastPng (the
 //             frames' encoding, on their writer thread)
 // Plain main() and steady_clock (Google Benchmark adds nothing to a GL frame loop).
 #include <algorithm>

@@ -24,16 +24,16 @@ struct Image {
 /// filter (-1: the best of PNG's five for each row, tried one by one; 0 to 4: that one for
 /// every row).
 struct PngEncoding {
-  int level = 8;
-  int filter = -1;
+  int level = 6;    ///< zlib, 0 (none) to 9 (smallest)
+  int filter = -1;  ///< the row filter: -1 each row's best (libpng's heuristic), 0 none to 4 Paeth
 };
-/// For frames of a run: about twice as fast as the default and 1-2% larger (the "sub" filter
-/// for every row, level 5; measured on 1280x720 game frames).
-inline constexpr PngEncoding kFastPng{5, 1};
+/// For the frames of a run: level 3, no filter: 5 ms for a 960x540 game frame against 14 ms
+/// for the default, files about 30% larger (measured).
+inline constexpr PngEncoding kFastPng{3, 0};
 
 /// Writes a PNG through a temporary file renamed into place (a failed write leaves any old
 /// file as it was). Throws RenderError naming the path and the reason. Safe to call from
-/// several threads (stb's settings are global: the encodings take turns).
+/// several threads at once (libpng, no global state).
 void WritePng(const std::string& path, const Image& image, const PngEncoding& encoding = {});
 /// Reads a PNG as RGBA8. Throws RenderError naming the path and the reason.
 Image ReadPng(const std::string& path);
