@@ -219,9 +219,16 @@ void FrameOutput::Capture(const game::Session& session) {
   renderer_->Draw(frame_, camera_, settings_.width, settings_.height);
   scene::Overlay overlay;
   char line[160];
-  std::snprintf(line, sizeof line, "%s   t = %.2f s", title_.c_str(), session.Time());
+  // what a viewer needs to read the picture: the time, who leads, the contact force
+  const control::ControlStatus& st = session.Controller().Status();
+  std::snprintf(line, sizeof line, "%s   t = %.2f s   robot %s, partner %s   contact %.1f N",
+                title_.c_str(), session.Time(), std::string(control::ModeName(st.mode)).c_str(),
+                std::string(scenarios::ModeName(session.Partner().mode)).c_str(),
+                frame_.contact ? frame_.force_n : 0.0);
   const float h = std::max(12.0f, settings_.height / 40.0f);
-  overlay.texts.push_back({{0.6f * h, 1.0f * h}, line, {0.1f, 0.1f, 0.12f, 1.0f}, h, 0.0f});
+  // at the bottom: the frozen banner takes the top
+  overlay.texts.push_back({{0.6f * h, static_cast<float>(settings_.height) - 1.0f * h}, line,
+                           {0.1f, 0.1f, 0.12f, 1.0f}, h, 0.0f});
   renderer_->DrawOverlay(overlay, settings_.width, settings_.height);
   render::Image image = target_->Read();
   if (ffmpeg_ && std::fwrite(image.rgba.data(), 1, image.rgba.size(), ffmpeg_) != image.rgba.size())

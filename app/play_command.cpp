@@ -190,7 +190,10 @@ int RunPlay(const PlayOptions& opt) {
   };
   // the pictures: their settings checked, EGL started, before the run
   std::unique_ptr<FrameOutput> frames;
-  uint64_t frame_every = 0;
+  // frame n (from 1) is taken at the step nearest n / HZ s: HZ frames a second exactly, also
+  // where 1 / HZ is not a whole number of steps (30 Hz at 500 Hz: 16.67)
+  double steps_per_frame = 0;
+  uint64_t next_frame = 1;
   if (opt.frames > 0 || !opt.video.empty()) {
     FrameSettings frame_cfg;
     frame_cfg.hz = opt.frames > 0 ? opt.frames : 30.0;
@@ -201,8 +204,7 @@ int RunPlay(const PlayOptions& opt) {
     frame_cfg.view = *view;
     if (opt.frames > 0) frame_cfg.frames_dir = opt.out + "/frames";
     frame_cfg.video = opt.video;
-    frame_every = std::max<uint64_t>(
-        1, static_cast<uint64_t>(std::llround(1.0 / (frame_cfg.hz * session->World().Params().dt))));
+    steps_per_frame = std::max(1.0, 1.0 / (frame_cfg.hz * session->World().Params().dt));
     try {
       frames = std::make_unique<FrameOutput>(*model, frame_cfg, scenario.name);
     } catch (const render::RenderError& e) {
@@ -228,7 +230,10 @@ int RunPlay(const PlayOptions& opt) {
         chunk.clear();
       }
     }
-    if (frames && (k + 1) % frame_every == 0) frames->Capture(*session);
+    if (frames && k + 1 >= static_cast<uint64_t>(std::llround(next_frame * steps_per_frame))) {
+      frames->Capture(*session);
+      ++next_frame;
+    }
     const auto now = std::chrono::steady_clock::now();
     if (opt.realtime) {
       const auto due = wall0 + std::chrono::duration<double>(session->Time());
