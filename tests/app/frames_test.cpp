@@ -131,6 +131,27 @@ TEST_F(Frames, VideoWithoutFfmpegSaysSoBeforeTheRun) {
   EXPECT_FALSE(fs::exists(P("out/log.csv")));
 }
 
+TEST_F(Frames, VideoThroughFfmpegHoldsTheFrames) {
+  bool have_ffmpeg = false;
+  for (const char* dir : {"/usr/bin", "/usr/local/bin", "/bin"})
+    have_ffmpeg = have_ffmpeg || access((std::string(dir) + "/ffmpeg").c_str(), X_OK) == 0;
+  if (!have_ffmpeg) GTEST_SKIP() << "ffmpeg is not installed here (apt-get install ffmpeg)";
+  const RunResult r = Run("play", {"--scenario", "circle", "--seconds", "1", "--video",
+                                   P("game.mp4"), "--size", "64x48", "--out", P("out")});
+  ASSERT_EQ(r.rc, 0) << Describe(r);
+  // an MP4 (its first box is ftyp), 30 frames, no PNGs asked for, no temporaries
+  const std::string mp4 = ReadFile(P("game.mp4"));
+  ASSERT_GT(mp4.size(), 100u);
+  EXPECT_EQ(mp4.substr(4, 4), "ftyp");
+  EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 30);
+  EXPECT_FALSE(fs::exists(P("out/frames")));
+  ExpectNoTemporaries(P("game.mp4"));
+  // an odd size cannot be H.264: refused before the run
+  ExpectOneLineError(Run("play", {"--scenario", "circle", "--seconds", "86400", "--video",
+                                  P("odd.mp4"), "--size", "65x48", "--out", P("out2")}),
+                     {"--video", "65x48"});
+}
+
 TEST_F(Frames, AFailedRunLeavesThePreviousFramesAsTheyWere) {
   fs::create_directories(P("out/frames"));
   WriteFile(P("out/frames/00000.png"), "the previous run's frame");
