@@ -200,7 +200,9 @@ EglContext::~EglContext() {
   if (impl_ == nullptr || impl_->display == EGL_NO_DISPLAY) return;
   eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (impl_->context != EGL_NO_CONTEXT) eglDestroyContext(impl_->display, impl_->context);
-  eglTerminate(impl_->display);
+  // the display is left initialised: an EGL display is one per process and the next context
+  // takes it up again, and Mesa, terminated, unloads its driver leaking 112 bytes that
+  // LeakSanitizer can then no longer attribute (every GL test failed under ASan for it)
 }
 
 void EglContext::MakeCurrent() {
