@@ -1,6 +1,7 @@
 #include "cli_common.h"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "sticky/control/params.h"
@@ -62,6 +63,13 @@ std::string ControlParamHelp() {
   return TableText<control::ControlParams>(
       "Controller parameters of play (--set NAME=VALUE, or a scenario's [set] table):",
       control::ControlParamTable());
+}
+
+void CheckOutputFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (fs::is_directory(path)) throw UsageError(path + ": is a folder");
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent)) throw UsageError(path + ": no such folder");
 }
 
 CLI::Validator FiniteRange(double lo, double hi) {

@@ -25,6 +25,10 @@ learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::
 /// --set arguments split into (NAME, VALUE); throws UsageError for one without NAME=.
 std::vector<std::pair<std::string, std::string>> SplitSets(const std::vector<std::string>& sets);
 
+/// A file the command will write: refused (UsageError) when it is a folder or its folder does
+/// not exist, before any work is done.
+void CheckOutputFile(const std::string& path);
+
 /// A number within [lo, hi]: CLI::Range lets "nan" through (every comparison with NaN is
 /// false), this does not, nor "inf".
 CLI::Validator FiniteRange(double lo, double hi);

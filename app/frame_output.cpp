@@ -166,10 +166,7 @@ FrameOutput::FrameOutput(const sim::RobotModel& model, const FrameSettings& sett
     if (settings_.width % 2 || settings_.height % 2)
       throw UsageError("--video: the size must be even in both directions (H.264), not " +
                        std::to_string(settings_.width) + "x" + std::to_string(settings_.height));
-    if (fs::is_directory(settings_.video)) throw UsageError(settings_.video + ": is a folder");
-    const fs::path parent = fs::path(settings_.video).parent_path();
-    if (!parent.empty() && !fs::is_directory(parent))
-      throw UsageError(settings_.video + ": no such folder");
+    CheckOutputFile(settings_.video);
   }
   if (!settings_.frames_dir.empty()) {
     if (fs::exists(settings_.frames_dir) && !fs::is_directory(settings_.frames_dir))

@@ -171,13 +171,9 @@ int RunPlay(const PlayOptions& opt) {
   // "" is no folder: say which option is wrong
   if (opt.out.empty()) throw UsageError("--out: the folder name is empty");
   const std::string log_path = opt.out + "/log.csv", summary_path = opt.out + "/summary.json";
-  for (const std::string& p : {log_path, summary_path, opt.save_memory})
-    if (!p.empty() && fs::is_directory(p)) throw UsageError(p + ": is a folder");
-  if (!opt.save_memory.empty()) {
-    const auto parent = fs::path(opt.save_memory).parent_path();
-    if (!parent.empty() && !fs::is_directory(parent))
-      throw UsageError(opt.save_memory + ": no such folder");
-  }
+  for (const std::string& p : {log_path, summary_path})
+    if (fs::is_directory(p)) throw UsageError(p + ": is a folder");
+  if (!opt.save_memory.empty()) CheckOutputFile(opt.save_memory);
   std::error_code ec;
   fs::create_directories(opt.out, ec);
   if (ec) throw UsageError(opt.out + ": cannot create the folder: " + ec.message());

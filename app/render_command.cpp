@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -131,10 +130,7 @@ int RunRender(const RenderOptions& opt) {
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
-  namespace fs = std::filesystem;
-  if (fs::is_directory(opt.out)) throw UsageError(opt.out + ": is a folder");
-  const fs::path parent = fs::path(opt.out).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent)) throw UsageError(opt.out + ": no such folder");
+  CheckOutputFile(opt.out);
 
   const bool both = opt.view == "both";
   int width = both ? 1600 : 800, height = 800;
