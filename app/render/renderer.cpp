@@ -40,6 +40,14 @@ struct LineVertex {
 
 void* Offset(size_t bytes) { return reinterpret_cast<void*>(bytes); }
 
+// a vertex array and its buffer, both made and left bound for the attributes that follow
+void NewVertexArray(GLuint* vao, GLuint* vbo) {
+  glGenVertexArrays(1, vao);
+  glGenBuffers(1, vbo);
+  glBindVertexArray(*vao);
+  glBindBuffer(GL_ARRAY_BUFFER, *vbo);
+}
+
 void AppendLine(const scene::Polyline& line, std::vector<LineVertex>* out) {
   const auto& c = line.colour;
   auto put = [&](const Eigen::Vector3f& p) {
@@ -154,10 +162,7 @@ Renderer::Impl::Impl() {
     mesh_count[s] = static_cast<GLint>(m.size() / 6);
     all.insert(all.end(), m.begin(), m.end());
   }
-  glGenVertexArrays(1, &mesh_vao);
-  glGenBuffers(1, &mesh_vbo);
-  glBindVertexArray(mesh_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo);
+  NewVertexArray(&mesh_vao, &mesh_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(float)),
                all.data(), GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
@@ -166,10 +171,7 @@ Renderer::Impl::Impl() {
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), Offset(3 * sizeof(float)));
 
   // lines: position, colour, width
-  glGenVertexArrays(1, &line_vao);
-  glGenBuffers(1, &line_vbo);
-  glBindVertexArray(line_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
+  NewVertexArray(&line_vao, &line_vbo);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), Offset(0));
   glEnableVertexAttribArray(1);
@@ -184,10 +186,7 @@ Renderer::Impl::Impl() {
   const size_t off_v = static_cast<size_t>(reinterpret_cast<const char*>(&probe.v) - base);
   const size_t off_rgba = static_cast<size_t>(reinterpret_cast<const char*>(&probe.rgba) - base);
   const auto stride = static_cast<GLsizei>(sizeof(scene::CloudPoint));
-  glGenVertexArrays(1, &cloud_vao);
-  glGenBuffers(1, &cloud_vbo);
-  glBindVertexArray(cloud_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, cloud_vbo);
+  NewVertexArray(&cloud_vao, &cloud_vbo);
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_p));
   glEnableVertexAttribArray(2);
@@ -196,10 +195,7 @@ Renderer::Impl::Impl() {
   glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_v));
 
   // the ticks: two ends a prototype, position and packed colour
-  glGenVertexArrays(1, &tick_vao);
-  glGenBuffers(1, &tick_vbo);
-  glBindVertexArray(tick_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, tick_vbo);
+  NewVertexArray(&tick_vao, &tick_vbo);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(TickVertex), Offset(0));
   glEnableVertexAttribArray(1);
@@ -207,10 +203,7 @@ Renderer::Impl::Impl() {
                         Offset(3 * sizeof(float)));
 
   // overlays: pixels, uv, colour
-  glGenVertexArrays(1, &overlay_vao);
-  glGenBuffers(1, &overlay_vbo);
-  glBindVertexArray(overlay_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
+  NewVertexArray(&overlay_vao, &overlay_vbo);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex), Offset(0));
   glEnableVertexAttribArray(1);
