@@ -52,7 +52,8 @@ struct CloudPoint {
 };
 
 /// The learner's memory: every stored prototype as a point (size_px), and with ticks a short
-/// line from p to p + tick_scale v. Instanced in the renderer: 20,000 points are one draw.
+/// line from p to p + tick_scale v. The renderer draws it in two draws however many points
+/// (ticks as lines, then points), into a layer it reuses while they do not change.
 struct PointCloud {
   std::vector<CloudPoint> points;
   float size_px = 3.0f;
