@@ -20,9 +20,8 @@ constexpr double kProjectorDamping = 1e-3;
 constexpr double kStepDamping = 0.1;
 // m/s: a hand slower than this has settled (for resuming after a lost partner)
 constexpr double kSettledSpeed = 0.03;
-// m: how much farther out than the offset a hand without a firm push may go before the
-// partner counts as lost
-constexpr double kLostTravel = 0.02;
+// s after resuming during which the depth filter follows the hand's depth at once
+constexpr double kResumeSettle = 1.0;
 
 }  // namespace
 
@@ -97,6 +96,10 @@ Controller::Controller(const sim::RobotModel& model, const ControlParams& params
   Jpinv_.resize(na, 3);
   JpinvJ_.resize(na, na);
   Nt_.resize(na, na);
+  M_.resize(na, na);
+  MinvJt_.resize(na, 3);
+  rest_.resize(na);
+  ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(na);
 }
 
 void Controller::SetParams(const ControlParams& p) {
@@ -117,6 +120,9 @@ void Controller::Start(double t, const Eigen::Vector3d& hand) {
   cycle_ = 0;
   sum_.setZero();
   unpushed_ = pushed_ = 0.0;
+  depth_ = 0.0;
+  // while the offset grows in, the hand moves out by itself: not the partner's motion
+  settle_until_ = t + params_.offset_ramp;
 }
 
 void Controller::Resume() {
@@ -143,7 +149,9 @@ void Controller::EnterFreeze(double t, const FreezeEvent& e) {
 }
 
 void Controller::Learn(double t) {
-  const Eigen::Vector3d mean = sum_ / static_cast<double>(period_cycles_);
+  // the hand's mean over the period, less the depth the partner's steady push holds it at
+  const Eigen::Vector3d mean = sum_ / static_cast<double>(period_cycles_) -
+                               (params_.depth_tau > 0 ? depth_ : 0.0) * Forward();
   sum_.setZero();
   cycle_ = 0;
   if (status_.mode != Mode::kPlaying) return;
@@ -223,6 +231,17 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
     s = knots_.Update(t, x, status_.mode == Mode::kPlaying);
     ramp = params_.offset_ramp > 0 ? Smoothstep((t - t_start_) / params_.offset_ramp) : 1.0;
   }
+  if (status_.mode == Mode::kPlaying && params_.depth_tau > 0) {
+    // the depth follows at once while the offset grows in after a start and while nobody
+    // pushes (the hand moves out by itself: a learner seeing it would carry it on, out of
+    // reach), and just after the game resumed (the partner is still pushing the hand back
+    // into the game, all depth, and a restarted learner would extrapolate that into a
+    // runaway: measured, a joint-speed freeze 0.6 s on)
+    const double d = (x - s.p).dot(f);
+    depth_ = t < settle_until_ || unpushed_ > 0
+                 ? d
+                 : depth_ + std::min(dt_ / params_.depth_tau, 1.0) * (d - depth_);
+  }
   Eigen::Vector3d target = s.p + ramp * params_.offset * f;
   const Eigen::Vector3d shoulder = X_WL[static_cast<size_t>(shoulder_link_)].translation();
   const Eigen::Vector3d reach = target - shoulder;
@@ -244,19 +263,15 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
       if (!weak_) {
         weak_ = true;
         weak_from_ = s.p;
-        weak_hand_ = x;
       }
     } else {
       weak_ = false;
     }
     // nobody pushes back: the hand near its full offset for lost_seconds; or the knots have
-    // run out of reach (the push estimated there is the arm's shortfall, not a partner's);
-    // or, the push weak, the hand has gone out farther than the offset (the learner, seeing
-    // the hand move out, would carry it on)
+    // run out of reach (the push estimated there is the arm's shortfall, not a partner's)
     const bool unpushed = status_.push < params_.lost_push || beyond;
     unpushed_ = unpushed ? unpushed_ + dt_ : 0.0;
-    const bool ran_out = weak_ && (x - weak_hand_).dot(f) > params_.offset + kLostTravel;
-    if (unpushed_ >= params_.lost_seconds || ran_out) {
+    if (unpushed_ >= params_.lost_seconds) {
       status_.mode = Mode::kLost;
       ++status_.losses;
       // where the game was, kept within reach with the offset
@@ -284,6 +299,7 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
       pushed_ += dt_;
       if (pushed_ >= params_.resume_seconds) {
         status_.mode = Mode::kPlaying;
+        settle_until_ = t + kResumeSettle;
         learner_.Restart();
         knots_.SetKnots({t}, {x}, t);
         cycle_ = 0;
@@ -364,26 +380,45 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
   const Eigen::Vector3d F = params_.stiffness * (target - x) + params_.damping * (s.v - v) +
                             params_.integral_gain * integral_;
   const Eigen::Vector3d M = params_.palm_stiffness * n_W.cross(f) - params_.palm_damping * w;
-  tau_ += J_.topRows<3>().transpose() * F + J_.bottomRows<3>().transpose() * M;
+  tau_ += J_.topRows<3>().transpose() * F;
 
-  // the null space of the hand's position: toward the rest (or frozen) posture, damped
-  Jpinv_.noalias() =
-      Jv.transpose() *
-      (JJt + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity()).inverse();
-  JpinvJ_.noalias() = Jpinv_ * Jv;
-  Nt_ = Eigen::MatrixXd::Identity(na, na) - JpinvJ_.transpose();
+  // the rest acts in the null space of the hand's position: the palm's orientation, the pull
+  // toward the rest (or frozen) posture, damped, and the soft springs near the joint limits
   posture_ = params_.posture_stiffness * (qr - qa) - params_.posture_damping * qda;
-  pull_.noalias() = Nt_ * posture_;
-  const Eigen::VectorXd& pull = pull_;
+  Eigen::VectorXd& rest = rest_;
   for (int i = 0; i < na; ++i) {
     const int k = arm_[static_cast<size_t>(i)];
-    double t_k = pull(i);
-    // soft springs inside the zone near each limit
+    double t_k = J_.col(k).tail<3>().dot(M);
     const double lo = lower_(k) + params_.limit_zone, hi = upper_(k) - params_.limit_zone;
     if (qa(i) < lo) t_k += params_.limit_stiffness * (lo - qa(i));
     if (qa(i) > hi) t_k -= params_.limit_stiffness * (qa(i) - hi);
-    tau_(k) += t_k;
+    rest(i) = t_k;
   }
+  if (params_.decouple) {
+    // dynamically consistent (Khatib): N^T = I - J^T Lambda J M^-1, Lambda = (J M^-1 J^T)^-1
+    // the hand's operational mass; a torque N^T tau gives the hand no acceleration. Projected
+    // only kinematically, the posture and the orientation servo pushed the hand 1-2 N off
+    // its suggestion: 25 mm mean error on a 10 cm circle, 1.2 mm decoupled (measured)
+    rest += posture_;
+    kin_.MassMatrix(X_WL, arm_, &M_);
+    ldlt_.compute(M_);
+    MinvJt_.noalias() = ldlt_.solve(Jv.transpose());
+    const Eigen::Matrix3d Lambda =
+        (Jv * MinvJt_ + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity())
+            .inverse();
+    const Eigen::Vector3d f_hand = Lambda * (MinvJt_.transpose() * rest);
+    pull_.noalias() = rest - Jv.transpose() * f_hand;
+  } else {
+    // kinematic: the posture through I - J+ J, the orientation and the limits unprojected
+    Jpinv_.noalias() =
+        Jv.transpose() *
+        (JJt + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity()).inverse();
+    JpinvJ_.noalias() = Jpinv_ * Jv;
+    Nt_ = Eigen::MatrixXd::Identity(na, na) - JpinvJ_.transpose();
+    pull_.noalias() = Nt_ * posture_;
+    pull_ += rest;
+  }
+  for (int i = 0; i < na; ++i) tau_(arm_[static_cast<size_t>(i)]) += pull_(i);
 
   // gaze: the hand, or the partner's face during a saccade and while the partner is lost
   if (!frozen) {

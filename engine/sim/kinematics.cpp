@@ -4,7 +4,7 @@
 
 namespace sticky::sim {
 
-Kinematics::Kinematics(const RobotModel& model)
+Kinematics::Kinematics(const RobotModel& model, double min_inertia)
     : model_(model),
       subtree_mass_(static_cast<size_t>(model.NumLinks())),
       first_moment_(static_cast<size_t>(model.NumLinks())) {
@@ -13,6 +13,18 @@ Kinematics::Kinematics(const RobotModel& model)
   for (size_t i = 0; i < links.size(); ++i) subtree_mass_[i] = links[i].mass;
   for (size_t i = links.size(); i-- > 1;)
     subtree_mass_[static_cast<size_t>(links[i].parent)] += subtree_mass_[i];
+  inertia_L_.reserve(links.size());
+  for (const Link& l : links) {
+    Eigen::Matrix3d R;
+    Eigen::Vector3d I;
+    PrincipalInertia(l, min_inertia, &R, &I);
+    inertia_L_.push_back(R * I.asDiagonal() * R.transpose());
+  }
+  moves_.resize(static_cast<size_t>(model.NumDofs()) * links.size());
+  for (int k = 0; k < model.NumDofs(); ++k)
+    for (size_t i = 0; i < links.size(); ++i)
+      moves_[static_cast<size_t>(k) * links.size() + i] =
+          model.DofMovesLink(k, static_cast<int>(i));
 }
 
 void Kinematics::Forward(const Eigen::VectorXd& q, LinkFrames* X_WL) const {
@@ -79,6 +91,39 @@ void Kinematics::GravityCompensation(const LinkFrames& X_WL, const Eigen::Vector
     const Eigen::Vector3d a_W = X_WL[i].linear() * links[i].axis;
     const Eigen::Vector3d r = mc[i] - subtree_mass_[i] * X_WL[i].translation();
     (*tau)(links[i].dof) = a_W.dot(r.cross(-g_W));
+  }
+}
+
+void Kinematics::MassMatrix(const LinkFrames& X_WL, const std::vector<int>& dofs,
+                            Eigen::MatrixXd* M) const {
+  const auto& links = model_.Links();
+  const Eigen::Index n = static_cast<Eigen::Index>(dofs.size());
+  M->setZero(n, n);
+  jc_.resize(3, n);
+  jw_.resize(3, n);
+  for (size_t i = 1; i < links.size(); ++i) {
+    const Link& li = links[i];
+    if (!(li.mass > 0.0)) continue;
+    const Eigen::Vector3d c_W = X_WL[i] * li.p_LCm;
+    bool moved = false;
+    for (Eigen::Index a = 0; a < n; ++a) {
+      const int k = dofs[static_cast<size_t>(a)];
+      if (!moves_[static_cast<size_t>(k) * links.size() + i]) {
+        jc_.col(a).setZero();
+        jw_.col(a).setZero();
+        continue;
+      }
+      moved = true;
+      const size_t j = static_cast<size_t>(model_.DofLinkIndex(k));
+      const Eigen::Vector3d a_W = X_WL[j].linear() * links[j].axis;
+      jc_.col(a) = a_W.cross(c_W - X_WL[j].translation());
+      jw_.col(a) = a_W;
+    }
+    if (!moved) continue;
+    const Eigen::Matrix3d& R = X_WL[i].linear();
+    const Eigen::Matrix3d I_W = R * inertia_L_[i] * R.transpose();
+    M->noalias() += li.mass * jc_.transpose() * jc_;
+    M->noalias() += jw_.transpose() * I_W * jw_;
   }
 }
 

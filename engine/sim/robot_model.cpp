@@ -355,4 +355,20 @@ double RobotModel::TotalMass() const {
   return m;
 }
 
+void PrincipalInertia(const Link& l, double floor, Eigen::Matrix3d* R, Eigen::Vector3d* I) {
+  const Eigen::Matrix3d& M = l.I_Cm;
+  const double off = std::abs(M(0, 1)) + std::abs(M(0, 2)) + std::abs(M(1, 2));
+  if (off <= 1e-15 * (1.0 + M.diagonal().cwiseAbs().maxCoeff())) {
+    // already principal: keep the link's axes, exactly
+    R->setIdentity();
+    *I = M.diagonal();
+  } else {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(M);
+    *R = eig.eigenvectors();
+    if (R->determinant() < 0.0) R->col(2) = -R->col(2);
+    *I = eig.eigenvalues();
+  }
+  if (l.joint_type == JointType::kRevolute) *I = I->cwiseMax(floor);
+}
+
 }  // namespace sticky::sim

@@ -11,7 +11,6 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
-#include <Eigen/Eigenvalues>
 
 static_assert(sizeof(btScalar) == sizeof(double),
               "sticky_sim needs Bullet in double precision (pkg-config bullet-float64)");
@@ -35,21 +34,11 @@ btTransform BtTransform(const Eigen::Isometry3d& X) {
 // Bullet wants a link frame at the centre of mass along the principal axes: X_LC and the
 // principal moments, the moments of moving links raised to the floor
 void PrincipalFrame(const Link& l, double floor, Eigen::Isometry3d* X_LC, Eigen::Vector3d* I) {
+  Eigen::Matrix3d R;
+  PrincipalInertia(l, floor, &R, I);
   X_LC->setIdentity();
+  X_LC->linear() = R;
   X_LC->translation() = l.p_LCm;
-  const Eigen::Matrix3d& M = l.I_Cm;
-  const double off = std::abs(M(0, 1)) + std::abs(M(0, 2)) + std::abs(M(1, 2));
-  if (off <= 1e-15 * (1.0 + M.diagonal().cwiseAbs().maxCoeff())) {
-    // already principal: keep the link's axes, exactly
-    *I = M.diagonal();
-  } else {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(M);
-    Eigen::Matrix3d R = eig.eigenvectors();
-    if (R.determinant() < 0.0) R.col(2) = -R.col(2);
-    X_LC->linear() = R;
-    *I = eig.eigenvalues();
-  }
-  if (l.joint_type == JointType::kRevolute) *I = I->cwiseMax(floor);
 }
 
 }  // namespace

@@ -199,9 +199,9 @@ TEST_F(ControllerTest, FrozenArmHoldsItsPostureInTheWorld) {
   }
 }
 
-// nobody pushes the hand back: it moves out, the learner carries the suggestion along, the
-// controller notices and brings the hand back to hold where the game was; the paper's scheme
-// chases the hand out to the arm's limits
+// nobody pushes the hand back: it moves out, the controller notices and brings the hand back
+// to hold where the game was; the paper's scheme (its learner sees the hand move out and
+// carries the suggestion along) chases the hand out toward the arm's limits
 TEST_F(ControllerTest, AHandNobodyPushesIsNotChased) {
   double farthest_detected = 0, farthest_paper = 0;
   for (bool detect : {true, false}) {
@@ -209,8 +209,9 @@ TEST_F(ControllerTest, AHandNobodyPushesIsNotChased) {
     world.SetJointState(rest_, Still());
     ControlParams p;
     p.lost_detection = detect;
-    p.chase_outward = !detect;  // the paper's scheme, without detection
-    p.safety = false;           // see where the paper's scheme goes
+    p.chase_outward = !detect;     // the paper's scheme, without detection
+    if (!detect) p.depth_tau = 0;  // nor the depth filter: its learner sees the hand
+    p.safety = false;              // see where the paper's scheme goes
     Controller c(model_, p, lp_, rest_, kDt);
     sim::LinkFrames X;
     world.Frames(&X);
@@ -241,8 +242,8 @@ TEST_F(ControllerTest, AHandNobodyPushesIsNotChased) {
     } else {
       farthest_paper = farthest;
       EXPECT_LT(lost_at, 0.0);
-      // out at the arm's reach, and staying there
-      EXPECT_GT(out, p.offset + 0.10);
+      // chased out toward the arm's reach
+      EXPECT_GT(farthest, p.offset + 0.10);
     }
   }
   EXPECT_LT(farthest_detected, farthest_paper);

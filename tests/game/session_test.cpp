@@ -3,8 +3,7 @@
 // robot within 10 ms with every value finite; a partner that lets go is not chased and the
 // game resumes when it comes back; a sideways jerk of the partner translates the knots
 // without the suggested point jumping; the same seed gives the same game. lead-then-follow:
-// the robot carries the loop on once the partner follows, measured against the issue's
-// 3 cm (which it does not reach: see the test).
+// once the partner follows, the robot carries the loop on within the issue's 3 cm.
 #include "sticky/game/session.h"
 
 #include <algorithm>
@@ -169,47 +168,55 @@ center = [0.18, 0.22, 0.30]
   EXPECT_EQ(s.GetSummary().freezes, 0);
 }
 
-// The partner leads the torsion loop for 60 s, then follows. The issue asks for the hand
-// within 3 cm (median) of the taught loop at about the taught speed; the robot reaches 4.8 cm
-// at 70% of the speed (README, "Not met"). What this holds to: the robot leads (it keeps going
-// round, faster than half the taught speed), stays near the loop (median under 6 cm, a third of the loop's 20 cm width) and keeps the light contact.
+// The partner leads the torsion loop for 60 s, then follows: the issue asks for the hand
+// within 3 cm (median) of the taught loop at about the taught speed. The follower presses
+// steadily, at the scenario's 4 N and at 5.5 N: both differ from the robot's own 5 N (K x
+// offset), which without the depth filter would move the pair until an arm runs out.
 TEST_F(SessionTest, WhenThePartnerFollowsTheRobotCarriesTheLoopOn) {
-  Session s(model_, Config("lead-then-follow"));
-  std::vector<Eigen::Vector3d> taught, followed;
-  while (s.Time() < 120.0 - 1e-9) {
-    s.Step();
-    if (!s.Controller().Status().learned) continue;  // 10 Hz
-    const double t = s.Time();
-    if (t >= 42.0 && t < 60.0) taught.push_back(s.Controller().Status().hand);  // 3 laps
-    if (t >= 62.0) followed.push_back(s.Controller().Status().hand);
+  for (const double push : {4.0, 5.5}) {
+    SessionConfig cfg = Config("lead-then-follow");
+    ASSERT_EQ(cfg.scenario.stance_stiffness, 0.0);
+    ASSERT_EQ(cfg.scenario.segments.at(1).mode, scenarios::PartnerMode::kFollow);
+    cfg.scenario.segments.at(1).push = push;
+    Session s(model_, cfg);
+    std::vector<Eigen::Vector3d> taught, followed;
+    while (s.Time() < 120.0 - 1e-9) {
+      s.Step();
+      if (!s.Controller().Status().learned) continue;  // 10 Hz
+      const double t = s.Time();
+      if (t >= 42.0 && t < 60.0) taught.push_back(s.Controller().Status().hand);  // 3 laps
+      if (t >= 62.0) followed.push_back(s.Controller().Status().hand);
+    }
+    ASSERT_GT(taught.size(), 150u);
+    ASSERT_GT(followed.size(), 500u);
+    auto path_speed = [](const std::vector<Eigen::Vector3d>& p) {
+      double len = 0.0;
+      for (size_t i = 1; i < p.size(); ++i) len += (p[i] - p[i - 1]).norm();
+      return len / (0.1 * static_cast<double>(p.size() - 1));
+    };
+    std::vector<double> d;
+    for (const Eigen::Vector3d& p : followed) {
+      double best = 1e9;
+      for (const Eigen::Vector3d& q : taught) best = std::min(best, (p - q).norm());
+      d.push_back(best);
+    }
+    std::sort(d.begin(), d.end());
+    const double median = d[d.size() / 2], p90 = d[d.size() * 9 / 10];
+    const double v_taught = path_speed(taught), v_follow = path_speed(followed);
+    const Summary sum = s.GetSummary();
+    std::printf(
+        "lead-then-follow, a %.1f N press: from the taught loop median %.1f cm, p90 %.1f cm; "
+        "speed %.3f m/s against %.3f taught (%.0f%%); contact %.4f\n",
+        push, 100 * median, 100 * p90, v_follow, v_taught, 100 * v_follow / v_taught,
+        sum.contact_fraction);
+    SCOPED_TRACE(push);
+    EXPECT_LT(median, 0.03);
+    EXPECT_GT(v_follow, 0.85 * v_taught);
+    EXPECT_LT(v_follow, 1.15 * v_taught);
+    EXPECT_GE(sum.contact_fraction, 0.98);
+    EXPECT_EQ(sum.freezes, 0);
+    EXPECT_EQ(sum.losses, 0);
   }
-  ASSERT_GT(taught.size(), 150u);
-  ASSERT_GT(followed.size(), 500u);
-  auto path_speed = [](const std::vector<Eigen::Vector3d>& p) {
-    double len = 0.0;
-    for (size_t i = 1; i < p.size(); ++i) len += (p[i] - p[i - 1]).norm();
-    return len / (0.1 * static_cast<double>(p.size() - 1));
-  };
-  std::vector<double> d;
-  for (const Eigen::Vector3d& p : followed) {
-    double best = 1e9;
-    for (const Eigen::Vector3d& q : taught) best = std::min(best, (p - q).norm());
-    d.push_back(best);
-  }
-  std::sort(d.begin(), d.end());
-  const double median = d[d.size() / 2], p90 = d[d.size() * 9 / 10];
-  const double v_taught = path_speed(taught), v_follow = path_speed(followed);
-  const Summary sum = s.GetSummary();
-  std::printf(
-      "lead-then-follow: from the taught loop median %.1f cm, p90 %.1f cm (asked: 3 cm); "
-      "speed %.3f m/s against %.3f taught (%.0f%%); contact %.4f\n",
-      100 * median, 100 * p90, v_follow, v_taught, 100 * v_follow / v_taught,
-      sum.contact_fraction);
-  EXPECT_GT(v_follow, 0.5 * v_taught);
-  EXPECT_LT(median, 0.06);
-  EXPECT_GE(sum.contact_fraction, 0.98);
-  EXPECT_EQ(sum.freezes, 0);
-  EXPECT_EQ(sum.losses, 0);
 }
 
 TEST_F(SessionTest, TheSameSeedGivesTheSameGame) {

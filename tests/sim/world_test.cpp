@@ -3,6 +3,7 @@
 // joint limits; the set-up the platform notes ask for (no damping, colliders everywhere).
 #include "sticky/sim/world.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <random>
@@ -186,6 +187,59 @@ TEST_F(WorldTest, GravityCompensationHoldsThePose) {
   EXPECT_GT(falls, 0.1);
   std::printf("drift over 2 s with gravity compensation: %.2e rad (without, in 0.5 s: %.2f)\n",
               worst, falls);
+}
+
+// Kinematics::MassMatrix is the mass matrix Bullet integrates: from rest (no Coriolis
+// terms), gravity compensation plus M a makes the joints accelerate by a, on the arm (the
+// controller's block) and on the whole robot, at random postures. Both use the same inertia
+// floor (kMinLinkInertia): without it the model is measurably wrong on the wrist.
+TEST_F(WorldTest, MassMatrixIsTheOneBulletIntegrates) {
+  const std::vector<int> arm = model_.ChainDofs(model_.LinkIndex("l_palm_center"));
+  std::vector<int> all(static_cast<size_t>(model_.NumDofs()));
+  for (int k = 0; k < model_.NumDofs(); ++k) all[static_cast<size_t>(k)] = k;
+  ASSERT_EQ(arm.size(), 7u);
+  const Kinematics bare(model_, 0.0);  // the URDF's inertias, no floor
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  double worst = 0.0, worst_bare = 0.0, biggest = 0.0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const std::vector<int>& dofs = trial % 2 == 0 ? arm : all;
+    World world(model_);
+    const Eigen::VectorXd q = trial == 0 ? Ready(model_) : RandomConfig(model_, rng, 0.15);
+    world.SetJointState(q, Eigen::VectorXd::Zero(model_.NumDofs()));
+    const LinkFrames X = world.Frames();
+    Eigen::MatrixXd M, M_bare;
+    kin_.MassMatrix(X, dofs, &M);
+    bare.MassMatrix(X, dofs, &M_bare);
+    ASSERT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+    Eigen::VectorXd a(static_cast<Eigen::Index>(dofs.size()));
+    for (Eigen::Index i = 0; i < a.size(); ++i) a(i) = gauss(rng);
+    Eigen::VectorXd tau = kin_.GravityCompensation(X, world.Params().gravity);
+    const Eigen::VectorXd Ma = M * a;
+    for (Eigen::Index i = 0; i < a.size(); ++i) tau(dofs[static_cast<size_t>(i)]) += Ma(i);
+    world.SetJointTorques(tau);
+    world.Step();
+    const Eigen::VectorXd qdd = world.JointVelocities() / world.Params().dt;
+    double err = 0.0;
+    for (Eigen::Index i = 0; i < a.size(); ++i)
+      err = std::max(err, std::abs(qdd(dofs[static_cast<size_t>(i)]) - a(i)));
+    // the joints outside the block stay still (the arm's block is exact on its own)
+    for (int k = 0; k < model_.NumDofs(); ++k)
+      if (std::find(dofs.begin(), dofs.end(), k) == dofs.end()) {
+        // the neck and eyes carry none of the arm's inertia: they do not move
+        EXPECT_LT(std::abs(qdd(k)), 1e-9) << model_.DofLink(k).joint;
+      }
+    worst = std::max(worst, err / a.cwiseAbs().maxCoeff());
+    // the same torques from the floorless model miss
+    const Eigen::VectorXd a_bare = M_bare.ldlt().solve(Ma);
+    worst_bare = std::max(worst_bare, (a_bare - a).cwiseAbs().maxCoeff() / a.cwiseAbs().maxCoeff());
+    biggest = std::max(biggest, M.diagonal().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(worst_bare, 0.05);
+  EXPECT_GT(biggest, 0.1);  // kg m^2: the shoulder moves the whole arm
+  std::printf("mass matrix vs Bullet's accelerations: %.2e relative (floorless model: %.2f)\n",
+              worst, worst_bare);
 }
 
 TEST_F(WorldTest, JointLimitsHold) {

@@ -21,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "sticky/control/gaze.h"
@@ -139,9 +140,11 @@ class Controller {
   double unpushed_ = 0.0, pushed_ = 0.0;  // lost detection timers
   bool has_settled_ = false;  // lost: the hand has come to rest where it holds, at settled_at_
   Eigen::Vector3d settled_at_ = Eigen::Vector3d::Zero();
-  bool weak_ = false;  // the push has been below weak_push since weak_from_
-  Eigen::Vector3d weak_from_ = Eigen::Vector3d::Zero(), weak_hand_ = Eigen::Vector3d::Zero();
+  bool weak_ = false;  // the push has been below weak_push since the suggestion was weak_from_
+  Eigen::Vector3d weak_from_ = Eigen::Vector3d::Zero();
   double saccade_until_ = -1.0;
+  double depth_ = 0.0;          // m, the low-passed depth of the hand forward of its suggestion
+  double settle_until_ = -1.0;  // the depth filter follows at once until then (a (re)start)
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
   int joint_error_dof_ = -1, joint_speed_dof_ = -1;  // where this cycle's largest values are
   ControlStatus status_;
@@ -149,8 +152,9 @@ class Controller {
   // scratch, reused every cycle (the arm's columns, the pseudo-inverse, the null space)
   sim::Jacobian J_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jv_;
-  Eigen::VectorXd qa_, qda_, qr_, dq_, posture_, pull_;
-  Eigen::MatrixXd Jpinv_, JpinvJ_, Nt_;
+  Eigen::VectorXd qa_, qda_, qr_, dq_, posture_, pull_, rest_;
+  Eigen::MatrixXd Jpinv_, JpinvJ_, Nt_, M_, MinvJt_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
 };
 
 }  // namespace sticky::control

@@ -20,17 +20,30 @@ using ParamInfo = learning::ParamInfo;
 
 struct ControlParams {
   // the hand's Cartesian impedance (PLATFORM.md: K 100 N/m, D 5 N s/m kept a light contact)
-  double stiffness = 100.0;        ///< K, N/m, from the hand to its target
-  double damping = 5.0;            ///< D, N s/m, on the velocity relative to the suggested one
-  double integral_gain = 200.0;    ///< N/(m s), on the sideways error to the suggestion
-  double integral_leak = 2.0;      ///< s, the integral's forgetting time
-  double integral_max = 3.0;       ///< N, the most the integral pushes
-  double palm_stiffness = 20.0;    ///< N m/rad, turning the palm normal toward `forward`
-  double palm_damping = 0.1;       ///< N m s/rad, on the palm's angular velocity
-  double posture_stiffness = 4.0;  ///< N m/rad, null-space pull toward the rest posture
-  double posture_damping = 0.3;    ///< N m s/rad, null-space joint damping
-  double limit_stiffness = 20.0;   ///< N m/rad, soft springs inside limit_zone of a joint limit
-  double limit_zone = 0.12;        ///< rad
+  double stiffness = 100.0;  ///< K, N/m, from the hand to its target
+  /// D, N s/m, on the velocity relative to the suggested one. Decoupled (below), the null
+  /// space's joint damping no longer damps the hand: at PLATFORM.md's 5 the hand rang past its
+  /// target when a partner let go (a hand-speed freeze), and a loop it led against a
+  /// partner's stance grew until a limit tripped; at 10 and 15 neither (measured)
+  double damping = 15.0;
+  double integral_gain = 200.0;  ///< N/(m s), on the sideways error to the suggestion
+  double integral_leak = 2.0;    ///< s, the integral's forgetting time
+  double integral_max = 3.0;     ///< N, the most the integral pushes
+  double palm_stiffness = 20.0;  ///< N m/rad, turning the palm normal toward `forward`
+  double palm_damping = 0.1;     ///< N m s/rad, on the palm's angular velocity
+  /// N m/rad, null-space pull toward the rest posture. Decoupled from the hand's motion, it
+  /// still holds the hand a static force off in contact (it is a null-space torque only for
+  /// a free hand); the learner then carries the loop away slowly: up about 6 cm a minute at
+  /// 4, none measured at 1
+  double posture_stiffness = 1.0;
+  double posture_damping = 0.3;   ///< N m s/rad, null-space joint damping
+  double limit_stiffness = 20.0;  ///< N m/rad, soft springs inside limit_zone of a joint limit
+  double limit_zone = 0.12;       ///< rad
+  /// The palm's orientation, the posture pull and the limit springs act in the dynamically
+  /// consistent null space of the hand's position (Khatib's, from the arm's mass matrix):
+  /// they cannot accelerate the hand, which then tracks its suggestion on its own. Off: the
+  /// posture in the kinematic null space (I - J+ J), the orientation and limits unprojected.
+  bool decouple = true;
   /// The palm's normal is turned toward forward = (sin yaw cos pitch, sin pitch, cos yaw cos
   /// pitch): toward the partner. The default faces the palm forward and 40 degrees in toward
   /// the midline, where the human wrist limits of the URDF leave room all over the circle.
@@ -42,6 +55,11 @@ struct ControlParams {
   double offset_ramp = 0.5;       ///< s, the offset grows in over this after a (re)start
   double shift_threshold = 0.02;  ///< m, displacement that translates the knots
   double shift_decay = 0.99;      ///< per control cycle, the smoothing vector's decay
+  /// s: the time constant of the depth filter, a low-pass of how far the hand sits forward of
+  /// its suggestion, taken out of what the learner sees. The partner's steady push sets that
+  /// depth; fed to the learner, the learner would carry it into its knots step after step and
+  /// the loop would creep in or out with the push level. 0: off (the learner sees the hand).
+  double depth_tau = 1.5;
   /// Outward displacements (the hand moving away from the robot, as it does when nobody
   /// pushes it back) translate the knots too: the paper's scheme, which chases a partner that
   /// let go until the arm runs out. Off: only sideways and inward displacements count.
@@ -67,9 +85,8 @@ struct ControlParams {
   // offset below lost_push) for lost_seconds
   bool lost_detection = true;
   double lost_push = 1.0;  ///< N
-  /// N: below this push the controller watches the hand; gone out farther than the offset
-  /// plus 2 cm with the push still weak, the partner is lost (the learner, seeing the hand
-  /// move out, carries the suggestion along, so the push alone stays above lost_push)
+  /// N: where the push last fell below this is where the game was: a lost partner's hand is
+  /// held there (while the push fades, the learner carries the suggestion out with the hand)
   double weak_push = 3.5;
   double lost_seconds = 0.25;  ///< s
   /// N: the game takes up again when the held hand is pushed back by resume_push / K

@@ -38,7 +38,8 @@ struct SessionConfig {
   double tremor = 0.001;
   int log_every = 50;  ///< steps per log row (50: 10 Hz)
 
-  /// The learner's parameters for the game: the improved variant without its arbiter. The
+  /// The learner's parameters for the game: the improved variant without its arbiter, and
+  /// with firmer speed and direction damping (g_s 0.3, g_d 0.5: session.cpp says why). The
   /// arbiter scores memory against extrapolation on what comes next; when the robot leads,
   /// what comes next is its own prediction, so the arbiter locks in whichever predictor it
   /// used last (measured: a perturbation at the switch to following vetoed memory for good).

@@ -10,7 +10,7 @@
 //   [partner]
 //   push = 4.0                       # N, the light push along the palm normal, [0, 30]
 //   recenter_gain = 0.5              # how strongly the hand keeps to the palm's middle, [0, 1]
-//   stance_stiffness = 60            # N/m, following: the push grows as the palm comes nearer
+//   stance_stiffness = 0             # N/m, following: the push grows as the palm comes nearer
 //   face = [0.05, 0.55, 0.80]        # the partner's face and right shoulder (gaze, drawing)
 //   shoulder = [0.20, 0.42, 0.78]
 //   [set]                            # controller/learner parameters, name = number|bool|string
@@ -128,10 +128,12 @@ struct Scenario {
   double push = 4.0;           ///< N, default light push
   double recenter_gain = 0.5;  ///< how strongly the hand keeps to the palm's middle (0..1)
   /// N/m: following, the partner pushes harder by this much per metre the robot's palm comes
-  /// nearer than where the game was (the palm's mean over the last lap led): a person keeps its
-  /// arm at a comfortable reach. 0: a constant push, with which any difference from the
-  /// robot's own push moves the pair toward one of them until an arm runs out (measured).
-  double stance_stiffness = 60.0;
+  /// nearer than where the game was (the palm's mean over the last lap led): a person keeping
+  /// its arm at a comfortable reach. 0 (the default): a steady light press. The robot's depth
+  /// filter keeps the pair in place whatever the press (measured at 4 and 6 N); against a
+  /// stance of 20 N/m or more the loop the robot leads grows until a safety limit trips
+  /// (measured: README, "Not met").
+  double stance_stiffness = 0.0;
   Stance stance;
   std::vector<Segment> segments;
   /// [set]: controller and learner parameters as name and value text, in file order; the

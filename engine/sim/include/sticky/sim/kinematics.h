@@ -1,7 +1,8 @@
 // Kinematics of a RobotModel: link frames from joint angles, the geometric Jacobian of any
-// point fixed on a link, and gravity-compensation torques. Plain Eigen: the Jacobian and the
-// torques take the link frames as input, whether they come from Forward() or from the Bullet
-// world (World::LinkFrames), so the controller can use what the simulator integrates.
+// point fixed on a link, gravity-compensation torques and the joint-space mass matrix. Plain
+// Eigen: the Jacobian, the torques and the mass matrix take the link frames as input, whether
+// they come from Forward() or from the Bullet world (World::LinkFrames), so the controller can
+// use what the simulator integrates.
 //
 // Frames: W is the world = robot frame (x left, y up, z forward, origin at the sacrum);
 // X_WL is the pose of link L in W (Drake's monogram notation).
@@ -27,7 +28,9 @@ using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 /// must outlive it.
 class Kinematics {
  public:
-  explicit Kinematics(const RobotModel& model);
+  /// min_inertia: the floor on moving links' principal moments, as the simulated world has
+  /// it (WorldParams::min_inertia), for MassMatrix.
+  explicit Kinematics(const RobotModel& model, double min_inertia = kMinLinkInertia);
 
   const RobotModel& Model() const { return model_; }
 
@@ -49,10 +52,21 @@ class Kinematics {
   void GravityCompensation(const LinkFrames& X_WL, const Eigen::Vector3d& g_W,
                            Eigen::VectorXd* tau) const;
 
+  /// The block over `dofs` (in that order) of the joint-space mass matrix:
+  /// M = sum_i m_i Jc_i^T Jc_i + Jw_i^T I_i Jw_i over the links, Jc_i the Jacobian of link i's
+  /// centre of mass, Jw_i its angular one, I_i its inertia in W with the moments raised to
+  /// min_inertia as the world raises them. With a fixed base, the block over a chain is exact
+  /// whatever the other joints do. Uses scratch space of this object (no allocation once
+  /// *M has the size): not for calls from several threads at once.
+  void MassMatrix(const LinkFrames& X_WL, const std::vector<int>& dofs, Eigen::MatrixXd* M) const;
+
  private:
   const RobotModel& model_;
-  std::vector<double> subtree_mass_;                   // of each link's subtree
-  mutable std::vector<Eigen::Vector3d> first_moment_;  // scratch: sum m c_W of each subtree
+  std::vector<Eigen::Matrix3d> inertia_L_;  // each link's inertia about its centre of mass, L
+  std::vector<char> moves_;                 // moves_[k * links + i]: dof k moves link i
+  mutable Eigen::Matrix<double, 3, Eigen::Dynamic> jc_, jw_;  // scratch for MassMatrix
+  std::vector<double> subtree_mass_;                          // of each link's subtree
+  mutable std::vector<Eigen::Vector3d> first_moment_;         // scratch: sum m c_W of each subtree
 };
 
 }  // namespace sticky::sim

@@ -56,6 +56,17 @@ struct Link {
   std::vector<Shape> visuals;
 };
 
+/// The floor the simulation raises each moving link's principal moments of inertia to
+/// (kg m^2): explicit PD torques at 500 Hz go unstable on the light hand and eye links below
+/// about 1e-3 (PLATFORM.md). WorldParams::min_inertia defaults to it; the controller's mass
+/// matrix uses the same, so that its model is the simulated robot's.
+inline constexpr double kMinLinkInertia = 1e-3;
+
+/// A link's inertia as the simulation has it: the principal axes R (columns, in L, a proper
+/// rotation; the identity when I_Cm is already diagonal) and the principal moments I, raised
+/// to `floor` on a link that moves (revolute joint). I_Cm as simulated = R diag(I) R^T.
+void PrincipalInertia(const Link& l, double floor, Eigen::Matrix3d* R, Eigen::Vector3d* I);
+
 /// The parsed robot. Links are ordered parents first (depth first from the root, children in
 /// the URDF's order), so link 0 is the root and q follows the same order over revolute joints.
 class RobotModel {

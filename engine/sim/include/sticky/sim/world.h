@@ -20,9 +20,8 @@ namespace sticky::sim {
 struct WorldParams {
   double dt = 1.0 / 500.0;                   ///< s, one internal Bullet step
   Eigen::Vector3d gravity{0.0, -9.81, 0.0};  ///< m/s^2 in W
-  /// Floor on each moving link's principal moments (kg m^2): explicit PD torques at 500 Hz
-  /// go unstable on the light hand and eye links below about 1e-3 (PLATFORM.md).
-  double min_inertia = 1e-3;
+  /// Floor on each moving link's principal moments (kg m^2): see kMinLinkInertia.
+  double min_inertia = kMinLinkInertia;
   bool joint_limits = true;           ///< a btMultiBodyJointLimitConstraint per revolute joint
   double placeholder_radius = 0.005;  ///< m, the non-colliding sphere on links without one
 };
