@@ -238,9 +238,10 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
     // into the game, all depth, and a restarted learner would extrapolate that into a
     // runaway: measured, a joint-speed freeze 0.6 s on)
     const double d = (x - s.p).dot(f);
+    const double held = std::clamp(d, -params_.depth_max, params_.depth_max);
     depth_ = t < settle_until_ || unpushed_ > 0
                  ? d
-                 : depth_ + std::min(dt_ / params_.depth_tau, 1.0) * (d - depth_);
+                 : depth_ + std::min(dt_ / params_.depth_tau, 1.0) * (held - depth_);
   }
   Eigen::Vector3d target = s.p + ramp * params_.offset * f;
   const Eigen::Vector3d shoulder = X_WL[static_cast<size_t>(shoulder_link_)].translation();

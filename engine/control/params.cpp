@@ -51,6 +51,8 @@ const std::vector<Field>& Fields() {
       {"depth_tau", "real", 0, 60, false,
        "s, the low-pass of the hand's depth before its suggestion kept from the learner (0: off)",
        &P::depth_tau},
+      {"depth_max", "real", 0, 0.2, false, "m, the most depth the depth filter takes out",
+       &P::depth_max},
       {"chase_outward", "bool", 0, 1, false,
        "outward displacements translate the knots too (the paper; chases a lost partner)", nullptr,
        nullptr, &P::chase_outward},

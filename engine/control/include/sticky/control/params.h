@@ -60,6 +60,11 @@ struct ControlParams {
   /// depth; fed to the learner, the learner would carry it into its knots step after step and
   /// the loop would creep in or out with the push level. 0: off (the learner sees the hand).
   double depth_tau = 1.5;
+  /// m: the most depth the filter takes out (a press that differs from K x offset by up to
+  /// K x depth_max). Beyond it the hand's depth is the partner leading the loop in or out,
+  /// which the learner must see: uncapped, a loop drifted slowly along the normal went
+  /// unlearnt and the knots were translated every 2 s instead.
+  double depth_max = 0.015;
   /// Outward displacements (the hand moving away from the robot, as it does when nobody
   /// pushes it back) translate the knots too: the paper's scheme, which chases a partner that
   /// let go until the arm runs out. Off: only sideways and inward displacements count.
