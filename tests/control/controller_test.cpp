@@ -3,12 +3,14 @@
 // angles, rates and frames); the freeze's hold and the lost partner run in the Bullet world.
 #include "sticky/control/controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <Eigen/SVD>
 
 #include "sticky/sim/ik.h"
 #include "sticky/sim/world.h"
@@ -280,6 +282,73 @@ TEST(ControlParams, BadValuesAreRefusedByName) {
   }
   p.resume_push = 0.5;  // below lost_push
   EXPECT_THROW(p.Validate(), ParamError);
+}
+
+}  // namespace
+}  // namespace sticky::control
+
+namespace sticky::control {
+namespace {
+
+// The posture pull and the palm's orientation servo act in the hand's null space. Started
+// away from its rest posture (the elbow swung out, the palm where it is), nobody
+// touching it and no offset, the arm swings back toward the rest posture around a hand that
+// should stay where it is: decoupled through the mass matrix it stays within millimetres;
+// projected only kinematically the same torques push the hand off by centimetres.
+TEST_F(ControllerTest, TheNullSpaceTorquesLeaveTheHandWhereItIs) {
+  double moved[2] = {0, 0}, turned[2] = {0, 0};
+  for (const bool decouple : {true, false}) {
+    ControlParams p;
+    p.decouple = decouple;
+    p.offset = 0.0;
+    p.lost_detection = false;
+    p.integral_gain = 0.0;  // only the impedance holds the hand
+    // the elbow swung out about the shoulder-wrist line (the arm's self-motion): the palm's
+    // place and orientation as at rest, the joints 0.3 rad away
+    const int palm = model_.LinkIndex("l_palm_center");
+    const std::vector<int> arm = model_.ChainDofs(palm);
+    Eigen::VectorXd q0 = rest_;
+    Eigen::VectorXd swing = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(arm.size()));
+    for (int step = 0; step < 60; ++step) {
+      sim::Jacobian J;
+      kin_.PointJacobian(kin_.Forward(q0), palm, Eigen::Vector3d::Zero(), &J);
+      Eigen::MatrixXd Ja(6, static_cast<Eigen::Index>(arm.size()));
+      for (size_t i = 0; i < arm.size(); ++i) Ja.col(static_cast<Eigen::Index>(i)) = J.col(arm[i]);
+      Eigen::VectorXd n =
+          Eigen::JacobiSVD<Eigen::MatrixXd>(Ja, Eigen::ComputeFullV).matrixV().col(6);
+      if (step > 0 && n.dot(swing) < 0) n = -n;
+      swing = n;
+      for (size_t i = 0; i < arm.size(); ++i) q0(arm[i]) += 0.005 * n(static_cast<Eigen::Index>(i));
+    }
+    sim::World world(model_);
+    world.SetJointState(q0, Still());
+    Controller c(model_, p, lp_, rest_, kDt);
+    sim::LinkFrames X;
+    world.Frames(&X);
+    const Eigen::Vector3d start =
+        X[static_cast<size_t>(model_.LinkIndex("l_palm_center"))].translation();
+    double far = 0;
+    for (int i = 0; i < 1500; ++i) {  // 3 s
+      world.Frames(&X);
+      world.SetJointTorques(
+          c.Update(world.Time(), world.JointPositions(), world.JointVelocities(), X, face_));
+      world.Step();
+      far = std::max(far, (c.Status().hand - start).norm());
+    }
+    const Eigen::VectorXd q = world.JointPositions();
+    double back = 0;  // how far the arm has turned back toward the rest posture
+    for (const int k : arm) back += std::abs(q0(k) - rest_(k)) - std::abs(q(k) - rest_(k));
+    moved[decouple ? 0 : 1] = far;
+    turned[decouple ? 0 : 1] = back;
+    EXPECT_EQ(c.Status().mode, Mode::kPlaying) << c.Status().freeze.Describe();
+  }
+  std::printf(
+      "null-space torques: the hand moved %.2f mm decoupled, %.2f mm kinematic; the arm "
+      "turned back %.3f and %.3f rad\n",
+      1e3 * moved[0], 1e3 * moved[1], turned[0], turned[1]);
+  EXPECT_LT(moved[0], 0.01);  // measured 6 mm: the arm's velocity terms are not compensated
+  EXPECT_GT(moved[1], 5 * moved[0]);
+  EXPECT_GT(turned[0], 0.2);  // the null space does its job: the posture comes back
 }
 
 }  // namespace
