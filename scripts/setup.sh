@@ -9,7 +9,8 @@ packages=(cmake g++ make pkg-config python3
   nlohmann-json3-dev libtomlplusplus-dev libnanoflann-dev
   libbullet-dev libbullet-extras-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   liborocos-kdl-dev libpng-dev
-  libepoxy-dev libegl-dev libegl1-mesa-dev libgl-dev libgl1-mesa-dri libstb-dev libimgui-dev)
+  libepoxy-dev libegl-dev libegl1-mesa-dev libgl-dev libgl1-mesa-dri libstb-dev libimgui-dev
+  ffmpeg)
 
 missing=()
 for p in "${packages[@]}"; do
