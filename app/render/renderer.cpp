@@ -387,7 +387,7 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
                         l.view_projection == view_projection && l.background == bg;
       if (!same) {
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, l.fbo);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
         glDisable(GL_CULL_FACE);
         glDisable(GL_BLEND);
         r.DrawCloud(cloud, view_projection, &stats_);
@@ -403,8 +403,12 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
       glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
       glBindFramebuffer(GL_READ_FRAMEBUFFER, l.fbo);
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target));
+      // stencil too though nothing uses it: with the whole depth-stencil format Mesa
+      // copies the samples' memory, with depth alone it runs a shader that keeps the
+      // stencil (10 ms a frame instead of 1 at 720p x4 on llvmpipe)
       glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
-                        GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+                        GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT,
+                        GL_NEAREST);
       glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read));
       copied = internal::TakeGlErrors().empty();
       if (copied) {
