@@ -8,10 +8,6 @@
 namespace sticky::render::internal {
 namespace {
 
-// enough facets that a sphere a third of the image high still looks round
-constexpr int kSlices = 40;
-constexpr int kStacks = 20;
-
 void Put(std::vector<float>* out, const Eigen::Vector3f& p, const Eigen::Vector3f& n) {
   out->insert(out->end(), {p.x(), p.y(), p.z(), n.x(), n.y(), n.z()});
 }
@@ -38,23 +34,25 @@ void Box(std::vector<float>* out) {
   }
 }
 
-Eigen::Vector3f Ring(int j) {
-  const float phi = 2.0f * std::numbers::pi_v<float> * static_cast<float>(j) / kSlices;
+// a point of the unit circle: j of `slices` around
+Eigen::Vector3f Ring(int j, int slices) {
+  const float phi = 2.0f * std::numbers::pi_v<float> * static_cast<float>(j) / slices;
   return {std::cos(phi), std::sin(phi), 0.0f};
 }
 
-void Sphere(std::vector<float>* out) {
-  auto at = [](int i, int j) -> Eigen::Vector3f {
-    const float theta = std::numbers::pi_v<float> * static_cast<float>(i) / kStacks;
-    const Eigen::Vector3f r = Ring(j);
+void Sphere(std::vector<float>* out, int slices) {
+  const int stacks = slices / 2;
+  auto at = [&](int i, int j) -> Eigen::Vector3f {
+    const float theta = std::numbers::pi_v<float> * static_cast<float>(i) / stacks;
+    const Eigen::Vector3f r = Ring(j, slices);
     return {std::sin(theta) * r.x(), std::sin(theta) * r.y(), std::cos(theta)};
   };
-  for (int i = 0; i < kStacks; ++i) {
-    for (int j = 0; j < kSlices; ++j) {
+  for (int i = 0; i < stacks; ++i) {
+    for (int j = 0; j < slices; ++j) {
       const Eigen::Vector3f a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1),
                             d = at(i, j + 1);
       // the poles' quads are triangles: skip the one that would have no area
-      if (i != kStacks - 1) {
+      if (i != stacks - 1) {
         Put(out, 0.5f * a, a);
         Put(out, 0.5f * b, b);
         Put(out, 0.5f * c, c);
@@ -68,10 +66,10 @@ void Sphere(std::vector<float>* out) {
   }
 }
 
-void Disc(std::vector<float>* out, float z, bool up) {
+void Disc(std::vector<float>* out, float z, bool up, int slices) {
   const Eigen::Vector3f n(0, 0, up ? 1.0f : -1.0f), centre(0, 0, z);
-  for (int j = 0; j < kSlices; ++j) {
-    Eigen::Vector3f p = 0.5f * Ring(j), q = 0.5f * Ring(j + 1);
+  for (int j = 0; j < slices; ++j) {
+    Eigen::Vector3f p = 0.5f * Ring(j, slices), q = 0.5f * Ring(j + 1, slices);
     p.z() = q.z() = z;
     Put(out, centre, n);
     Put(out, up ? p : q, n);
@@ -79,9 +77,9 @@ void Disc(std::vector<float>* out, float z, bool up) {
   }
 }
 
-void Cylinder(std::vector<float>* out) {
-  for (int j = 0; j < kSlices; ++j) {
-    const Eigen::Vector3f n0 = Ring(j), n1 = Ring(j + 1);
+void Cylinder(std::vector<float>* out, int slices) {
+  for (int j = 0; j < slices; ++j) {
+    const Eigen::Vector3f n0 = Ring(j, slices), n1 = Ring(j + 1, slices);
     const Eigen::Vector3f b0 = 0.5f * n0 - Eigen::Vector3f(0, 0, 0.5f),
                           b1 = 0.5f * n1 - Eigen::Vector3f(0, 0, 0.5f),
                           t0 = 0.5f * n0 + Eigen::Vector3f(0, 0, 0.5f),
@@ -93,42 +91,53 @@ void Cylinder(std::vector<float>* out) {
     Put(out, t1, n1);
     Put(out, t0, n0);
   }
-  Disc(out, 0.5f, true);
-  Disc(out, -0.5f, false);
+  Disc(out, 0.5f, true, slices);
+  Disc(out, -0.5f, false, slices);
 }
 
-void Cone(std::vector<float>* out) {
+void Cone(std::vector<float>* out, int slices) {
   // the side's normal leans up by the slope: radius 0.5 over length 1
   auto normal = [](const Eigen::Vector3f& r) -> Eigen::Vector3f {
     return Eigen::Vector3f(r.x(), r.y(), 0.5f).normalized();
   };
   const Eigen::Vector3f tip(0, 0, 0.5f);
-  for (int j = 0; j < kSlices; ++j) {
-    const Eigen::Vector3f r0 = Ring(j), r1 = Ring(j + 1);
+  for (int j = 0; j < slices; ++j) {
+    const Eigen::Vector3f r0 = Ring(j, slices), r1 = Ring(j + 1, slices);
     const Eigen::Vector3f mid = (r0 + r1).normalized();
     Put(out, 0.5f * r0 - Eigen::Vector3f(0, 0, 0.5f), normal(r0));
     Put(out, 0.5f * r1 - Eigen::Vector3f(0, 0, 0.5f), normal(r1));
     Put(out, tip, normal(mid));
   }
-  Disc(out, -0.5f, false);
+  Disc(out, -0.5f, false, slices);
 }
 
 }  // namespace
 
-std::vector<float> UnitMesh(scene::Primitive shape) {
+int LodFor(float radius_px) {
+  // the sag of a chord across one facet: r (1 - cos(pi / n))
+  for (size_t k = 0; k + 1 < kLodSlices.size(); ++k) {
+    const float n = static_cast<float>(kLodSlices[k]);
+    if (radius_px * (1.0f - std::cos(std::numbers::pi_v<float> / n)) <= kMaxSagPx) {
+      return static_cast<int>(k);
+    }
+  }
+  return static_cast<int>(kLodSlices.size()) - 1;
+}
+
+std::vector<float> UnitMesh(scene::Primitive shape, int slices) {
   std::vector<float> out;
   switch (shape) {
     case scene::Primitive::kBox:
       Box(&out);
       break;
     case scene::Primitive::kSphere:
-      Sphere(&out);
+      Sphere(&out, slices);
       break;
     case scene::Primitive::kCylinder:
-      Cylinder(&out);
+      Cylinder(&out, slices);
       break;
     case scene::Primitive::kCone:
-      Cone(&out);
+      Cone(&out, slices);
       break;
   }
   return out;

@@ -92,9 +92,11 @@ struct Renderer::Impl {
   Program overlay{"overlay", shaders::kOverlayVert, shaders::kOverlayFrag};
   internal::Font font;
 
-  // the four unit meshes in one buffer: where each starts and how many vertices it has
+  // the four unit meshes at each level of detail in one buffer: where each starts and how
+  // many vertices it has, by shape and level
   GLuint mesh_vao = 0, mesh_vbo = 0;
-  std::array<GLint, 4> mesh_first{}, mesh_count{};
+  using MeshRanges = std::array<std::array<GLint, internal::kLodSlices.size()>, 4>;
+  MeshRanges mesh_first{}, mesh_count{};
   GLuint line_vao = 0, line_vbo = 0;
   GLuint cloud_vao = 0, cloud_vbo = 0;
   GLuint tick_vao = 0, tick_vbo = 0;
@@ -156,11 +158,20 @@ Renderer::Impl::Impl() {
 
   // meshes: position at 0, normal at 1
   std::vector<float> all;
-  for (int s = 0; s < 4; ++s) {
-    const std::vector<float> m = internal::UnitMesh(static_cast<scene::Primitive>(s));
-    mesh_first[s] = static_cast<GLint>(all.size() / 6);
-    mesh_count[s] = static_cast<GLint>(m.size() / 6);
-    all.insert(all.end(), m.begin(), m.end());
+  for (size_t s = 0; s < 4; ++s) {
+    const auto shape = static_cast<scene::Primitive>(s);
+    for (size_t k = 0; k < internal::kLodSlices.size(); ++k) {
+      // a box has one mesh at every level
+      if (shape == scene::Primitive::kBox && k > 0) {
+        mesh_first[s][k] = mesh_first[s][0];
+        mesh_count[s][k] = mesh_count[s][0];
+        continue;
+      }
+      const std::vector<float> m = internal::UnitMesh(shape, internal::kLodSlices[k]);
+      mesh_first[s][k] = static_cast<GLint>(all.size() / 6);
+      mesh_count[s][k] = static_cast<GLint>(m.size() / 6);
+      all.insert(all.end(), m.begin(), m.end());
+    }
   }
   NewVertexArray(&mesh_vao, &mesh_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(float)),
@@ -424,6 +435,11 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   if (!cloud.points.empty()) stats_.points = static_cast<int>(cloud.points.size());
 
   // solids: one draw each (a few dozen a frame), the mesh chosen by its range in one buffer
+  // and its level of detail by how large it comes out: the radius in pixels is the radius
+  // times px_per_clip over the clip w of its nearest point (w's gradient in eye space gives
+  // how much nearer than its centre a shape can come)
+  const float px_per_clip = 0.5f * std::max(projection(0, 0) * w, projection(1, 1) * h);
+  const float w_gradient = projection.block<1, 3>(3, 0).norm();
   r.mesh.Use();
   glUniformMatrix4fv(r.mesh_projection, 1, GL_FALSE, projection.data());
   glUniform3fv(r.mesh_light, 1, light.data());
@@ -441,9 +457,23 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     glUniformMatrix3fv(r.mesh_normal, 1, GL_FALSE, normal.data());
     glUniform4fv(r.mesh_colour, 1, s.colour.data());
     const auto k = static_cast<size_t>(s.shape);
-    glDrawArrays(GL_TRIANGLES, r.mesh_first[k], r.mesh_count[k]);
+    size_t lod = internal::kLodSlices.size() - 1;
+    if (s.shape != scene::Primitive::kBox) {
+      const Eigen::Vector3f sc = s.scale.cast<float>().cwiseAbs();
+      // the round part's radius: a sphere's largest, a cylinder's or cone's across its axis
+      const float radius = 0.5f * (s.shape == scene::Primitive::kSphere
+                                       ? sc.maxCoeff()
+                                       : std::max(sc.x(), sc.y()));
+      const float w_near =
+          projection.row(3).dot(model_view.col(3)) - 0.5f * sc.norm() * w_gradient;
+      if (w_near > 1e-6f) {
+        lod = static_cast<size_t>(internal::LodFor(radius * px_per_clip / w_near));
+      }
+    }
+    glDrawArrays(GL_TRIANGLES, r.mesh_first[k][lod], r.mesh_count[k][lod]);
     ++stats_.draw_calls;
     ++stats_.solids;
+    stats_.triangles += r.mesh_count[k][lod] / 3;
   };
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);

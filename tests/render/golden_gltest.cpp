@@ -87,5 +87,21 @@ TEST_F(GoldenTest, MovingOneSolidChangesOnlyWhereItWasAndIs) {
   EXPECT_NEAR(changed.y1, expected.y1, kSlack);
 }
 
+TEST_F(GoldenTest, RoundSolidsGetTheFacetsTheirSizeOnTheImageNeeds) {
+  // one sphere at the scene's centre, a few pixels across and then most of the image high
+  auto triangles = [&](double diameter) {
+    scene::SceneFrame frame;
+    frame.solids.push_back(testing::MakeSolid(scene::Primitive::kSphere, Eigen::Vector3d::Zero(),
+                                              Eigen::Vector3d::Constant(diameter),
+                                              {0.2f, 0.4f, 0.8f, 1.0f}));
+    Render(frame, testing::TestCamera(), kWidth, kHeight);
+    return SharedRenderer().Stats().triangles;
+  };
+  const int small = triangles(0.01), large = triangles(0.8);
+  EXPECT_LT(small, 200) << "a sphere a few pixels across";
+  EXPECT_GT(large, 1000) << "a sphere most of the image high";
+  EXPECT_LT(small, large);
+}
+
 }  // namespace
 }  // namespace sticky::render

@@ -28,6 +28,7 @@ struct RenderStyle {
 struct DrawStats {
   int draw_calls = 0;
   int solids = 0;
+  int triangles = 0;  ///< the solids' (each round one at the detail its size on the image needs)
   int line_vertices = 0;
   int points = 0;
   /// The cloud came from the cached layer (drawn by an earlier frame), not drawn now.
