@@ -24,7 +24,7 @@ add_custom_command(
   COMMENT "Embedding the GLSL shaders"
   VERBATIM)
 
-add_library(sticky_render renderer.cpp meshes.cpp text.cpp gl_util.cpp offscreen.cpp
+add_library(sticky_render renderer.cpp cloud_patch.cpp meshes.cpp text.cpp gl_util.cpp offscreen.cpp
   ${shader_header})
 target_include_directories(sticky_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cloud_patch.h"
 #include "gl_util.h"
 #include "meshes.h"
 #include "sticky/render/shaders.h"
@@ -98,8 +99,9 @@ struct Renderer::Impl {
   using MeshRanges = std::array<std::array<GLint, internal::kLodSlices.size()>, 4>;
   MeshRanges mesh_first{}, mesh_count{};
   GLuint line_vao = 0, line_vbo = 0;
-  GLuint cloud_vao = 0, cloud_vbo = 0;
-  GLuint tick_vao = 0, tick_vbo = 0;
+  // the cloud's and the ticks' element buffers list the points a patch draws again
+  GLuint cloud_vao = 0, cloud_vbo = 0, cloud_ebo = 0;
+  GLuint tick_vao = 0, tick_vbo = 0, tick_ebo = 0;
   GLuint overlay_vao = 0, overlay_vbo = 0;
 
   // uniform locations
@@ -112,6 +114,8 @@ struct Renderer::Impl {
   std::vector<LineVertex> line_vertices;
   std::vector<OverlayVertex> overlay_vertices;
   std::vector<TickVertex> tick_vertices;
+  std::vector<uint32_t> tick_indices;
+  internal::CloudPatch patch;
   std::vector<const scene::Solid*> blended;
 
   // the cloud's layer: a framebuffer like the bound one (size, samples) holding the
@@ -120,6 +124,7 @@ struct Renderer::Impl {
     GLuint fbo = 0, colour = 0, depth = 0;
     int width = 0, height = 0, samples = -1;
     bool valid = false;  // holds the cloud the fields below describe
+    uint8_t stencil = 0;  // the last patch's rectangles have it in the stencil, the rest not
     std::vector<scene::CloudPoint> points;
     float size_px = 0, tick_scale = 0;
     bool ticks = false;
@@ -133,8 +138,13 @@ struct Renderer::Impl {
 
   Impl();
   ~Impl();
+  // makes the cloud's points and ticks the vertex buffers' contents
+  void UploadCloud(const scene::PointCloud& cloud);
+  // draws the uploaded cloud, ticks (lines) then points: all of it, or with a patch, each of
+  // its rectangles cleared and the points listed for it drawn there (held to it by the
+  // stencil)
   void DrawCloud(const scene::PointCloud& cloud, const Eigen::Matrix4f& view_projection,
-                 DrawStats* stats);
+                 const internal::CloudPatch* patch, DrawStats* stats);
   // makes the layer width x height with `samples`; false when the driver refuses
   bool ResizeLayer(int width, int height, int samples);
   void FreeLayer();
@@ -198,6 +208,8 @@ Renderer::Impl::Impl() {
   const size_t off_rgba = static_cast<size_t>(reinterpret_cast<const char*>(&probe.rgba) - base);
   const auto stride = static_cast<GLsizei>(sizeof(scene::CloudPoint));
   NewVertexArray(&cloud_vao, &cloud_vbo);
+  glGenBuffers(1, &cloud_ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, cloud_ebo);
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_p));
   glEnableVertexAttribArray(2);
@@ -207,6 +219,8 @@ Renderer::Impl::Impl() {
 
   // the ticks: two ends a prototype, position and packed colour
   NewVertexArray(&tick_vao, &tick_vbo);
+  glGenBuffers(1, &tick_ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, tick_ebo);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(TickVertex), Offset(0));
   glEnableVertexAttribArray(1);
@@ -269,9 +283,7 @@ bool Renderer::Impl::ResizeLayer(int width, int height, int samples) {
   return true;
 }
 
-void Renderer::Impl::DrawCloud(const scene::PointCloud& pc,
-                               const Eigen::Matrix4f& view_projection, DrawStats* stats) {
-  const auto n = static_cast<GLsizei>(pc.points.size());
+void Renderer::Impl::UploadCloud(const scene::PointCloud& pc) {
   if (pc.ticks) {
     tick_vertices.resize(2 * pc.points.size());
     for (size_t i = 0; i < pc.points.size(); ++i) {
@@ -284,37 +296,103 @@ void Renderer::Impl::DrawCloud(const scene::PointCloud& pc,
       tick_vertices[2 * i] = {c.p.x(), c.p.y(), c.p.z(), rgba};
       tick_vertices[2 * i + 1] = {e.x(), e.y(), e.z(), rgba};
     }
-    glBindVertexArray(tick_vao);
     glBindBuffer(GL_ARRAY_BUFFER, tick_vbo);
     glBufferData(GL_ARRAY_BUFFER,
                  static_cast<GLsizeiptr>(tick_vertices.size() * sizeof(TickVertex)),
                  tick_vertices.data(), GL_STREAM_DRAW);
-    ticks.Use();
-    glUniformMatrix4fv(ticks_vp, 1, GL_FALSE, view_projection.data());
-    glDrawArrays(GL_LINES, 0, 2 * n);
-    ++stats->draw_calls;
   }
-  glBindVertexArray(cloud_vao);
   glBindBuffer(GL_ARRAY_BUFFER, cloud_vbo);
   glBufferData(GL_ARRAY_BUFFER,
                static_cast<GLsizeiptr>(pc.points.size() * sizeof(scene::CloudPoint)),
                pc.points.data(), GL_STREAM_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void Renderer::Impl::DrawCloud(const scene::PointCloud& pc,
+                               const Eigen::Matrix4f& view_projection,
+                               const internal::CloudPatch* patch, DrawStats* stats) {
+  const size_t n = pc.points.size();
+  if (patch != nullptr) {
+    // the rectangles cleared, their stencil set to a value no other pixel has (a new one
+    // each patch, the whole stencil cleared when they run out), and the points to draw
+    // again listed for the element buffers
+    if (++layer.stencil == 0) {
+      glClear(GL_STENCIL_BUFFER_BIT);
+      layer.stencil = 1;
+    }
+    glEnable(GL_SCISSOR_TEST);
+    glClearStencil(layer.stencil);
+    for (const internal::PixelRect& rect : patch->rects) {
+      glScissor(rect.x, rect.y, rect.width, rect.height);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    }
+    glClearStencil(0);
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_EQUAL, layer.stencil, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    glBindVertexArray(cloud_vao);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(patch->points.size() * sizeof(uint32_t)),
+                 patch->points.data(), GL_STREAM_DRAW);
+    if (pc.ticks) {
+      tick_indices.resize(2 * patch->points.size());
+      for (size_t j = 0; j < patch->points.size(); ++j) {
+        tick_indices[2 * j] = 2 * patch->points[j];
+        tick_indices[2 * j + 1] = 2 * patch->points[j] + 1;
+      }
+      glBindVertexArray(tick_vao);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                   static_cast<GLsizeiptr>(tick_indices.size() * sizeof(uint32_t)),
+                   tick_indices.data(), GL_STREAM_DRAW);
+    }
+  }
+  // per_point vertices a point: all of them, or each rectangle's list scissored to it
+  auto draw = [&](GLenum mode, size_t per_point) {
+    if (patch == nullptr) {
+      glDrawArrays(mode, 0, static_cast<GLsizei>(per_point * n));
+      ++stats->draw_calls;
+      return;
+    }
+    for (size_t k = 0; k < patch->rects.size(); ++k) {
+      const size_t first = patch->first[k], count = patch->first[k + 1] - first;
+      if (count == 0) continue;
+      // scissored a pixel wider and held to the rectangle by the stencil: scissored to it
+      // exactly, llvmpipe left a few samples of its edge pixels undrawn (4x)
+      const internal::PixelRect& rect = patch->rects[k];
+      glScissor(rect.x - 1, rect.y - 1, rect.width + 2, rect.height + 2);
+      glDrawElements(mode, static_cast<GLsizei>(per_point * count), GL_UNSIGNED_INT,
+                     Offset(per_point * first * sizeof(uint32_t)));
+      ++stats->draw_calls;
+    }
+  };
+  if (pc.ticks) {
+    glBindVertexArray(tick_vao);
+    ticks.Use();
+    glUniformMatrix4fv(ticks_vp, 1, GL_FALSE, view_projection.data());
+    draw(GL_LINES, 2);
+  }
+  glBindVertexArray(cloud_vao);
   cloud.Use();
   glUniformMatrix4fv(cloud_vp, 1, GL_FALSE, view_projection.data());
   glUniform1f(cloud_size, std::max(pc.size_px, 1.0f));
   glEnable(GL_PROGRAM_POINT_SIZE);
-  glDrawArrays(GL_POINTS, 0, n);
+  draw(GL_POINTS, 1);
   glDisable(GL_PROGRAM_POINT_SIZE);
-  ++stats->draw_calls;
   glBindVertexArray(0);
+  if (patch != nullptr) {
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_STENCIL_TEST);
+  }
+  stats->cloud_points_drawn = static_cast<int>(patch != nullptr ? patch->points.size() : n);
 }
 
 Renderer::Impl::~Impl() {
   FreeLayer();
   const GLuint vaos[] = {mesh_vao, line_vao, cloud_vao, tick_vao, overlay_vao};
-  const GLuint vbos[] = {mesh_vbo, line_vbo, cloud_vbo, tick_vbo, overlay_vbo};
+  const GLuint buffers[] = {mesh_vbo, line_vbo,  cloud_vbo,  cloud_ebo,
+                            tick_vbo, tick_ebo, overlay_vbo};
   glDeleteVertexArrays(5, vaos);
-  glDeleteBuffers(5, vbos);
+  glDeleteBuffers(7, buffers);
 }
 
 void Renderer::Impl::DrawOverlayVertices(int width, int height, int* draw_calls) {
@@ -378,9 +456,9 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   Eigen::Vector3f light = style_.light_dir_eye;
   light = light.norm() > 1e-6f ? Eigen::Vector3f(light.normalized()) : Eigen::Vector3f::UnitZ();
 
-  // the cloud first: the background and the cloud from the layer (drawn again when what it
-  // shows changed), copied in colour and depth; or, where the layer cannot be copied,
-  // straight into the framebuffer
+  // the cloud first: the background and the cloud from the layer (patched where a few
+  // points changed, drawn again when more did or the camera moved), copied in colour and
+  // depth; or, where the layer cannot be copied, straight into the framebuffer
   const scene::PointCloud& cloud = frame.prototypes;
   GLint target = 0, samples = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
@@ -390,18 +468,30 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     Impl::CloudLayer& l = r.layer;
     const bool fits = l.width == width && l.height == height && l.samples == samples;
     if (fits || r.ResizeLayer(width, height, samples)) {
+      // drawn as it was but for the points: patched where they changed (cloud_patch.h)
+      const bool same_look = r.cache && l.valid && l.size_px == cloud.size_px &&
+                             l.ticks == cloud.ticks && l.tick_scale == cloud.tick_scale &&
+                             l.view_projection == view_projection && l.background == bg;
       const size_t bytes = cloud.points.size() * sizeof(scene::CloudPoint);
-      const bool same = r.cache && l.valid && l.points.size() == cloud.points.size() &&
-                        std::memcmp(l.points.data(), cloud.points.data(), bytes) == 0 &&
-                        l.size_px == cloud.size_px && l.ticks == cloud.ticks &&
-                        l.tick_scale == cloud.tick_scale &&
-                        l.view_projection == view_projection && l.background == bg;
+      const bool same = same_look && l.points.size() == cloud.points.size() &&
+                        std::memcmp(l.points.data(), cloud.points.data(), bytes) == 0;
       if (!same) {
+        r.patch.full = true;
+        if (same_look) {
+          internal::PlanCloudPatch(l.points, cloud, view_projection, width, height, &r.patch);
+        }
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, l.fbo);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
         glDisable(GL_CULL_FACE);
         glDisable(GL_BLEND);
-        r.DrawCloud(cloud, view_projection, &stats_);
+        r.UploadCloud(cloud);
+        if (r.patch.full) {
+          glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+          l.stencil = 0;
+          r.DrawCloud(cloud, view_projection, nullptr, &stats_);
+        } else {
+          r.DrawCloud(cloud, view_projection, &r.patch, &stats_);
+          stats_.cloud_patched = true;
+        }
         l.points.assign(cloud.points.begin(), cloud.points.end());
         l.size_px = cloud.size_px;
         l.ticks = cloud.ticks;
@@ -518,7 +608,8 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
 
   // the cloud after the opaque solids and lines when it could not come from the layer
   if (!copied && !cloud.points.empty()) {
-    r.DrawCloud(cloud, view_projection, &stats_);
+    r.UploadCloud(cloud);
+    r.DrawCloud(cloud, view_projection, nullptr, &stats_);
   }
 
   // see-through solids last, farthest first, testing depth but not writing it

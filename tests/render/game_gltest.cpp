@@ -79,6 +79,71 @@ TEST_F(CloudCacheTest, MovingOnePointOrTheCameraChangesThePicture) {
   EXPECT_GT(testing::Compare(moved, turned).mean, 1.0);
 }
 
+TEST_F(CloudCacheTest, APatchedLayerEqualsOneDrawnAfresh) {
+  Renderer& r = SharedRenderer();
+  r.SetCloudCache(true);
+  scene::SceneFrame frame = testing::TestScene(2000);
+  const scene::Camera camera = testing::TestCamera();
+  OffscreenTarget target(kWidth, kHeight, 4);
+  target.Bind();
+  r.Draw(frame, camera, kWidth, kHeight);
+  std::vector<scene::CloudPoint>& points = frame.prototypes.points;
+  // what a learner's step does to its heap-ordered memory, a few times over
+  auto change = [&](int step) {
+    const size_t n = points.size();
+    switch (step % 4) {
+      case 0:  // a prototype merged: moved a little and recoloured
+        points[(37 * static_cast<size_t>(step)) % n].p += Eigen::Vector3f(0.004f, -0.003f, 0.0f);
+        points[(37 * static_cast<size_t>(step)) % n].rgba = testing::Pack(0.9f, 0.8f, 0.1f);
+        break;
+      case 1:  // one deleted: the last one takes its place
+        points[(101 * static_cast<size_t>(step)) % n] = points.back();
+        points.pop_back();
+        break;
+      case 2:  // one added
+        points.push_back(points[5]);
+        points.back().p = Eigen::Vector3f(0.1f, 0.2f, 0.05f + 0.01f * static_cast<float>(step));
+        points.back().v = Eigen::Vector3f(0.01f, 0.0f, 0.0f);
+        break;
+      default:  // reordered only: the picture stays as it is
+        std::swap(points[11], points[(13 * static_cast<size_t>(step)) % n]);
+        break;
+    }
+  };
+  for (int step = 0; step < 8; ++step) {
+    change(step);
+    r.Draw(frame, camera, kWidth, kHeight);
+    EXPECT_FALSE(r.Stats().cloud_cached);
+    EXPECT_TRUE(r.Stats().cloud_patched) << "step " << step;
+    EXPECT_LT(r.Stats().cloud_points_drawn, 400) << "step " << step;
+    const Image patched = target.Read();
+    r.SetCloudCache(false);
+    r.Draw(frame, camera, kWidth, kHeight);
+    EXPECT_FALSE(r.Stats().cloud_patched);
+    EXPECT_EQ(r.Stats().cloud_points_drawn, static_cast<int>(points.size()));
+    r.SetCloudCache(true);
+    const Image fresh = target.Read();
+    EXPECT_EQ(testing::Compare(fresh, patched).max, 0) << "step " << step;
+    if (step == 0) WritePng((testing::OutputDir() / "cloud_patched.png").string(), patched);
+  }
+  // more patches than the stencil has values (it is cleared when they run out)
+  for (int step = 0; step < 300; ++step) {
+    points[static_cast<size_t>(step * 7) % points.size()].p.x() += step % 2 ? -0.002f : 0.002f;
+    r.Draw(frame, camera, kWidth, kHeight);
+    ASSERT_TRUE(r.Stats().cloud_patched);
+  }
+  const Image patched = target.Read();
+  r.SetCloudCache(false);
+  r.Draw(frame, camera, kWidth, kHeight);
+  r.SetCloudCache(true);
+  EXPECT_EQ(testing::Compare(target.Read(), patched).max, 0) << "after 300 patches";
+  // a larger change draws it all again
+  for (size_t i = 0; i < points.size(); i += 2) points[i].p.y() += 0.01f;
+  r.Draw(frame, camera, kWidth, kHeight);
+  EXPECT_FALSE(r.Stats().cloud_patched);
+  EXPECT_EQ(r.Stats().cloud_points_drawn, static_cast<int>(points.size()));
+}
+
 // -- the game
 
 class GameGlTest : public GlTest {

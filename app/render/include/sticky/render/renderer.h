@@ -33,6 +33,10 @@ struct DrawStats {
   int points = 0;
   /// The cloud came from the cached layer (drawn by an earlier frame), not drawn now.
   bool cloud_cached = false;
+  /// The cloud changed a little: the layer was drawn again only where it changed.
+  bool cloud_patched = false;
+  /// Points drawn this frame (all of them, a patch's, or none when the layer was reused).
+  int cloud_points_drawn = 0;
 };
 
 class Renderer {
@@ -50,8 +54,11 @@ class Renderer {
   ///
   /// The cloud (tens of thousands of points and ticks, the costly part on a software
   /// rasteriser) is drawn into a layer of its own, colour and depth, kept between frames
-  /// and copied into the bound framebuffer each frame: it is drawn again only when its
-  /// points, the camera, the size or the bound framebuffer's sample count change. The
+  /// and copied into the bound framebuffer each frame. When a few points change (a
+  /// learner's step), the layer is patched: cleared and drawn again only in the small
+  /// rectangles the points removed and added cover, with every point reaching into them,
+  /// giving the picture a full redraw gives. It is drawn again whole when many points
+  /// change, or the camera, the size or the bound framebuffer's sample count does. The
   /// layer's depth makes solids in front of or behind the points hide them as if drawn
   /// together.
   void Draw(const scene::SceneFrame& frame, const scene::Camera& camera, int width, int height);

@@ -53,7 +53,8 @@ struct CloudPoint {
 
 /// The learner's memory: every stored prototype as a point (size_px), and with ticks a short
 /// line from p to p + tick_scale v. The renderer draws it in two draws however many points
-/// (ticks as lines, then points), into a layer it reuses while they do not change.
+/// (ticks as lines, then points), into a layer it reuses while they do not change and
+/// patches where a few do.
 struct PointCloud {
   std::vector<CloudPoint> points;
   float size_px = 3.0f;
