@@ -3,7 +3,10 @@
 //   ./build/bin/bench_render                  1280x720, 20,000 prototypes, 200 frames
 //   ./build/bin/bench_render --frames 500 --size 1920x1080 --prototypes 5000 --samples 1 --ticks 0
 //   ./build/bin/bench_render --changing 1     one point moved each frame (the cloud's layer
-//                                             drawn again every frame, as while learning)
+//                                             patched every frame)
+//   ./build/bin/bench_render --learning 1     the memory learning as in a game: one sample of
+//                                             the drifting session every third frame (10 Hz
+//                                             at 30 frames a second), the cloud filled anew
 //   ./build/bin/bench_render --cache 0        the layer drawn every frame (no reuse)
 //
 // The scene is a `circle` game after 5 s (robot, partner, knots, predicted path, gaze, force
@@ -11,7 +14,8 @@
 // from the drifting session bench_learner uses, seen from the three-quarter view. Times, per
 // frame, median and 90th percentile over the frames after 20 of warm-up:
 //   fill      SceneBuilder::Fill (the state to draw data, no GL)
-//   draw      Renderer::Draw into a 4x multisampled target, glFinish'ed
+//   draw      Renderer::Draw into a 4x multisampled target, glFinish'ed; and over the frames
+//             whose cloud changed alone (the layer patched or drawn again)
 //   read      the resolve and glReadPixels (what a PNG frame adds before encoding)
 //   png       WritePng of that frame (libpng, into /tmp), the default encoding and kFastPng (the
 //             frames' encoding, on their writer thread)
@@ -55,7 +59,7 @@ struct Stat {
 
 int main(int argc, char** argv) {
   int frames = 200, width = 1280, height = 720, samples = 4;
-  bool ticks = true, changing = false, cache = true;
+  bool ticks = true, changing = false, learning = false, cache = true;
   size_t prototypes = 20000;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
@@ -64,9 +68,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--samples")) samples = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--ticks")) ticks = std::atoi(argv[i + 1]) != 0;
     else if (!std::strcmp(argv[i], "--changing")) changing = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--learning")) learning = std::atoi(argv[i + 1]) != 0;
     else if (!std::strcmp(argv[i], "--cache")) cache = std::atoi(argv[i + 1]) != 0;
     else {
-      std::fprintf(stderr, "usage: bench_render [--frames N] [--prototypes N] [--size WxH] [--samples N] [--ticks 0|1] [--changing 0|1] [--cache 0|1]\n");
+      std::fprintf(stderr, "usage: bench_render [--frames N] [--prototypes N] [--size WxH] [--samples N] [--ticks 0|1] [--changing 0|1] [--learning 0|1] [--cache 0|1]\n");
       return 2;
     }
   }
@@ -87,7 +92,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   scene::SceneFrame cloud;
-  scene::SceneBuilder(model).FillMemory(filled, &cloud);
+  scene::SceneBuilder memory_builder(model);
+  memory_builder.FillMemory(filled, &cloud);
 
   std::unique_ptr<render::EglContext> egl;
   try {
@@ -96,9 +102,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_render: %s\n", e.what());
     return 1;
   }
-  std::printf("%s\n%dx%d, %d samples, %zu prototypes%s, %d frames%s%s\n",
+  std::printf("%s\n%dx%d, %d samples, %zu prototypes%s, %d frames%s%s%s\n",
               egl->Describe().c_str(), width, height, samples, cloud.prototypes.points.size(),
               ticks ? " with ticks" : "", frames, changing ? ", one point moved a frame" : "",
+              learning ? ", learning a sample every third frame" : "",
               cache ? "" : ", no cloud cache");
   {
     render::Renderer renderer;
@@ -108,11 +115,17 @@ int main(int argc, char** argv) {
     scene::SceneBuilder builder(model);
     scene::SceneFrame frame;
     const scene::Camera cam = scene::Camera::Preset(scene::ViewPreset::kThreeQuarter);
-    Stat fill, draw, read, png, png_fast;
-    int cached = 0;
+    Stat fill, draw, draw_changed, drawn, read, png, png_fast;
+    int cached = 0, patched = 0;
     const std::string png_path = "/tmp/bench_render_frame.png";
     for (int k = 0; k < frames + 20; ++k) {
       for (int s = 0; s < 17; ++s) session.Step();  // the game moves on (30 Hz of 500 Hz steps)
+      if (learning && k % 3 == 0) {
+        // (not timed: the game's learner and Fill do this; here the memory is not the game's)
+        filled.Observe(drift[next++ % drift.size()]);
+        memory_builder.FillMemory(filled, &cloud);
+        cloud.prototypes.ticks = ticks;
+      }
       const auto t0 = Clock::now();
       builder.Fill(session, scene::SceneOptions{}, &frame);
       if (changing && !cloud.prototypes.points.empty()) {
@@ -134,18 +147,29 @@ int main(int argc, char** argv) {
       const auto t5 = Clock::now();
       if (k < 20) continue;
       fill.Add(Ms(t0, t1) - 0.0);
-      cached += renderer.Stats().cloud_cached ? 1 : 0;
+      const render::DrawStats& stats = renderer.Stats();
+      cached += stats.cloud_cached ? 1 : 0;
+      patched += stats.cloud_patched ? 1 : 0;
       draw.Add(Ms(t1, t2));
+      if (!stats.cloud_cached) {
+        draw_changed.Add(Ms(t1, t2));
+        drawn.Add(stats.cloud_points_drawn);
+      }
       read.Add(Ms(t2, t3));
       if (k % 10 == 0) png.Add(Ms(t3, t4));
       if (k % 10 == 0) png_fast.Add(Ms(t4, t5));
     }
     std::printf("per frame (ms)   median     p90\n");
     std::printf("fill           %8.2f %8.2f\n", fill.Q(0.5), fill.Q(0.9));
-    std::printf("draw           %8.2f %8.2f   (%d draw calls, %d solids, %d points)\n",
-                draw.Q(0.5), draw.Q(0.9), renderer.Stats().draw_calls, renderer.Stats().solids,
-                renderer.Stats().points);
-    std::printf("               the cloud's layer reused in %d of %d frames\n", cached, frames);
+    const render::DrawStats& stats = renderer.Stats();
+    std::printf("draw           %8.2f %8.2f   (%d solids of %d triangles, %d points)\n",
+                draw.Q(0.5), draw.Q(0.9), stats.solids, stats.triangles, stats.points);
+    std::printf("               the cloud's layer reused in %d of %d frames, patched in %d\n",
+                cached, frames, patched);
+    if (!draw_changed.v.empty()) {
+      std::printf("draw, changed  %8.2f %8.2f   (those %zu frames; points drawn again: median %.0f)\n",
+                  draw_changed.Q(0.5), draw_changed.Q(0.9), draw_changed.v.size(), drawn.Q(0.5));
+    }
     std::printf("read           %8.2f %8.2f\n", read.Q(0.5), read.Q(0.9));
     std::printf("png            %8.2f %8.2f   (%s)\n", png.Q(0.5), png.Q(0.9), png_path.c_str());
     std::printf("png fast       %8.2f %8.2f   (level %d, filter %d)\n", png_fast.Q(0.5),
