@@ -21,17 +21,11 @@ bool Before(const CloudPoint& a, const CloudPoint& b) {
   return std::memcmp(&a, &b, sizeof(CloudPoint)) < 0;
 }
 
-// what a point may cover on the image, in pixels (window coordinates)
-struct Reach {
-  float x0, y0, x1, y1;
-};
-
 // past the sprite's half size and a line's half width, for how the rasteriser rounds
 constexpr float kSlackPx = 2.0f;
 
-// false when the point or its tick's end is behind the eye: then it may reach anywhere
-bool ReachOf(const CloudPoint& c, const scene::PointCloud& cloud, const Eigen::Matrix4f& vp,
-             int width, int height, Reach* out) {
+PointReach ReachOf(const CloudPoint& c, const scene::PointCloud& cloud,
+                   const Eigen::Matrix4f& vp, int width, int height) {
   auto to_pixels = [&](const Eigen::Vector3f& p, Eigen::Vector2f* px) {
     const Eigen::Vector4f clip = vp * p.homogeneous();
     if (!(clip.w() > 1e-6f)) return false;
@@ -39,28 +33,34 @@ bool ReachOf(const CloudPoint& c, const scene::PointCloud& cloud, const Eigen::M
            (clip.y() / clip.w() + 1.0f) * 0.5f * static_cast<float>(height)};
     return true;
   };
+  PointReach out;
+  out.anywhere = true;
   Eigen::Vector2f a;
-  if (!to_pixels(c.p, &a)) return false;
+  if (!to_pixels(c.p, &a)) return out;
   // the renderer draws sprites at least a pixel across
   const float half = 0.5f * std::max(cloud.size_px, 1.0f) + kSlackPx;
-  *out = {a.x() - half, a.y() - half, a.x() + half, a.y() + half};
+  out.x0 = a.x() - half;
+  out.y0 = a.y() - half;
+  out.x1 = a.x() + half;
+  out.y1 = a.y() + half;
   if (cloud.ticks) {
     Eigen::Vector2f b;
-    if (!to_pixels(c.p + cloud.tick_scale * c.v, &b)) return false;
-    out->x0 = std::min(out->x0, b.x() - kSlackPx);
-    out->y0 = std::min(out->y0, b.y() - kSlackPx);
-    out->x1 = std::max(out->x1, b.x() + kSlackPx);
-    out->y1 = std::max(out->y1, b.y() + kSlackPx);
+    if (!to_pixels(c.p + cloud.tick_scale * c.v, &b)) return out;
+    out.x0 = std::min(out.x0, b.x() - kSlackPx);
+    out.y0 = std::min(out.y0, b.y() - kSlackPx);
+    out.x1 = std::max(out.x1, b.x() + kSlackPx);
+    out.y1 = std::max(out.y1, b.y() + kSlackPx);
   }
   // NaN coordinates (a NaN point) reach anywhere too
-  return std::isfinite(out->x0 + out->y0 + out->x1 + out->y1);
+  out.anywhere = !std::isfinite(out.x0 + out.y0 + out.x1 + out.y1);
+  return out;
 }
 
 // the tiles a reach touches, clamped to the grid; false when it misses the image
 struct TileSpan {
   int x0, y0, x1, y1;
 };
-bool TilesOf(const Reach& r, int tiles_x, int tiles_y, TileSpan* out) {
+bool TilesOf(const PointReach& r, int tiles_x, int tiles_y, TileSpan* out) {
   const auto tile = [](float px) { return static_cast<int>(std::floor(px / kPatchTile)); };
   *out = {std::max(tile(r.x0), 0), std::max(tile(r.y0), 0), std::min(tile(r.x1), tiles_x - 1),
           std::min(tile(r.y1), tiles_y - 1)};
@@ -116,33 +116,43 @@ void MergeTiles(const std::vector<uint8_t>& dirty, int tiles_x, int tiles_y, int
 
 void PlanCloudPatch(const std::vector<CloudPoint>& before, const scene::PointCloud& after,
                     const Eigen::Matrix4f& view_projection, int width, int height,
-                    CloudPatch* patch, size_t max_changed) {
+                    std::vector<PointReach>* reaches, CloudPatch* patch, size_t max_changed) {
   patch->full = false;
   patch->rects.clear();
   patch->points.clear();
   patch->first.clear();
   const std::vector<CloudPoint>& now = after.points;
+  auto reach = [&](const CloudPoint& c) {
+    return ReachOf(c, after, view_projection, width, height);
+  };
+  auto give_up = [&] {
+    patch->full = true;
+    reaches->clear();
+  };
 
   // the points that differ place by place; the heap's reordering makes a few such places
-  // for each real change, so a bound a few times max_changed says early that it is too many
+  // for each real change, so a bound a few times max_changed says early that it is too many.
+  // after's reaches: before's where the place holds the same point
+  const bool known = reaches->size() == before.size();
+  std::vector<PointReach> next(now.size());
   std::vector<CloudPoint> gone, came;
   const size_t common = std::min(before.size(), now.size());
   const size_t max_places = 4 * max_changed + 64;
   for (size_t i = 0; i < common; ++i) {
-    if (Same(before[i], now[i])) continue;
+    if (Same(before[i], now[i])) {
+      next[i] = known ? (*reaches)[i] : reach(now[i]);
+      continue;
+    }
+    next[i] = reach(now[i]);
     gone.push_back(before[i]);
     came.push_back(now[i]);
-    if (gone.size() > max_places) {
-      patch->full = true;
-      return;
-    }
+    if (gone.size() > max_places) return give_up();
   }
+  for (size_t i = common; i < now.size(); ++i) next[i] = reach(now[i]);
+  reaches->swap(next);
   gone.insert(gone.end(), before.begin() + static_cast<std::ptrdiff_t>(common), before.end());
   came.insert(came.end(), now.begin() + static_cast<std::ptrdiff_t>(common), now.end());
-  if (gone.size() + came.size() > 2 * max_places) {
-    patch->full = true;
-    return;
-  }
+  if (gone.size() + came.size() > 2 * max_places) return give_up();
   // a point found on both sides only moved in the list: removed and added are the rest
   std::sort(gone.begin(), gone.end(), Before);
   std::sort(came.begin(), came.end(), Before);
@@ -150,10 +160,7 @@ void PlanCloudPatch(const std::vector<CloudPoint>& before, const scene::PointClo
   std::set_symmetric_difference(gone.begin(), gone.end(), came.begin(), came.end(),
                                 std::back_inserter(changed), Before);
   if (changed.empty()) return;
-  if (changed.size() > max_changed) {
-    patch->full = true;
-    return;
-  }
+  if (changed.size() > max_changed) return give_up();
 
   // the tiles the removed and the added points cover
   const int tiles_x = (width + kPatchTile - 1) / kPatchTile;
@@ -161,11 +168,8 @@ void PlanCloudPatch(const std::vector<CloudPoint>& before, const scene::PointClo
   std::vector<uint8_t> dirty(static_cast<size_t>(tiles_x * tiles_y), 0);
   int dirty_count = 0;
   for (const CloudPoint& c : changed) {
-    Reach r;
-    if (!ReachOf(c, after, view_projection, width, height, &r)) {
-      patch->full = true;
-      return;
-    }
+    const PointReach r = reach(c);
+    if (r.anywhere) return give_up();
     TileSpan s;
     if (!TilesOf(r, tiles_x, tiles_y, &s)) continue;
     for (int ty = s.y0; ty <= s.y1; ++ty) {
@@ -177,24 +181,29 @@ void PlanCloudPatch(const std::vector<CloudPoint>& before, const scene::PointClo
     }
   }
   if (dirty_count == 0) return;  // all off the image
-  if (3 * dirty_count > tiles_x * tiles_y) {
-    patch->full = true;
-    return;
-  }
+  if (3 * dirty_count > tiles_x * tiles_y) return give_up();
   std::vector<int> rect_of(dirty.size(), -1);
   MergeTiles(dirty, tiles_x, tiles_y, width, height, &patch->rects, &rect_of);
 
   // each rectangle's points: every point of the new cloud reaching into one of its tiles
   std::vector<std::vector<uint32_t>> per_rect(patch->rects.size());
   std::vector<int> hit;
+  PointReach bounds{1e30f, 1e30f, -1e30f, -1e30f, false};
+  for (const PixelRect& rect : patch->rects) {
+    bounds.x0 = std::min(bounds.x0, static_cast<float>(rect.x));
+    bounds.y0 = std::min(bounds.y0, static_cast<float>(rect.y));
+    bounds.x1 = std::max(bounds.x1, static_cast<float>(rect.x + rect.width));
+    bounds.y1 = std::max(bounds.y1, static_cast<float>(rect.y + rect.height));
+  }
   for (size_t i = 0; i < now.size(); ++i) {
     hit.clear();
-    Reach r;
-    if (!ReachOf(now[i], after, view_projection, width, height, &r)) {
+    const PointReach& r = (*reaches)[i];
+    if (r.anywhere) {
       // behind the eye: it may show anywhere (clipped), so everywhere it is drawn again
       for (size_t k = 0; k < per_rect.size(); ++k) per_rect[k].push_back(static_cast<uint32_t>(i));
       continue;
     }
+    if (r.x1 < bounds.x0 || r.x0 > bounds.x1 || r.y1 < bounds.y0 || r.y0 > bounds.y1) continue;
     TileSpan s;
     if (!TilesOf(r, tiles_x, tiles_y, &s)) continue;
     for (int ty = s.y0; ty <= s.y1; ++ty) {

@@ -25,6 +25,13 @@ struct PixelRect {
   int x = 0, y = 0, width = 0, height = 0;
 };
 
+/// What a point may cover on the image, in pixels (window coordinates): its sprite and its
+/// tick. `anywhere` when it or its tick's end is behind the eye (clipped, it may show anywhere).
+struct PointReach {
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool anywhere = false;
+};
+
 /// Where the layer is drawn again and what with.
 struct CloudPatch {
   /// Too much changed (or a changed point is behind the eye): draw the whole cloud again.
@@ -43,9 +50,12 @@ inline constexpr int kPatchTile = 8;
 /// Plans the patch turning the layer drawn from `before` into one of `after` (same point
 /// size, ticks, camera and image size). Neither changed: no rectangles. A patch covering
 /// more than a third of the image, or more than max_changed points removed or added, is
-/// full.
+/// full. `reaches` holds before's points' reaches as the last plan left them (or is empty)
+/// and gets after's, so a plan projects only the points that changed place (after a full
+/// one it is empty).
 void PlanCloudPatch(const std::vector<scene::CloudPoint>& before, const scene::PointCloud& after,
                     const Eigen::Matrix4f& view_projection, int width, int height,
-                    CloudPatch* patch, size_t max_changed = 2000);
+                    std::vector<PointReach>* reaches, CloudPatch* patch,
+                    size_t max_changed = 2000);
 
 }  // namespace sticky::render::internal

@@ -125,6 +125,7 @@ struct Renderer::Impl {
     int width = 0, height = 0, samples = -1;
     bool valid = false;  // holds the cloud the fields below describe
     uint8_t stencil = 0;  // the last patch's rectangles have it in the stencil, the rest not
+    std::vector<internal::PointReach> reaches;  // of `points`, once a patch has needed them
     std::vector<scene::CloudPoint> points;
     float size_px = 0, tick_scale = 0;
     bool ticks = false;
@@ -478,7 +479,8 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
       if (!same) {
         r.patch.full = true;
         if (same_look) {
-          internal::PlanCloudPatch(l.points, cloud, view_projection, width, height, &r.patch);
+          internal::PlanCloudPatch(l.points, cloud, view_projection, width, height, &l.reaches,
+                                   &r.patch);
         }
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, l.fbo);
         glDisable(GL_CULL_FACE);
@@ -487,6 +489,7 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
         if (r.patch.full) {
           glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
           l.stencil = 0;
+          l.reaches.clear();
           r.DrawCloud(cloud, view_projection, nullptr, &stats_);
         } else {
           r.DrawCloud(cloud, view_projection, &r.patch, &stats_);
