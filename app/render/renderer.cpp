@@ -205,7 +205,6 @@ Renderer::Impl::Impl() {
   const scene::CloudPoint probe;
   const auto base = reinterpret_cast<const char*>(&probe);
   const size_t off_p = static_cast<size_t>(reinterpret_cast<const char*>(&probe.p) - base);
-  const size_t off_v = static_cast<size_t>(reinterpret_cast<const char*>(&probe.v) - base);
   const size_t off_rgba = static_cast<size_t>(reinterpret_cast<const char*>(&probe.rgba) - base);
   const auto stride = static_cast<GLsizei>(sizeof(scene::CloudPoint));
   NewVertexArray(&cloud_vao, &cloud_vbo);
@@ -215,8 +214,6 @@ Renderer::Impl::Impl() {
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_p));
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, Offset(off_rgba));
-  glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_v));
 
   // the ticks: two ends a prototype, position and packed colour
   NewVertexArray(&tick_vao, &tick_vbo);
