@@ -1,8 +1,8 @@
 #include "cloud_patch.h"
 
 #include <algorithm>
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <iterator>
 
@@ -24,8 +24,8 @@ bool Before(const CloudPoint& a, const CloudPoint& b) {
 // past the sprite's half size and a line's half width, for how the rasteriser rounds
 constexpr float kSlackPx = 2.0f;
 
-PointReach ReachOf(const CloudPoint& c, const scene::PointCloud& cloud,
-                   const Eigen::Matrix4f& vp, int width, int height) {
+PointReach ReachOf(const CloudPoint& c, const scene::PointCloud& cloud, const Eigen::Matrix4f& vp,
+                   int width, int height) {
   auto to_pixels = [&](const Eigen::Vector3f& p, Eigen::Vector2f* px) {
     const Eigen::Vector4f clip = vp * p.homogeneous();
     if (!(clip.w() > 1e-6f)) return false;
@@ -69,8 +69,8 @@ bool TilesOf(const PointReach& r, int tiles_x, int tiles_y, TileSpan* out) {
 
 // the dirty tiles as few rectangles: runs along each row, a run continued down while the
 // next row has the same run; `rect_of` gets each dirty tile's rectangle
-void MergeTiles(const std::vector<uint8_t>& dirty, int tiles_x, int tiles_y, int width,
-                int height, std::vector<PixelRect>* rects, std::vector<int>* rect_of) {
+void MergeTiles(const std::vector<uint8_t>& dirty, int tiles_x, int tiles_y, int width, int height,
+                std::vector<PixelRect>* rects, std::vector<int>* rect_of) {
   struct Open {
     int x0, x1, y0;
     bool continued;

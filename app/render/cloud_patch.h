@@ -55,7 +55,6 @@ inline constexpr int kPatchTile = 8;
 /// one it is empty).
 void PlanCloudPatch(const std::vector<scene::CloudPoint>& before, const scene::PointCloud& after,
                     const Eigen::Matrix4f& view_projection, int width, int height,
-                    std::vector<PointReach>* reaches, CloudPatch* patch,
-                    size_t max_changed = 2000);
+                    std::vector<PointReach>* reaches, CloudPatch* patch, size_t max_changed = 2000);
 
 }  // namespace sticky::render::internal
