@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cloud_patch.h"
 #include "gl_util.h"
 #include "meshes.h"
 #include "sticky/render/shaders.h"
@@ -92,12 +93,15 @@ struct Renderer::Impl {
   Program overlay{"overlay", shaders::kOverlayVert, shaders::kOverlayFrag};
   internal::Font font;
 
-  // the four unit meshes in one buffer: where each starts and how many vertices it has
+  // the four unit meshes at each level of detail in one buffer: where each starts and how
+  // many vertices it has, by shape and level
   GLuint mesh_vao = 0, mesh_vbo = 0;
-  std::array<GLint, 4> mesh_first{}, mesh_count{};
+  using MeshRanges = std::array<std::array<GLint, internal::kLodSlices.size()>, 4>;
+  MeshRanges mesh_first{}, mesh_count{};
   GLuint line_vao = 0, line_vbo = 0;
-  GLuint cloud_vao = 0, cloud_vbo = 0;
-  GLuint tick_vao = 0, tick_vbo = 0;
+  // the cloud's and the ticks' element buffers list the points a patch draws again
+  GLuint cloud_vao = 0, cloud_vbo = 0, cloud_ebo = 0;
+  GLuint tick_vao = 0, tick_vbo = 0, tick_ebo = 0;
   GLuint overlay_vao = 0, overlay_vbo = 0;
 
   // uniform locations
@@ -110,6 +114,8 @@ struct Renderer::Impl {
   std::vector<LineVertex> line_vertices;
   std::vector<OverlayVertex> overlay_vertices;
   std::vector<TickVertex> tick_vertices;
+  std::vector<uint32_t> tick_indices;
+  internal::CloudPatch patch;
   std::vector<const scene::Solid*> blended;
 
   // the cloud's layer: a framebuffer like the bound one (size, samples) holding the
@@ -118,6 +124,8 @@ struct Renderer::Impl {
     GLuint fbo = 0, colour = 0, depth = 0;
     int width = 0, height = 0, samples = -1;
     bool valid = false;  // holds the cloud the fields below describe
+    uint8_t stencil = 0;  // the last patch's rectangles have it in the stencil, the rest not
+    std::vector<internal::PointReach> reaches;  // of `points`, once a patch has needed them
     std::vector<scene::CloudPoint> points;
     float size_px = 0, tick_scale = 0;
     bool ticks = false;
@@ -131,8 +139,13 @@ struct Renderer::Impl {
 
   Impl();
   ~Impl();
+  // makes the cloud's points and ticks the vertex buffers' contents
+  void UploadCloud(const scene::PointCloud& cloud);
+  // draws the uploaded cloud, ticks (lines) then points: all of it, or with a patch, each of
+  // its rectangles cleared and the points listed for it drawn there (held to it by the
+  // stencil)
   void DrawCloud(const scene::PointCloud& cloud, const Eigen::Matrix4f& view_projection,
-                 DrawStats* stats);
+                 const internal::CloudPatch* patch, DrawStats* stats);
   // makes the layer width x height with `samples`; false when the driver refuses
   bool ResizeLayer(int width, int height, int samples);
   void FreeLayer();
@@ -156,11 +169,20 @@ Renderer::Impl::Impl() {
 
   // meshes: position at 0, normal at 1
   std::vector<float> all;
-  for (int s = 0; s < 4; ++s) {
-    const std::vector<float> m = internal::UnitMesh(static_cast<scene::Primitive>(s));
-    mesh_first[s] = static_cast<GLint>(all.size() / 6);
-    mesh_count[s] = static_cast<GLint>(m.size() / 6);
-    all.insert(all.end(), m.begin(), m.end());
+  for (size_t s = 0; s < 4; ++s) {
+    const auto shape = static_cast<scene::Primitive>(s);
+    for (size_t k = 0; k < internal::kLodSlices.size(); ++k) {
+      // a box has one mesh at every level
+      if (shape == scene::Primitive::kBox && k > 0) {
+        mesh_first[s][k] = mesh_first[s][0];
+        mesh_count[s][k] = mesh_count[s][0];
+        continue;
+      }
+      const std::vector<float> m = internal::UnitMesh(shape, internal::kLodSlices[k]);
+      mesh_first[s][k] = static_cast<GLint>(all.size() / 6);
+      mesh_count[s][k] = static_cast<GLint>(m.size() / 6);
+      all.insert(all.end(), m.begin(), m.end());
+    }
   }
   NewVertexArray(&mesh_vao, &mesh_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(float)),
@@ -183,19 +205,20 @@ Renderer::Impl::Impl() {
   const scene::CloudPoint probe;
   const auto base = reinterpret_cast<const char*>(&probe);
   const size_t off_p = static_cast<size_t>(reinterpret_cast<const char*>(&probe.p) - base);
-  const size_t off_v = static_cast<size_t>(reinterpret_cast<const char*>(&probe.v) - base);
   const size_t off_rgba = static_cast<size_t>(reinterpret_cast<const char*>(&probe.rgba) - base);
   const auto stride = static_cast<GLsizei>(sizeof(scene::CloudPoint));
   NewVertexArray(&cloud_vao, &cloud_vbo);
+  glGenBuffers(1, &cloud_ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, cloud_ebo);
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_p));
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, Offset(off_rgba));
-  glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, Offset(off_v));
 
   // the ticks: two ends a prototype, position and packed colour
   NewVertexArray(&tick_vao, &tick_vbo);
+  glGenBuffers(1, &tick_ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, tick_ebo);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(TickVertex), Offset(0));
   glEnableVertexAttribArray(1);
@@ -258,9 +281,7 @@ bool Renderer::Impl::ResizeLayer(int width, int height, int samples) {
   return true;
 }
 
-void Renderer::Impl::DrawCloud(const scene::PointCloud& pc,
-                               const Eigen::Matrix4f& view_projection, DrawStats* stats) {
-  const auto n = static_cast<GLsizei>(pc.points.size());
+void Renderer::Impl::UploadCloud(const scene::PointCloud& pc) {
   if (pc.ticks) {
     tick_vertices.resize(2 * pc.points.size());
     for (size_t i = 0; i < pc.points.size(); ++i) {
@@ -273,37 +294,103 @@ void Renderer::Impl::DrawCloud(const scene::PointCloud& pc,
       tick_vertices[2 * i] = {c.p.x(), c.p.y(), c.p.z(), rgba};
       tick_vertices[2 * i + 1] = {e.x(), e.y(), e.z(), rgba};
     }
-    glBindVertexArray(tick_vao);
     glBindBuffer(GL_ARRAY_BUFFER, tick_vbo);
     glBufferData(GL_ARRAY_BUFFER,
                  static_cast<GLsizeiptr>(tick_vertices.size() * sizeof(TickVertex)),
                  tick_vertices.data(), GL_STREAM_DRAW);
-    ticks.Use();
-    glUniformMatrix4fv(ticks_vp, 1, GL_FALSE, view_projection.data());
-    glDrawArrays(GL_LINES, 0, 2 * n);
-    ++stats->draw_calls;
   }
-  glBindVertexArray(cloud_vao);
   glBindBuffer(GL_ARRAY_BUFFER, cloud_vbo);
   glBufferData(GL_ARRAY_BUFFER,
                static_cast<GLsizeiptr>(pc.points.size() * sizeof(scene::CloudPoint)),
                pc.points.data(), GL_STREAM_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void Renderer::Impl::DrawCloud(const scene::PointCloud& pc,
+                               const Eigen::Matrix4f& view_projection,
+                               const internal::CloudPatch* patch, DrawStats* stats) {
+  const size_t n = pc.points.size();
+  if (patch != nullptr) {
+    // the rectangles cleared, their stencil set to a value no other pixel has (a new one
+    // each patch, the whole stencil cleared when they run out), and the points to draw
+    // again listed for the element buffers
+    if (++layer.stencil == 0) {
+      glClear(GL_STENCIL_BUFFER_BIT);
+      layer.stencil = 1;
+    }
+    glEnable(GL_SCISSOR_TEST);
+    glClearStencil(layer.stencil);
+    for (const internal::PixelRect& rect : patch->rects) {
+      glScissor(rect.x, rect.y, rect.width, rect.height);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    }
+    glClearStencil(0);
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_EQUAL, layer.stencil, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    glBindVertexArray(cloud_vao);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(patch->points.size() * sizeof(uint32_t)),
+                 patch->points.data(), GL_STREAM_DRAW);
+    if (pc.ticks) {
+      tick_indices.resize(2 * patch->points.size());
+      for (size_t j = 0; j < patch->points.size(); ++j) {
+        tick_indices[2 * j] = 2 * patch->points[j];
+        tick_indices[2 * j + 1] = 2 * patch->points[j] + 1;
+      }
+      glBindVertexArray(tick_vao);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                   static_cast<GLsizeiptr>(tick_indices.size() * sizeof(uint32_t)),
+                   tick_indices.data(), GL_STREAM_DRAW);
+    }
+  }
+  // per_point vertices a point: all of them, or each rectangle's list scissored to it
+  auto draw = [&](GLenum mode, size_t per_point) {
+    if (patch == nullptr) {
+      glDrawArrays(mode, 0, static_cast<GLsizei>(per_point * n));
+      ++stats->draw_calls;
+      return;
+    }
+    for (size_t k = 0; k < patch->rects.size(); ++k) {
+      const size_t first = patch->first[k], count = patch->first[k + 1] - first;
+      if (count == 0) continue;
+      // scissored a pixel wider and held to the rectangle by the stencil: scissored to it
+      // exactly, llvmpipe left a few samples of its edge pixels undrawn (4x)
+      const internal::PixelRect& rect = patch->rects[k];
+      glScissor(rect.x - 1, rect.y - 1, rect.width + 2, rect.height + 2);
+      glDrawElements(mode, static_cast<GLsizei>(per_point * count), GL_UNSIGNED_INT,
+                     Offset(per_point * first * sizeof(uint32_t)));
+      ++stats->draw_calls;
+    }
+  };
+  if (pc.ticks) {
+    glBindVertexArray(tick_vao);
+    ticks.Use();
+    glUniformMatrix4fv(ticks_vp, 1, GL_FALSE, view_projection.data());
+    draw(GL_LINES, 2);
+  }
+  glBindVertexArray(cloud_vao);
   cloud.Use();
   glUniformMatrix4fv(cloud_vp, 1, GL_FALSE, view_projection.data());
   glUniform1f(cloud_size, std::max(pc.size_px, 1.0f));
   glEnable(GL_PROGRAM_POINT_SIZE);
-  glDrawArrays(GL_POINTS, 0, n);
+  draw(GL_POINTS, 1);
   glDisable(GL_PROGRAM_POINT_SIZE);
-  ++stats->draw_calls;
   glBindVertexArray(0);
+  if (patch != nullptr) {
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_STENCIL_TEST);
+  }
+  stats->cloud_points_drawn = static_cast<int>(patch != nullptr ? patch->points.size() : n);
 }
 
 Renderer::Impl::~Impl() {
   FreeLayer();
   const GLuint vaos[] = {mesh_vao, line_vao, cloud_vao, tick_vao, overlay_vao};
-  const GLuint vbos[] = {mesh_vbo, line_vbo, cloud_vbo, tick_vbo, overlay_vbo};
+  const GLuint buffers[] = {mesh_vbo, line_vbo,  cloud_vbo,  cloud_ebo,
+                            tick_vbo, tick_ebo, overlay_vbo};
   glDeleteVertexArrays(5, vaos);
-  glDeleteBuffers(5, vbos);
+  glDeleteBuffers(7, buffers);
 }
 
 void Renderer::Impl::DrawOverlayVertices(int width, int height, int* draw_calls) {
@@ -367,9 +454,9 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   Eigen::Vector3f light = style_.light_dir_eye;
   light = light.norm() > 1e-6f ? Eigen::Vector3f(light.normalized()) : Eigen::Vector3f::UnitZ();
 
-  // the cloud first: the background and the cloud from the layer (drawn again when what it
-  // shows changed), copied in colour and depth; or, where the layer cannot be copied,
-  // straight into the framebuffer
+  // the cloud first: the background and the cloud from the layer (patched where a few
+  // points changed, drawn again when more did or the camera moved), copied in colour and
+  // depth; or, where the layer cannot be copied, straight into the framebuffer
   const scene::PointCloud& cloud = frame.prototypes;
   GLint target = 0, samples = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
@@ -379,18 +466,32 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     Impl::CloudLayer& l = r.layer;
     const bool fits = l.width == width && l.height == height && l.samples == samples;
     if (fits || r.ResizeLayer(width, height, samples)) {
+      // drawn as it was but for the points: patched where they changed (cloud_patch.h)
+      const bool same_look = r.cache && l.valid && l.size_px == cloud.size_px &&
+                             l.ticks == cloud.ticks && l.tick_scale == cloud.tick_scale &&
+                             l.view_projection == view_projection && l.background == bg;
       const size_t bytes = cloud.points.size() * sizeof(scene::CloudPoint);
-      const bool same = r.cache && l.valid && l.points.size() == cloud.points.size() &&
-                        std::memcmp(l.points.data(), cloud.points.data(), bytes) == 0 &&
-                        l.size_px == cloud.size_px && l.ticks == cloud.ticks &&
-                        l.tick_scale == cloud.tick_scale &&
-                        l.view_projection == view_projection && l.background == bg;
+      const bool same = same_look && l.points.size() == cloud.points.size() &&
+                        std::memcmp(l.points.data(), cloud.points.data(), bytes) == 0;
       if (!same) {
+        r.patch.full = true;
+        if (same_look) {
+          internal::PlanCloudPatch(l.points, cloud, view_projection, width, height, &l.reaches,
+                                   &r.patch);
+        }
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, l.fbo);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         glDisable(GL_CULL_FACE);
         glDisable(GL_BLEND);
-        r.DrawCloud(cloud, view_projection, &stats_);
+        r.UploadCloud(cloud);
+        if (r.patch.full) {
+          glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+          l.stencil = 0;
+          l.reaches.clear();
+          r.DrawCloud(cloud, view_projection, nullptr, &stats_);
+        } else {
+          r.DrawCloud(cloud, view_projection, &r.patch, &stats_);
+          stats_.cloud_patched = true;
+        }
         l.points.assign(cloud.points.begin(), cloud.points.end());
         l.size_px = cloud.size_px;
         l.ticks = cloud.ticks;
@@ -403,8 +504,12 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
       glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
       glBindFramebuffer(GL_READ_FRAMEBUFFER, l.fbo);
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target));
+      // stencil too though nothing uses it: with the whole depth-stencil format Mesa
+      // copies the samples' memory, with depth alone it runs a shader that keeps the
+      // stencil (10 ms a frame instead of 1 at 720p x4 on llvmpipe)
       glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
-                        GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+                        GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT,
+                        GL_NEAREST);
       glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read));
       copied = internal::TakeGlErrors().empty();
       if (copied) {
@@ -420,6 +525,11 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   if (!cloud.points.empty()) stats_.points = static_cast<int>(cloud.points.size());
 
   // solids: one draw each (a few dozen a frame), the mesh chosen by its range in one buffer
+  // and its level of detail by how large it comes out: the radius in pixels is the radius
+  // times px_per_clip over the clip w of its nearest point (w's gradient in eye space gives
+  // how much nearer than its centre a shape can come)
+  const float px_per_clip = 0.5f * std::max(projection(0, 0) * w, projection(1, 1) * h);
+  const float w_gradient = projection.block<1, 3>(3, 0).norm();
   r.mesh.Use();
   glUniformMatrix4fv(r.mesh_projection, 1, GL_FALSE, projection.data());
   glUniform3fv(r.mesh_light, 1, light.data());
@@ -437,9 +547,23 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     glUniformMatrix3fv(r.mesh_normal, 1, GL_FALSE, normal.data());
     glUniform4fv(r.mesh_colour, 1, s.colour.data());
     const auto k = static_cast<size_t>(s.shape);
-    glDrawArrays(GL_TRIANGLES, r.mesh_first[k], r.mesh_count[k]);
+    size_t lod = internal::kLodSlices.size() - 1;
+    if (s.shape != scene::Primitive::kBox) {
+      const Eigen::Vector3f sc = s.scale.cast<float>().cwiseAbs();
+      // the round part's radius: a sphere's largest, a cylinder's or cone's across its axis
+      const float radius = 0.5f * (s.shape == scene::Primitive::kSphere
+                                       ? sc.maxCoeff()
+                                       : std::max(sc.x(), sc.y()));
+      const float w_near =
+          projection.row(3).dot(model_view.col(3)) - 0.5f * sc.norm() * w_gradient;
+      if (w_near > 1e-6f) {
+        lod = static_cast<size_t>(internal::LodFor(radius * px_per_clip / w_near));
+      }
+    }
+    glDrawArrays(GL_TRIANGLES, r.mesh_first[k][lod], r.mesh_count[k][lod]);
     ++stats_.draw_calls;
     ++stats_.solids;
+    stats_.triangles += r.mesh_count[k][lod] / 3;
   };
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
@@ -484,7 +608,8 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
 
   // the cloud after the opaque solids and lines when it could not come from the layer
   if (!copied && !cloud.points.empty()) {
-    r.DrawCloud(cloud, view_projection, &stats_);
+    r.UploadCloud(cloud);
+    r.DrawCloud(cloud, view_projection, nullptr, &stats_);
   }
 
   // see-through solids last, farthest first, testing depth but not writing it
