@@ -99,7 +99,9 @@ Controller::Controller(const sim::RobotModel& model, const ControlParams& params
   M_.resize(na, na);
   MinvJt_.resize(na, 3);
   rest_.resize(na);
-  ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(na);
+  // sized by a first factorisation, which also sets its status (the sized constructor
+  // leaves it unset, and copying it then reads an indeterminate value: UBSan)
+  ldlt_.compute(Eigen::MatrixXd::Identity(na, na));
 }
 
 void Controller::SetParams(const ControlParams& p) {
