@@ -98,7 +98,7 @@ Controller::Controller(const sim::RobotModel& model, const ControlParams& params
   Nt_.resize(na, na);
   M_.resize(na, na);
   MinvJt_.resize(na, 3);
-  rest_.resize(na);
+  secondary_.resize(na);
   // sized by a first factorisation, which also sets its status (the sized constructor
   // leaves it unset, and copying it then reads an indeterminate value: UBSan)
   ldlt_.compute(Eigen::MatrixXd::Identity(na, na));
@@ -385,32 +385,32 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
   const Eigen::Vector3d M = params_.palm_stiffness * n_W.cross(f) - params_.palm_damping * w;
   tau_ += J_.topRows<3>().transpose() * F;
 
-  // the rest acts in the null space of the hand's position: the palm's orientation, the pull
-  // toward the rest (or frozen) posture, damped, and the soft springs near the joint limits
+  // the secondary torques act in the null space of the hand's position: the palm's orientation, the
+  // pull toward the rest (or frozen) posture, damped, and the soft springs near the joint limits
   posture_ = params_.posture_stiffness * (qr - qa) - params_.posture_damping * qda;
-  Eigen::VectorXd& rest = rest_;
+  Eigen::VectorXd& secondary = secondary_;
   for (int i = 0; i < na; ++i) {
     const int k = arm_[static_cast<size_t>(i)];
     double t_k = J_.col(k).tail<3>().dot(M);
     const double lo = lower_(k) + params_.limit_zone, hi = upper_(k) - params_.limit_zone;
     if (qa(i) < lo) t_k += params_.limit_stiffness * (lo - qa(i));
     if (qa(i) > hi) t_k -= params_.limit_stiffness * (qa(i) - hi);
-    rest(i) = t_k;
+    secondary(i) = t_k;
   }
   if (params_.decouple) {
     // dynamically consistent (Khatib): N^T = I - J^T Lambda J M^-1, Lambda = (J M^-1 J^T)^-1
     // the hand's operational mass; a torque N^T tau gives the hand no acceleration. Projected
     // only kinematically, the posture and the orientation servo pushed the hand 1-2 N off
     // its suggestion: 25 mm mean error on a 10 cm circle, 1.2 mm decoupled (measured)
-    rest += posture_;
+    secondary += posture_;
     kin_.MassMatrix(X_WL, arm_, &M_);
     ldlt_.compute(M_);
     MinvJt_.noalias() = ldlt_.solve(Jv.transpose());
     const Eigen::Matrix3d Lambda =
         (Jv * MinvJt_ + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity())
             .inverse();
-    const Eigen::Vector3d f_hand = Lambda * (MinvJt_.transpose() * rest);
-    pull_.noalias() = rest - Jv.transpose() * f_hand;
+    const Eigen::Vector3d f_hand = Lambda * (MinvJt_.transpose() * secondary);
+    pull_.noalias() = secondary - Jv.transpose() * f_hand;
   } else {
     // kinematic: the posture through I - J+ J, the orientation and the limits unprojected
     Jpinv_.noalias() =
@@ -419,7 +419,7 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
     JpinvJ_.noalias() = Jpinv_ * Jv;
     Nt_ = Eigen::MatrixXd::Identity(na, na) - JpinvJ_.transpose();
     pull_.noalias() = Nt_ * posture_;
-    pull_ += rest;
+    pull_ += secondary;
   }
   for (int i = 0; i < na; ++i) tau_(arm_[static_cast<size_t>(i)]) += pull_(i);
 

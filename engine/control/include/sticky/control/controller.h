@@ -152,7 +152,7 @@ class Controller {
   // scratch, reused every cycle (the arm's columns, the pseudo-inverse, the null space)
   sim::Jacobian J_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jv_;
-  Eigen::VectorXd qa_, qda_, qr_, dq_, posture_, pull_, rest_;
+  Eigen::VectorXd qa_, qda_, qr_, dq_, posture_, pull_, secondary_;
   Eigen::MatrixXd Jpinv_, JpinvJ_, Nt_, M_, MinvJt_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
 };
