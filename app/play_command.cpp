@@ -14,6 +14,7 @@
 
 #include "cli_common.h"
 #include "frame_output.h"
+#include "game_setup.h"
 #include "sticky/render/renderer.h"
 #include "sticky/control/params.h"
 #include "sticky/game/session.h"
@@ -31,32 +32,6 @@ std::string ControlHelp() {
          "score the learner against its own predictions).\n";
 }
 
-// one NAME=VALUE to the learner or the controller; `variant` first is the caller's job
-void SetOne(const std::string& name, const std::string& value, learning::LearnerParams& lp,
-            control::ControlParams& cp) {
-  if (control::IsControlParam(name)) {
-    cp.Set(name, value);
-  } else {
-    lp.Set(name, value);
-  }
-}
-
-void ApplySets(const std::vector<std::pair<std::string, std::string>>& pairs,
-               const std::vector<std::string>& where, learning::LearnerParams& lp,
-               control::ControlParams& cp) {
-  for (int pass = 0; pass < 2; ++pass) {
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      const auto& [n, v] = pairs[i];
-      if ((n == "variant") != (pass == 0)) continue;
-      try {
-        SetOne(n, v, lp, cp);
-      } catch (const learning::ParamError& e) {
-        throw UsageError(where[i] + e.what());
-      }
-    }
-  }
-}
-
 }  // namespace
 
 std::string AssetsDir() {
@@ -67,10 +42,8 @@ std::string AssetsDir() {
 void AddPlayCommand(CLI::App& app, PlayOptions& opt) {
   auto* cmd = app.add_subcommand(
       "play", "Play a whole game headless: the robot, its controller and a scripted partner");
-  std::string names;
-  for (const auto& n : scenarios::ScenarioNames(AssetsDir() + "/scenarios")) names += " " + n;
   cmd->add_option("--scenario", opt.scenario,
-                  "a scenario name (" + names.substr(names.empty() ? 0 : 1) + ") or a TOML file")
+                  "a scenario name (" + ScenarioList() + ") or a TOML file")
       ->required();
   cmd->add_option("--seconds", opt.seconds, "simulated seconds (default: the scenario's)")
       ->check(FiniteRange(0.0, 86400.0));
@@ -100,70 +73,18 @@ void AddPlayCommand(CLI::App& app, PlayOptions& opt) {
 }
 
 int RunPlay(const PlayOptions& opt) {
-  const std::string assets = AssetsDir();
-  // the scenario, the robot
-  scenarios::Scenario scenario;
-  try {
-    scenario =
-        scenarios::LoadScenario(scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
-  } catch (const scenarios::ScenarioError& e) {
-    throw UsageError(e.what());
-  }
-  const std::string urdf = opt.urdf.empty() ? assets + "/robots/humanoid.urdf" : opt.urdf;
-  std::optional<sim::RobotModel> model;
-  try {
-    model.emplace(sim::RobotModel::Load(urdf));
-  } catch (const sim::RobotModelError& e) {
-    throw UsageError(e.what());
-  }
-
-  // the parameters: the game's defaults, the scenario's [set], then --set
-  game::SessionConfig cfg;
-  cfg.scenario = scenario;
-  cfg.seed = opt.seed >= 0 ? static_cast<uint64_t>(opt.seed) : scenario.seed;
-  cfg.partner_csv = opt.partner_csv;
-  {
-    std::vector<std::string> where;
-    for (size_t i = 0; i < scenario.set.size(); ++i)
-      where.push_back(scenario.source + ":" +
-                      std::to_string(i < scenario.set_lines.size() ? scenario.set_lines[i] : 0) +
-                      ": ");
-    ApplySets(scenario.set, where, cfg.learner, cfg.control);
-    const auto pairs = SplitSets(opt.sets);
-    ApplySets(pairs, std::vector<std::string>(pairs.size(), "--set: "), cfg.learner, cfg.control);
-    try {
-      cfg.learner.Validate();
-      cfg.control.Validate();
-    } catch (const learning::ParamError& e) {
-      throw UsageError(e.what());
-    }
-  }
+  GameOptions game_opt;
+  game_opt.scenario = opt.scenario;
+  game_opt.seed = opt.seed;
+  game_opt.sets = opt.sets;
+  game_opt.partner_csv = opt.partner_csv;
+  game_opt.urdf = opt.urdf;
+  GameSetup setup = PrepareGame(game_opt);
+  const scenarios::Scenario& scenario = setup.scenario;
+  const sim::RobotModel* model = setup.model.get();
+  const game::SessionConfig& cfg = setup.config;
   const double seconds = opt.seconds > 0 ? opt.seconds : scenario.seconds;
-
-  std::unique_ptr<game::Session> session;
-  try {
-    session = std::make_unique<game::Session>(*model, cfg);
-  } catch (const scenarios::ScenarioError& e) {
-    throw UsageError(e.what());
-  } catch (const io::InputError& e) {
-    throw UsageError(e.what());
-  } catch (const learning::ParamError& e) {
-    throw UsageError(e.what());
-  }
-  if (!opt.load_memory.empty()) {
-    learning::Learner& learner = session->Controller().GetLearner();
-    // the learner's own messages name the file
-    try {
-      learner.Load(opt.load_memory);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
-    }
-    try {
-      learner.SetParams(cfg.learner);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(opt.load_memory + ": " + e.what());
-    }
-  }
+  const std::unique_ptr<game::Session> session = StartSession(*model, cfg, opt.load_memory);
 
   // the outputs: checked and opened before the run (a bad path fails at once and creates
   // nothing), renamed into place at the end, so a failed run leaves what was there before

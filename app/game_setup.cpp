@@ -1,0 +1,117 @@
+#include "game_setup.h"
+
+#include <stdexcept>
+#include <utility>
+
+#include "cli_common.h"
+#include "play_command.h"
+#include "sticky/control/params.h"
+#include "sticky/io/trajectory.h"
+#include "sticky/learning/params.h"
+
+namespace sticky::app {
+namespace {
+
+// one NAME=VALUE to the learner or the controller; `variant` first is the caller's job
+void SetOne(const std::string& name, const std::string& value, learning::LearnerParams& lp,
+            control::ControlParams& cp) {
+  if (control::IsControlParam(name)) {
+    cp.Set(name, value);
+  } else {
+    lp.Set(name, value);
+  }
+}
+
+void ApplySets(const std::vector<std::pair<std::string, std::string>>& pairs,
+               const std::vector<std::string>& where, learning::LearnerParams& lp,
+               control::ControlParams& cp) {
+  for (int pass = 0; pass < 2; ++pass) {
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const auto& [n, v] = pairs[i];
+      if ((n == "variant") != (pass == 0)) continue;
+      try {
+        SetOne(n, v, lp, cp);
+      } catch (const learning::ParamError& e) {
+        throw UsageError(where[i] + e.what());
+      }
+    }
+  }
+}
+
+}  // namespace
+
+GameSetup PrepareGame(const GameOptions& opt) {
+  const std::string assets = AssetsDir();
+  GameSetup g;
+  try {
+    g.scenario =
+        scenarios::LoadScenario(scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
+  } catch (const scenarios::ScenarioError& e) {
+    throw UsageError(e.what());
+  }
+  const std::string urdf = opt.urdf.empty() ? assets + "/robots/humanoid.urdf" : opt.urdf;
+  try {
+    g.model = std::make_unique<sim::RobotModel>(sim::RobotModel::Load(urdf));
+  } catch (const sim::RobotModelError& e) {
+    throw UsageError(e.what());
+  }
+
+  // the parameters: the game's defaults, the scenario's [set], then --set
+  game::SessionConfig& cfg = g.config;
+  cfg.scenario = g.scenario;
+  cfg.seed = opt.seed >= 0 ? static_cast<uint64_t>(opt.seed) : g.scenario.seed;
+  cfg.partner_csv = opt.partner_csv;
+  std::vector<std::string> where;
+  for (size_t i = 0; i < g.scenario.set.size(); ++i)
+    where.push_back(g.scenario.source + ":" +
+                    std::to_string(i < g.scenario.set_lines.size() ? g.scenario.set_lines[i] : 0) +
+                    ": ");
+  ApplySets(g.scenario.set, where, cfg.learner, cfg.control);
+  const auto pairs = SplitSets(opt.sets);
+  ApplySets(pairs, std::vector<std::string>(pairs.size(), "--set: "), cfg.learner, cfg.control);
+  try {
+    cfg.learner.Validate();
+    cfg.control.Validate();
+  } catch (const learning::ParamError& e) {
+    throw UsageError(e.what());
+  }
+  return g;
+}
+
+std::unique_ptr<game::Session> StartSession(const sim::RobotModel& model,
+                                            const game::SessionConfig& config,
+                                            const std::string& load_memory) {
+  std::unique_ptr<game::Session> session;
+  try {
+    session = std::make_unique<game::Session>(model, config);
+  } catch (const scenarios::ScenarioError& e) {
+    throw UsageError(e.what());
+  } catch (const io::InputError& e) {
+    throw UsageError(e.what());
+  } catch (const learning::ParamError& e) {
+    throw UsageError(e.what());
+  }
+  if (!load_memory.empty()) {
+    learning::Learner& learner = session->Controller().GetLearner();
+    // the learner's own messages name the file
+    try {
+      learner.Load(load_memory);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+    try {
+      learner.SetParams(config.learner);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(load_memory + ": " + e.what());
+    }
+  }
+  return session;
+}
+
+std::string ScenarioList() {
+  std::string names;
+  for (const auto& n : scenarios::ScenarioNames(AssetsDir() + "/scenarios")) names += " " + n;
+  return names.substr(names.empty() ? 0 : 1);
+}
+
+}  // namespace sticky::app

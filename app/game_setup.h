@@ -1,0 +1,45 @@
+// Shared by the subcommands that run a game (`play`, `gui`): the scenario, the robot and the
+// session's configuration from the command line, and a session started from them.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sticky/game/session.h"
+#include "sticky/scenarios/scenario.h"
+#include "sticky/sim/robot_model.h"
+
+namespace sticky::app {
+
+/// What the command line says about the game to play.
+struct GameOptions {
+  std::string scenario;  ///< a name in assets/scenarios or a TOML file
+  int64_t seed = -1;     ///< -1: the scenario's
+  std::vector<std::string> sets;  ///< NAME=VALUE for the learner or the controller
+  std::string partner_csv;
+  std::string urdf;  ///< "": assets/robots/humanoid.urdf
+};
+
+/// The scenario, the robot (held at a fixed address: a Session refers to it) and the
+/// configuration: the game's defaults, the scenario's [set], then --set, validated.
+struct GameSetup {
+  scenarios::Scenario scenario;
+  std::unique_ptr<sim::RobotModel> model;
+  game::SessionConfig config;
+};
+
+/// Throws UsageError (one line naming the file or the option) for any bad input.
+GameSetup PrepareGame(const GameOptions& opt);
+
+/// A session of the configuration; with load_memory not empty, its learner starts from that
+/// saved state (with the configuration's parameters). Throws UsageError for bad input.
+std::unique_ptr<game::Session> StartSession(const sim::RobotModel& model,
+                                            const game::SessionConfig& config,
+                                            const std::string& load_memory);
+
+/// The scenario names of assets/scenarios, separated by spaces (for --help).
+std::string ScenarioList();
+
+}  // namespace sticky::app
