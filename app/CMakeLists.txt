@@ -1,5 +1,14 @@
 add_subdirectory(render)
 
+# the window's pieces that need no window (the clock, the input bindings): a
+# library of their own, tested without a display
+find_package(glfw3 3.3 REQUIRED)
+add_library(sticky_gui_core gui/sim_clock.cpp gui/input.cpp)
+target_include_directories(sticky_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
+# glfw's header only, for the key codes
+target_include_directories(sticky_gui_core PRIVATE $<TARGET_PROPERTY:glfw,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(sticky_gui_core PUBLIC sticky_scene PRIVATE sticky_warnings)
+
 add_executable(sticky-hands main.cpp cli_common.cpp game_setup.cpp learn_command.cpp demo_command.cpp
   trajectory_command.cpp play_command.cpp frame_output.cpp render_command.cpp)
 target_link_libraries(sticky-hands PRIVATE sticky_learning sticky_io sticky_scenarios sticky_game

@@ -9,3 +9,6 @@ add_dependencies(play_test sticky-hands)
 sticky_add_test(frames_test SOURCES frames_test.cpp
   LIBS sticky_render nlohmann_json::nlohmann_json LABELS gl)
 add_dependencies(frames_test sticky-hands)
+# the window's pieces that need none: the clock, the bindings
+sticky_add_test(sim_clock_test SOURCES sim_clock_test.cpp LIBS sticky_gui_core LABELS app)
+sticky_add_test(input_test SOURCES input_test.cpp LIBS sticky_gui_core glfw LABELS app)

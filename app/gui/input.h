@@ -1,0 +1,75 @@
+// The window's keys and mouse as actions on the game and the camera. No window, no GL: the
+// app fills a PointerInput and a list of pressed keys from ImGui's io each frame, so the
+// bindings (and that nothing happens while ImGui wants the keyboard or the mouse) are tested
+// without one.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sticky/scene/camera.h"
+
+namespace sticky::gui {
+
+enum class Action {
+  kNone,
+  kTogglePause,  ///< Space
+  kStep,         ///< N: one step (pauses first)
+  kReset,        ///< R: the session rebuilt from its configuration
+  kFaster,       ///< + (or =): speed x2
+  kSlower,       ///< -: speed / 2
+  kResetCamera,  ///< C: the current preset's view again
+  kViewFront,    ///< 1
+  kViewSide,     ///< 2
+  kViewTop,      ///< 3
+  kViewThreeQuarter,  ///< 4
+};
+
+/// The action a key (a GLFW key code) is bound to; kNone for unbound keys.
+Action KeyAction(int glfw_key);
+/// The keys' actions in order, none of them while ImGui wants the keyboard (a text field
+/// has the focus).
+std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_wants_keyboard);
+/// The keys and mouse bindings, one per line (the Help panel).
+std::string BindingsHelp();
+/// The GLFW key codes KeyAction binds (the app asks ImGui which of them were pressed).
+const std::vector<int>& BoundKeys();
+
+/// The mouse over the scene for one frame.
+struct PointerInput {
+  bool imgui_wants_mouse = false;  ///< the pointer is over (or dragging) a panel
+  bool left = false, right = false, middle = false;  ///< buttons held
+  bool shift = false;
+  double dx = 0, dy = 0;  ///< pointer motion since the last frame (pixels, y down)
+  double wheel = 0;       ///< wheel clicks, + away from the user
+  int height_px = 720;    ///< the window's height (pans follow the pointer)
+  /// The left drag belongs to something in the scene (a grabbed object), not the camera.
+  bool left_taken = false;
+};
+
+enum class Drag { kNone, kOrbit, kPan };
+/// What a drag does: the left (on empty space) or the right button orbit, the middle button
+/// or any button with Shift pans.
+Drag DragFor(const PointerInput& in);
+
+/// The window's camera: a preset to start from, turned by the mouse.
+class CameraControl {
+ public:
+  static constexpr double kOrbitRadPerPx = 0.006;
+  static constexpr double kZoomPerClick = 0.9;  ///< distance factor per wheel click away
+
+  explicit CameraControl(scene::ViewPreset preset = scene::ViewPreset::kThreeQuarter);
+  /// Orbits, pans and zooms by the frame's mouse; nothing while ImGui wants the mouse.
+  void Apply(const PointerInput& in);
+  /// The preset's view (and the preset Reset returns to).
+  void SetView(scene::ViewPreset preset);
+  void Reset() { SetView(preset_); }
+  scene::ViewPreset Preset() const { return preset_; }
+  const scene::Camera& Camera() const { return camera_; }
+
+ private:
+  scene::ViewPreset preset_;
+  scene::Camera camera_;
+};
+
+}  // namespace sticky::gui
