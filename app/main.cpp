@@ -6,6 +6,7 @@
 
 #include "cli_common.h"
 #include "demo_command.h"
+#include "gui/gui_command.h"
 #include "learn_command.h"
 #include "play_command.h"
 #include "render_command.h"
@@ -14,7 +15,8 @@
 int main(int argc, char** argv) {
   using namespace sticky::app;
   CLI::App app{"sticky-hands: a humanoid robot that learns to play Tai Chi sticky hands"};
-  app.require_subcommand(1);
+  // no subcommand: the window
+  app.require_subcommand(0, 1);
   app.footer("Each subcommand has --help; `sticky-hands params` lists the learner parameters.");
   LearnOptions learn;
   DemoOptions demo;
@@ -28,6 +30,8 @@ int main(int argc, char** argv) {
       "params", "List the learner's and the controller's parameters, ranges and defaults");
   TrajectoryOptions traj;
   AddTrajectoryCommand(app, traj);
+  sticky::gui::GuiOptions gui_opt;
+  auto* gui_cmd = sticky::gui::AddGuiCommand(app, gui_opt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -48,6 +52,7 @@ int main(int argc, char** argv) {
       std::cout << ParamHelp() << "\n" << ControlParamHelp();
       return 0;
     }
+    if (gui_cmd->parsed() || app.get_subcommands().empty()) return sticky::gui::RunGui(gui_opt);
   } catch (const UsageError& e) {
     std::cerr << "sticky-hands: error: " << e.what() << "\n";
     return 2;

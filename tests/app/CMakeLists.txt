@@ -9,6 +9,14 @@ add_dependencies(play_test sticky-hands)
 sticky_add_test(frames_test SOURCES frames_test.cpp
   LIBS sticky_render nlohmann_json::nlohmann_json LABELS gl)
 add_dependencies(frames_test sticky-hands)
-# the window's pieces that need none: the clock, the bindings
+# the window's pieces that need none: the clock, the bindings, the panels (ImGui, no backend)
 sticky_add_test(sim_clock_test SOURCES sim_clock_test.cpp LIBS sticky_gui_core LABELS app)
 sticky_add_test(input_test SOURCES input_test.cpp LIBS sticky_gui_core glfw LABELS app)
+# the window itself: no display (label app), and a smoke run under Xvfb started by the test
+# (label gui)
+sticky_add_test(gui_test SOURCES gui_test.cpp
+  LIBS sticky_render sticky_game sticky_scene sticky_scenarios nlohmann_json::nlohmann_json
+  LABELS gui)
+add_dependencies(gui_test sticky-hands)
+sticky_add_test(panels_test SOURCES panels_test.cpp
+  LIBS sticky_gui_core sticky_scenarios LABELS app)

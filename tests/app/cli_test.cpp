@@ -1211,10 +1211,11 @@ TEST_F(Cli, ParamsListsEveryParameterWithItsDefault) {
 TEST_F(Cli, TopLevelHelpListsTheSubcommands) {
   const RunResult r = Sticky({"--help"});
   ASSERT_EQ(r.rc, 0) << Describe(r);
-  for (const char* sub : {"learn", "demo", "params"})
+  for (const char* sub : {"learn", "demo", "params", "play", "gui"})
     EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
-  const RunResult none = Sticky({});
-  EXPECT_EQ(none.rc, 2) << "no subcommand\n" << Describe(none);
+  // no subcommand runs gui: with no display, refused in one line (gui_test has the rest)
+  const RunResult none = RunProgram(io_, {}, {"DISPLAY="});
+  EXPECT_EQ(none.rc, 2) << "no subcommand, no display\n" << Describe(none);
 }
 
 TEST_F(Cli, DemoRunsBothVariants) {

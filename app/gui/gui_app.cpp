@@ -1,0 +1,267 @@
+#include "gui_app.h"
+
+// epoxy before any other GL header; GLFW includes none
+#include <epoxy/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "../cli_common.h"
+#include "input.h"
+#include "panels.h"
+#include "sim_clock.h"
+#include "sticky/render/offscreen.h"
+#include "sticky/render/renderer.h"
+#include "sticky/scene/builder.h"
+
+namespace sticky::gui {
+namespace {
+
+using app::UsageError;
+
+// GLFW's last error, for the message when the window cannot be had
+std::string glfw_error;
+void OnGlfwError(int code, const char* text) {
+  glfw_error = std::string(text ? text : "") + " (GLFW error " + std::to_string(code) + ")";
+  // one line: GLFW's texts have no newline, but make sure
+  for (char& c : glfw_error)
+    if (c == '\n') c = ' ';
+}
+
+[[noreturn]] void NoDisplay(const std::string& why) {
+  throw UsageError("no display to open a window on (" + why +
+                   "); to run headless: sticky-hands play --scenario NAME --frames 30");
+}
+
+// GLFW initialised for the scope of the run
+struct GlfwScope {
+  GlfwScope() {
+    glfwSetErrorCallback(OnGlfwError);
+    if (!glfwInit()) NoDisplay(glfw_error.empty() ? "glfwInit failed" : glfw_error);
+  }
+  ~GlfwScope() { glfwTerminate(); }
+  GlfwScope(const GlfwScope&) = delete;
+  GlfwScope& operator=(const GlfwScope&) = delete;
+};
+
+struct WindowDeleter {
+  void operator()(GLFWwindow* w) const { glfwDestroyWindow(w); }
+};
+
+// ImGui with its two backends for the window, shut down in reverse order
+struct ImGuiScope {
+  explicit ImGuiScope(GLFWwindow* w) {
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    // no imgui.ini in the working folder (the layout's persistence is for later)
+    ImGui::GetIO().IniFilename = nullptr;
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(w, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+  }
+  ~ImGuiScope() {
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+  }
+  ImGuiScope(const ImGuiScope&) = delete;
+  ImGuiScope& operator=(const ImGuiScope&) = delete;
+};
+
+// the default framebuffer's back buffer as an image (top row first)
+render::Image ReadBackBuffer(int width, int height) {
+  render::Image im;
+  im.width = width;
+  im.height = height;
+  im.rgba.resize(static_cast<size_t>(width) * height * 4);
+  std::vector<uint8_t> rows(im.rgba.size());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  const size_t stride = static_cast<size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::copy_n(rows.data() + static_cast<size_t>(height - 1 - y) * stride, stride,
+                im.rgba.data() + static_cast<size_t>(y) * stride);
+  return im;
+}
+
+// a running mean over about `n` frames
+double Smooth(double mean, double x, double n) { return mean == 0 ? x : mean + (x - mean) / n; }
+
+}  // namespace
+
+int RunGui(const GuiOptions& opt) {
+  // the game first: bad input fails before any window
+  app::GameOptions game_opt = opt.game;
+  if (game_opt.scenario.empty()) game_opt.scenario = "circle";
+  app::GameSetup setup = app::PrepareGame(game_opt);
+  std::unique_ptr<game::Session> session =
+      app::StartSession(*setup.model, setup.config, opt.load_memory);
+  if (!opt.screenshot.empty()) {
+    if (opt.smoke_frames <= 0) throw UsageError("--screenshot: needs --smoke-frames N");
+    app::CheckOutputFile(opt.screenshot);
+  }
+
+  // the window: GL 3.3 core, 4x multisampled
+  GlfwScope glfw;
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_SAMPLES, 4);
+  const std::string title = "sticky-hands: " + setup.scenario.name;
+  std::unique_ptr<GLFWwindow, WindowDeleter> window(
+      glfwCreateWindow(opt.width, opt.height, title.c_str(), nullptr, nullptr));
+  if (!window) NoDisplay(glfw_error.empty() ? "no window could be created" : glfw_error);
+  glfwMakeContextCurrent(window.get());
+  glfwSwapInterval(opt.smoke_frames > 0 ? 0 : 1);
+
+  ImGuiScope imgui(window.get());
+  auto renderer = std::make_unique<render::Renderer>();
+  scene::SceneBuilder builder(*setup.model);
+  scene::SceneFrame frame;
+
+  SimClock clock(session->World().Params().dt);
+  CameraControl camera(scene::ViewPreset::kThreeQuarter);
+  PanelState panels;
+  panels.seed = static_cast<int64_t>(setup.config.seed);
+  FrameStats stats;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  int frames = 0;
+  double sim_at_start = session->Time();
+  while (!glfwWindowShouldClose(window.get())) {
+    glfwPollEvents();
+    const auto now = std::chrono::steady_clock::now();
+    // the first frame's time is the start-up's (shaders, fonts): not owed to the simulation
+    const double wall_dt = frames == 0 ? 0.0 : std::chrono::duration<double>(now - last).count();
+    last = now;
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    PanelRequests req;
+    SimulationPanel(*session, clock, stats, panels, req);
+    ViewPanel(camera, panels, req);
+    HelpPanel(panels);
+
+    // keys and mouse over the scene (none while ImGui wants them)
+    ImGuiIO& io = ImGui::GetIO();
+    std::vector<int> pressed;
+    for (int k : BoundKeys())
+      if (ImGui::IsKeyPressed(k, false)) pressed.push_back(k);
+    for (Action a : KeyActions(pressed, io.WantCaptureKeyboard)) {
+      switch (a) {
+        case Action::kTogglePause: clock.TogglePause(); break;
+        case Action::kStep: clock.SetPaused(true); clock.RequestStep(); break;
+        case Action::kReset: req.reset = true; break;
+        case Action::kFaster: clock.SetSpeed(clock.Speed() * 2); break;
+        case Action::kSlower: clock.SetSpeed(clock.Speed() / 2); break;
+        case Action::kResetCamera: req.reset_camera = true; break;
+        case Action::kViewFront: req.view_changed = true; req.view = scene::ViewPreset::kFront; break;
+        case Action::kViewSide: req.view_changed = true; req.view = scene::ViewPreset::kSide; break;
+        case Action::kViewTop: req.view_changed = true; req.view = scene::ViewPreset::kTop; break;
+        case Action::kViewThreeQuarter: req.view_changed = true; req.view = scene::ViewPreset::kThreeQuarter; break;
+        case Action::kNone: break;
+      }
+    }
+    int fb_w = 0, fb_h = 0;
+    glfwGetFramebufferSize(window.get(), &fb_w, &fb_h);
+    PointerInput pointer;
+    pointer.imgui_wants_mouse = io.WantCaptureMouse;
+    pointer.left = io.MouseDown[0];
+    pointer.right = io.MouseDown[1];
+    pointer.middle = io.MouseDown[2];
+    pointer.shift = io.KeyShift;
+    pointer.dx = io.MouseDelta.x;
+    pointer.dy = io.MouseDelta.y;
+    // MouseDelta is -FLT_MAX-ish when the pointer was outside: no motion then
+    if (!ImGui::IsMousePosValid()) pointer.dx = pointer.dy = 0;
+    pointer.wheel = io.MouseWheel;
+    pointer.height_px = fb_h;
+    camera.Apply(pointer);
+
+    // the panels' requests
+    if (req.view_changed) camera.SetView(req.view);
+    if (req.reset_camera) camera.Reset();
+    if (req.resume) session->Controller().Resume();
+    if (req.reset) {
+      game::SessionConfig cfg = session->Config();
+      cfg.seed = static_cast<uint64_t>(panels.seed);
+      // the old session stays when the new one cannot be built (a memory file gone)
+      try {
+        session = app::StartSession(*setup.model, cfg, opt.load_memory);
+        clock.Reset();
+        sim_at_start = session->Time();
+      } catch (const UsageError& e) {
+        std::cerr << "sticky-hands: reset failed: " << e.what() << "\n";
+      }
+    }
+
+    // the simulation's steps for this frame, then its picture
+    const int steps = clock.Advance(wall_dt);
+    for (int i = 0; i < steps; ++i) session->Step();
+    builder.Fill(*session, panels.view, &frame);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, fb_w, fb_h);
+    renderer->Draw(frame, camera.Camera(), fb_w, fb_h);
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    ++frames;
+
+    if (wall_dt > 0) {
+      // the mean frame time (a mean of 1 / dt would weigh the quick frames too much)
+      stats.frame_ms = Smooth(stats.frame_ms, 1000.0 * wall_dt, 30);
+      stats.fps = 1000.0 / stats.frame_ms;
+      stats.sim_ratio = Smooth(stats.sim_ratio, steps * clock.Dt() / wall_dt, 30);
+    }
+    const bool last_frame = opt.smoke_frames > 0 && frames >= opt.smoke_frames;
+    if (last_frame && !opt.screenshot.empty()) {
+      try {
+        render::WritePng(opt.screenshot, ReadBackBuffer(fb_w, fb_h));
+      } catch (const render::RenderError& e) {
+        throw UsageError(std::string("--screenshot: ") + e.what());
+      }
+    }
+    glfwSwapBuffers(window.get());
+    if (last_frame) break;
+  }
+
+  if (opt.smoke_frames > 0) {
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    int fb_w = 0, fb_h = 0;
+    glfwGetFramebufferSize(window.get(), &fb_w, &fb_h);
+    nlohmann::ordered_json j;
+    j["frames"] = frames;
+    j["fps"] = wall > 0 ? frames / wall : 0.0;
+    j["wall_seconds"] = wall;
+    j["sim_seconds"] = session->Time() - sim_at_start;
+    j["steps"] = clock.Steps();
+    j["dropped_steps"] = clock.DroppedSteps();
+    j["width"] = fb_w;
+    j["height"] = fb_h;
+    j["scenario"] = setup.scenario.name;
+    j["gl"] = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    if (!opt.screenshot.empty()) j["screenshot"] = opt.screenshot;
+    std::cout << j.dump() << "\n";
+  }
+  // GL objects go while the context is current
+  renderer.reset();
+  return 0;
+}
+
+}  // namespace sticky::gui

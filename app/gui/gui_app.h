@@ -1,0 +1,26 @@
+// `sticky-hands gui`: the game in a GLFW window (OpenGL 3.3 core), drawn by the renderer,
+// with ImGui panels on top, the simulation kept at real time by a SimClock.
+#pragma once
+
+#include <string>
+
+#include "../game_setup.h"
+
+namespace sticky::gui {
+
+struct GuiOptions {
+  app::GameOptions game;  ///< the scenario ("" : circle), the seed
+  std::string load_memory;
+  int width = 1280, height = 720;
+  /// > 0: draw this many frames (the scenario playing), then quit printing one JSON line
+  /// (frames, fps, ...) on stdout
+  int smoke_frames = 0;
+  std::string screenshot;  ///< with smoke_frames: the last frame as a PNG
+};
+
+/// Opens the window and runs until it is closed (or the smoke frames are done); returns the
+/// exit code. Throws app::UsageError for bad input and for no display (a message saying how
+/// to run headless).
+int RunGui(const GuiOptions& opt);
+
+}  // namespace sticky::gui

@@ -1,0 +1,32 @@
+#include "gui_command.h"
+
+#include <cstdint>
+
+#include "../cli_common.h"
+#include "../game_setup.h"
+
+namespace sticky::gui {
+
+CLI::App* AddGuiCommand(CLI::App& app, GuiOptions& opt) {
+  auto* cmd = app.add_subcommand(
+      "gui", "Play in a window: the robot, its partner, the camera and live panels (the "
+             "default with no subcommand; needs a display)");
+  cmd->add_option("--scenario", opt.game.scenario,
+                  "a scenario name (" + app::ScenarioList() + ") or a TOML file (default: circle)");
+  cmd->add_option("--seed", opt.game.seed, "the partner's tremor seed (default: the scenario's)")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 62));
+  cmd->add_option("--set", opt.game.sets,
+                  "NAME=VALUE, a learner or controller parameter (repeatable)");
+  cmd->add_option("--load-memory", opt.load_memory, "start the learner from a saved state")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--urdf", opt.game.urdf, "the robot (default: assets/robots/humanoid.urdf)");
+  cmd->add_option("--smoke-frames", opt.smoke_frames,
+                  "draw N frames with the scenario playing, print one JSON line (frames, fps) "
+                  "and quit (a check that the window works)")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--screenshot", opt.screenshot,
+                  "with --smoke-frames: the last frame, panels and all, as a PNG");
+  return cmd;
+}
+
+}  // namespace sticky::gui

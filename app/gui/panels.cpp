@@ -1,0 +1,128 @@
+#include "panels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <imgui.h>
+
+#include "sticky/control/controller.h"
+
+namespace sticky::gui {
+
+double SpeedFromSlider(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return SimClock::kMinSpeed * std::pow(SimClock::kMaxSpeed / SimClock::kMinSpeed, u);
+}
+
+double SliderFromSpeed(double speed) {
+  speed = std::clamp(speed, SimClock::kMinSpeed, SimClock::kMaxSpeed);
+  return std::log(speed / SimClock::kMinSpeed) /
+         std::log(SimClock::kMaxSpeed / SimClock::kMinSpeed);
+}
+
+void SimulationPanel(const game::Session& session, SimClock& clock, const FrameStats& stats,
+                     PanelState& state, PanelRequests& req) {
+  ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+  if (!ImGui::Begin("Simulation", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::End();
+    return;
+  }
+  ImGui::Text("%s", session.Config().scenario.name.c_str());
+  ImGui::Text("t = %.2f s   %.0f fps (%.1f ms)", session.Time(), stats.fps, stats.frame_ms);
+  ImGui::Text("%.2fx real time%s", stats.sim_ratio, clock.Paused() ? "   PAUSED" : "");
+  if (clock.DroppedSteps() > 0)
+    ImGui::TextColored(ImVec4(0.85f, 0.45f, 0.1f, 1), "behind the wall clock by %.2f s",
+                       static_cast<double>(clock.DroppedSteps()) * clock.Dt());
+
+  if (ImGui::Button(clock.Paused() ? "Resume (Space)" : "Pause (Space)")) clock.TogglePause();
+  ImGui::SameLine();
+  if (ImGui::Button("Step (N)")) {
+    clock.SetPaused(true);
+    clock.RequestStep();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Reset (R)")) req.reset = true;
+
+  // speed: a logarithmic slider showing the factor
+  float u = static_cast<float>(SliderFromSpeed(clock.Speed()));
+  char label[32];
+  std::snprintf(label, sizeof label, "%.2fx", clock.Speed());
+  ImGui::SetNextItemWidth(180);
+  if (ImGui::SliderFloat("speed", &u, 0.0f, 1.0f, label)) clock.SetSpeed(SpeedFromSlider(u));
+  if (ImGui::Button("1x")) clock.SetSpeed(1.0);
+
+  // the seed the next reset uses
+  ImGui::SetNextItemWidth(180);
+  ImGui::InputScalar("seed", ImGuiDataType_S64, &state.seed);
+  if (state.seed < 0) state.seed = 0;
+  ImGui::SameLine();
+  if (ImGui::Button("Apply")) req.reset = true;
+
+  // the robot's state; a freeze in a banner with its limit and Resume
+  const control::ControlStatus& st = session.Controller().Status();
+  if (st.mode == control::Mode::kFrozen) {
+    ImGui::PushStyleColor(ImGuiCol_ChildBg, ImVec4(0.75f, 0.1f, 0.1f, 1.0f));
+    ImGui::BeginChild("frozen", ImVec2(0, 3.2f * ImGui::GetTextLineHeightWithSpacing()), true);
+    ImGui::TextColored(ImVec4(1, 1, 1, 1), "FROZEN: %s", st.freeze.Describe().c_str());
+    if (ImGui::Button("Resume the robot")) req.resume = true;
+    ImGui::EndChild();
+    ImGui::PopStyleColor();
+  } else {
+    ImGui::Text("robot: %s   force %.1f N", std::string(control::ModeName(st.mode)).c_str(),
+                session.Contact().Force().norm());
+  }
+  ImGui::Text("prototypes %zu   knot shifts %d", session.LastRow().prototypes, st.shifts);
+  ImGui::Checkbox("Help", &state.show_help);
+  ImGui::End();
+}
+
+void ViewPanel(const CameraControl& camera, PanelState& state, PanelRequests& req) {
+  ImGui::SetNextWindowPos(ImVec2(10, 320), ImGuiCond_FirstUseEver);
+  if (!ImGui::Begin("View", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::End();
+    return;
+  }
+  // the camera's presets (the current one highlighted) and reset
+  const scene::ViewPreset presets[] = {scene::ViewPreset::kFront, scene::ViewPreset::kSide,
+                                       scene::ViewPreset::kTop,
+                                       scene::ViewPreset::kThreeQuarter};
+  for (size_t i = 0; i < 4; ++i) {
+    if (i > 0) ImGui::SameLine();
+    const std::string name(scene::ViewName(presets[i]));
+    const bool current = camera.Preset() == presets[i];
+    if (current) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
+    if (ImGui::Button(name.c_str())) {
+      req.view_changed = true;
+      req.view = presets[i];
+    }
+    if (current) ImGui::PopStyleColor();
+  }
+  if (ImGui::Button("Reset camera (C)")) req.reset_camera = true;
+
+  scene::SceneOptions& o = state.view;
+  ImGui::Checkbox("robot", &o.robot);
+  ImGui::SameLine();
+  ImGui::Checkbox("partner", &o.partner);
+  ImGui::Checkbox("prototypes", &o.prototypes);
+  ImGui::SameLine();
+  ImGui::Checkbox("knots", &o.knots);
+  ImGui::Checkbox("predicted path", &o.predicted);
+  ImGui::SameLine();
+  ImGui::Checkbox("gaze", &o.gaze);
+  ImGui::Checkbox("force arrow", &o.force);
+  ImGui::SameLine();
+  ImGui::Checkbox("workspace", &o.workspace);
+  ImGui::Checkbox("floor grid", &o.grid);
+  ImGui::End();
+}
+
+void HelpPanel(PanelState& state) {
+  if (!state.show_help) return;
+  ImGui::SetNextWindowPos(ImVec2(320, 10), ImGuiCond_FirstUseEver);
+  if (ImGui::Begin("Help", &state.show_help, ImGuiWindowFlags_AlwaysAutoResize))
+    ImGui::TextUnformatted(BindingsHelp().c_str());
+  ImGui::End();
+}
+
+}  // namespace sticky::gui

@@ -1,0 +1,52 @@
+// The window's ImGui panels. Each draws itself from what it is given and says what the user
+// asked for; the app carries the requests out after the frame's panels. Needs an ImGui
+// context (a window's, or one with no backend in the tests), no GL.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "input.h"
+#include "sim_clock.h"
+#include "sticky/game/session.h"
+#include "sticky/scene/scene.h"
+
+namespace sticky::gui {
+
+/// What the panels show that they do not own.
+struct FrameStats {
+  double fps = 0;        ///< drawn frames per second (smoothed)
+  double frame_ms = 0;   ///< wall time per frame (smoothed)
+  double sim_ratio = 0;  ///< simulated seconds per wall second (smoothed)
+};
+
+/// The requests of one frame's panels.
+struct PanelRequests {
+  bool reset = false;  ///< rebuild the session (with `seed`)
+  bool resume = false;  ///< leave the robot's freeze
+  bool view_changed = false;
+  scene::ViewPreset view = scene::ViewPreset::kThreeQuarter;
+  bool reset_camera = false;
+};
+
+/// The settings the panels edit and keep between frames.
+struct PanelState {
+  int64_t seed = 1;  ///< the seed the next reset uses
+  scene::SceneOptions view;
+  bool show_help = false;
+};
+
+/// The simulation panel: time, speed, pause, single step, reset with the seed field, the
+/// frozen banner with Resume.
+void SimulationPanel(const game::Session& session, SimClock& clock, const FrameStats& stats,
+                     PanelState& state, PanelRequests& req);
+/// The camera's presets and reset, and the View switches (SceneOptions).
+void ViewPanel(const CameraControl& camera, PanelState& state, PanelRequests& req);
+/// The keys and mouse bindings (shown when state.show_help).
+void HelpPanel(PanelState& state);
+
+/// Sets the speed from a slider's position in [0, 1] (logarithmic over 0.25x to 8x) and back.
+double SpeedFromSlider(double u);
+double SliderFromSpeed(double speed);
+
+}  // namespace sticky::gui

@@ -1,0 +1,195 @@
+// End-to-end tests of `sticky-hands gui`: refused in one line with no display, and under a
+// virtual X server (Xvfb, started here on a free display) a smoke run whose screenshot holds
+// the robot and the panels.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "run_program.h"
+#include "sticky/game/session.h"
+#include "sticky/render/offscreen.h"
+#include "sticky/scenarios/scenario.h"
+#include "sticky/scene/builder.h"
+#include "sticky/scene/camera.h"
+#include "sticky/sim/robot_model.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using sticky_test::Describe;
+using sticky_test::ExpectOneLineError;
+using sticky_test::RunResult;
+
+class GuiNoDisplay : public sticky_test::ProgramTest {
+ protected:
+  GuiNoDisplay() : ProgramTest("sticky_gui_") {}
+};
+
+TEST_F(GuiNoDisplay, SaysSoInOneLineAndHowToRunHeadless) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"gui", "--scenario", "circle"}, std::vector<std::string>{}}) {
+    const RunResult r = sticky_test::RunProgram(io_, args, {"DISPLAY="});
+    ExpectOneLineError(r, {"no display", "sticky-hands play --scenario NAME --frames 30"});
+  }
+}
+
+TEST_F(GuiNoDisplay, BadInputIsRefusedBeforeAnyWindow) {
+  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--scenario", "no-such-scenario"},
+                                             {"DISPLAY="}),
+                     {"no-such-scenario"});
+  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--screenshot", P("x.png")},
+                                             {"DISPLAY="}),
+                     {"--screenshot", "--smoke-frames"});
+}
+
+// an Xvfb of our own on a display it picks (-displayfd), stopped at the end
+class Xvfb {
+ public:
+  static constexpr const char* kBinary = "/usr/bin/Xvfb";
+  Xvfb() {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_adddup2(&fa, fds[1], 3);
+    std::vector<std::string> args = {kBinary, "-displayfd", "3", "-screen", "0",
+                                     "1280x720x24", "-nolisten", "tcp"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int e = posix_spawn(&pid_, kBinary, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    close(fds[1]);
+    if (e != 0) {
+      pid_ = -1;
+      close(fds[0]);
+      return;
+    }
+    // the display number, once Xvfb is ready (10 s at most)
+    std::string number;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    fcntl(fds[0], F_SETFL, O_NONBLOCK);
+    while (std::chrono::steady_clock::now() < deadline) {
+      char c;
+      const ssize_t n = read(fds[0], &c, 1);
+      if (n == 1 && c == '\n') break;
+      if (n == 1) number += c;
+      if (n == 0) break;  // Xvfb closed it: it failed
+      if (n < 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    close(fds[0]);
+    if (!number.empty()) display_ = ":" + number;
+  }
+  ~Xvfb() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      int status = 0;
+      waitpid(pid_, &status, 0);
+    }
+  }
+  Xvfb(const Xvfb&) = delete;
+  Xvfb& operator=(const Xvfb&) = delete;
+  const std::string& Display() const { return display_; }
+
+ private:
+  pid_t pid_ = -1;
+  std::string display_;
+};
+
+class GuiSmoke : public sticky_test::ProgramTest {
+ protected:
+  GuiSmoke() : ProgramTest("sticky_gui_smoke_") {}
+};
+
+// how far a pixel is from an RGB colour (the largest channel difference)
+int Diff(const uint8_t* p, int r, int g, int b) {
+  return std::max({std::abs(p[0] - r), std::abs(p[1] - g), std::abs(p[2] - b)});
+}
+
+TEST_F(GuiSmoke, RunsFramesAndTheScreenshotHoldsTheRobotAndThePanels) {
+  if (!fs::exists(Xvfb::kBinary))
+    GTEST_SKIP() << Xvfb::kBinary << " is not installed (apt-get install xvfb): no window here";
+  Xvfb x;
+  ASSERT_FALSE(x.Display().empty()) << "Xvfb did not start";
+  const std::string shot = P("smoke.png");
+  const RunResult r = sticky_test::RunProgram(
+      io_, {"gui", "--scenario", "circle", "--smoke-frames", "120", "--screenshot", shot},
+      {"DISPLAY=" + x.Display()});
+  ASSERT_EQ(r.rc, 0) << Describe(r);
+  // one JSON line with frames and fps
+  ASSERT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << Describe(r);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("frames").get<int>(), 120);
+  EXPECT_GT(j.at("fps").get<double>(), 0.0);
+  EXPECT_GT(j.at("sim_seconds").get<double>(), 0.0) << "the scenario played";
+  EXPECT_EQ(j.at("width").get<int>(), 1280);
+  EXPECT_EQ(j.at("height").get<int>(), 720);
+
+  const sticky::render::Image im = sticky::render::ReadPng(shot);
+  ASSERT_EQ(im.width, 1280);
+  ASSERT_EQ(im.height, 720);
+
+  // the robot: the torso (it does not move) where the default camera projects it, in
+  // neither the background's colour nor the panels'
+  const auto model = sticky::sim::RobotModel::Load(std::string(STICKY_SOURCE_DIR) +
+                                                   "/assets/robots/humanoid.urdf");
+  sticky::game::SessionConfig cfg;
+  cfg.scenario = sticky::scenarios::LoadScenario(std::string(STICKY_SOURCE_DIR) +
+                                                 "/assets/scenarios/circle.toml");
+  sticky::game::Session session(model, cfg);
+  sticky::scene::SceneBuilder builder(model);
+  sticky::scene::SceneFrame frame;
+  builder.Fill(session, {}, &frame);
+  const int torso = model.LinkIndex("torso");
+  int shape = -1;
+  for (size_t i = 0; i < builder.Shapes().size() && shape < 0; ++i)
+    if (builder.Shapes()[i].link == torso) shape = static_cast<int>(i);
+  ASSERT_GE(shape, 0) << "the torso has a shape";
+  const auto cam = sticky::scene::Camera::Preset(sticky::scene::ViewPreset::kThreeQuarter);
+  Eigen::Vector3d px;
+  ASSERT_TRUE(cam.Project(frame.solids[static_cast<size_t>(shape)].X_WS.translation(), 1280, 720,
+                          &px));
+  const sticky::render::RenderStyle style;
+  const int bg_r = static_cast<int>(std::lround(style.background[0] * 255)),
+            bg_g = static_cast<int>(std::lround(style.background[1] * 255)),
+            bg_b = static_cast<int>(std::lround(style.background[2] * 255));
+  int robot = 0, n = 0;
+  for (int dy = -4; dy <= 4; ++dy)
+    for (int dx = -4; dx <= 4; ++dx, ++n) {
+      const int x = static_cast<int>(px.x()) + dx, y = static_cast<int>(px.y()) + dy;
+      ASSERT_TRUE(x >= 0 && y >= 0 && x < im.width && y < im.height) << px.transpose();
+      const uint8_t* p = im.At(x, y);
+      // lit light grey-blue: clearly not the background, bright, blue at least as strong
+      // as red (the dark panels and the skin-coloured partner are neither)
+      if (Diff(p, bg_r, bg_g, bg_b) > 12 && p[0] > 70 && p[2] + 10 >= p[0]) ++robot;
+    }
+  EXPECT_GT(robot, n * 3 / 4) << "the robot's torso at " << px.transpose();
+
+  // the panels: the Simulation window at the top left, ImGui's dark window background
+  int dark = 0, m = 0;
+  for (int y = 60; y < 120; y += 2)
+    for (int x = 20; x < 280; x += 4, ++m) {
+      const uint8_t* p = im.At(x, y);
+      if (p[0] < 60 && p[1] < 60 && p[2] < 60) ++dark;
+    }
+  EXPECT_GT(dark, m / 2) << "the Simulation panel's background at the top left";
+}
+
+}  // namespace
