@@ -20,6 +20,7 @@
 #include "../cli_common.h"
 #include "input.h"
 #include "panels.h"
+#include "param_panels.h"
 #include "sim_clock.h"
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"
@@ -138,6 +139,9 @@ int RunGui(const GuiOptions& opt) {
   PanelState panels;
   panels.seed = static_cast<int64_t>(setup.config.seed);
   FrameStats stats;
+  ParamPanelState params;
+  params.learner = setup.config.learner;
+  params.control = setup.config.control;
 
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
@@ -156,6 +160,8 @@ int RunGui(const GuiOptions& opt) {
     PanelRequests req;
     SimulationPanel(*session, clock, stats, panels, req);
     ViewPanel(camera, panels, req);
+    LearnerPanel(*session, params, req);
+    ControllerPanel(*session, params, req);
     HelpPanel(panels);
 
     // keys and mouse over the scene (none while ImGui wants them)
@@ -201,11 +207,15 @@ int RunGui(const GuiOptions& opt) {
     if (req.reset) {
       game::SessionConfig cfg = session->Config();
       cfg.seed = static_cast<uint64_t>(panels.seed);
+      cfg.learner = params.learner;
+      cfg.control = params.control;
       // the old session stays when the new one cannot be built (a memory file gone)
       try {
         session = app::StartSession(*setup.model, cfg, opt.load_memory);
         clock.Reset();
         sim_at_start = session->Time();
+        params.learner_needs_reset = false;
+        params.learner_message.clear();
       } catch (const UsageError& e) {
         std::cerr << "sticky-hands: reset failed: " << e.what() << "\n";
       }

@@ -59,19 +59,10 @@ void SimulationPanel(const game::Session& session, SimClock& clock, const FrameS
   ImGui::SameLine();
   if (ImGui::Button("Apply")) req.reset = true;
 
-  // the robot's state; a freeze in a banner with its limit and Resume
+  // the robot's state (a freeze: the Controller panel has its banner and Resume)
   const control::ControlStatus& st = session.Controller().Status();
-  if (st.mode == control::Mode::kFrozen) {
-    ImGui::PushStyleColor(ImGuiCol_ChildBg, ImVec4(0.75f, 0.1f, 0.1f, 1.0f));
-    ImGui::BeginChild("frozen", ImVec2(0, 3.2f * ImGui::GetTextLineHeightWithSpacing()), true);
-    ImGui::TextColored(ImVec4(1, 1, 1, 1), "FROZEN: %s", st.freeze.Describe().c_str());
-    if (ImGui::Button("Resume the robot")) req.resume = true;
-    ImGui::EndChild();
-    ImGui::PopStyleColor();
-  } else {
-    ImGui::Text("robot: %s   force %.1f N", std::string(control::ModeName(st.mode)).c_str(),
-                session.Contact().Force().norm());
-  }
+  ImGui::Text("robot: %s   force %.1f N", std::string(control::ModeName(st.mode)).c_str(),
+              session.Contact().Force().norm());
   ImGui::Text("prototypes %zu   knot shifts %d", session.LastRow().prototypes, st.shifts);
   ImGui::Checkbox("Help", &state.show_help);
   ImGui::End();

@@ -36,8 +36,7 @@ struct PanelState {
   bool show_help = false;
 };
 
-/// The simulation panel: time, speed, pause, single step, reset with the seed field, the
-/// frozen banner with Resume.
+/// The simulation panel: time, speed, pause, single step, reset with the seed field.
 void SimulationPanel(const game::Session& session, SimClock& clock, const FrameStats& stats,
                      PanelState& state, PanelRequests& req);
 /// The camera's presets and reset, and the View switches (SceneOptions).

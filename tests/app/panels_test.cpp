@@ -1,6 +1,7 @@
 // The panels run with ImGui and no backend (no window, no GL): they draw, ask for nothing
 // untouched, and the speed slider's logarithmic mapping covers 0.25x to 8x.
 #include "panels.h"
+#include "param_panels.h"
 
 #include <string>
 
@@ -14,6 +15,70 @@
 namespace {
 
 using namespace sticky::gui;
+
+// a session of the circle scenario
+struct Game {
+  sticky::sim::RobotModel model = sticky::sim::RobotModel::Load(
+      std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf");
+  sticky::game::SessionConfig cfg = [] {
+    sticky::game::SessionConfig c;
+    c.scenario = sticky::scenarios::LoadScenario(std::string(STICKY_SOURCE_DIR) +
+                                                 "/assets/scenarios/circle.toml");
+    return c;
+  }();
+  sticky::game::Session session{model, cfg};
+};
+
+TEST(ParamEdits, ALearnerParameterAppliesAtOnceWhereItCan) {
+  Game g;
+  sticky::learning::LearnerParams pending = g.cfg.learner;
+  const ParamEdit e = EditLearnerParam(g.session, pending, "gp", "0.125");
+  EXPECT_TRUE(e.ok) << e.message;
+  EXPECT_FALSE(e.needs_reset);
+  EXPECT_EQ(pending.gp, 0.125);
+  EXPECT_EQ(g.session.Controller().GetLearner().params().gp, 0.125) << "the running learner";
+}
+
+TEST(ParamEdits, OneThatShapesTheMemoryWaitsForTheReset) {
+  Game g;
+  sticky::learning::LearnerParams pending = g.cfg.learner;
+  const double voxel = g.session.Controller().GetLearner().params().voxel;
+  const ParamEdit e = EditLearnerParam(g.session, pending, "voxel", "0.05");
+  EXPECT_TRUE(e.ok) << e.message;
+  EXPECT_TRUE(e.needs_reset);
+  EXPECT_NE(e.message.find("reset"), std::string::npos) << e.message;
+  EXPECT_EQ(pending.voxel, 0.05);
+  EXPECT_EQ(g.session.Controller().GetLearner().params().voxel, voxel) << "unchanged for now";
+}
+
+TEST(ParamEdits, ABadValueChangesNothingAndSaysWhy) {
+  Game g;
+  sticky::learning::LearnerParams pending = g.cfg.learner;
+  const sticky::learning::LearnerParams before = pending;
+  for (const char* v : {"2", "abc", "nan"}) {
+    const ParamEdit e = EditLearnerParam(g.session, pending, "gp", v);
+    EXPECT_FALSE(e.ok) << v;
+    EXPECT_NE(e.message.find("gp"), std::string::npos) << v << ": " << e.message;
+  }
+  EXPECT_EQ(pending, before);
+  EXPECT_FALSE(EditLearnerParam(g.session, pending, "no_such", "1").ok);
+  sticky::control::ControlParams cp = g.cfg.control;
+  const ParamEdit bad = EditControlParam(g.session, cp, "max_hand_speed", "-1");
+  EXPECT_FALSE(bad.ok);
+  EXPECT_EQ(cp, g.cfg.control);
+}
+
+TEST(ParamEdits, AControllerParameterAppliesAtOnce) {
+  Game g;
+  sticky::control::ControlParams pending = g.cfg.control;
+  const ParamEdit e = EditControlParam(g.session, pending, "max_hand_speed", "0.5");
+  EXPECT_TRUE(e.ok) << e.message;
+  EXPECT_EQ(pending.max_hand_speed, 0.5);
+  EXPECT_EQ(g.session.Controller().Params().max_hand_speed, 0.5);
+  const ParamEdit flag = EditControlParam(g.session, pending, "safety", "0");
+  EXPECT_TRUE(flag.ok) << flag.message;
+  EXPECT_FALSE(g.session.Controller().Params().safety);
+}
 
 class Panels : public ::testing::Test {
  protected:
@@ -40,12 +105,11 @@ TEST(PanelsSpeed, TheSliderIsLogarithmicOverTheSpeedRange) {
 }
 
 TEST_F(Panels, DrawWithNoBackendAndAskForNothingUntouched) {
-  const auto model = sticky::sim::RobotModel::Load(std::string(STICKY_SOURCE_DIR) +
-                                                   "/assets/robots/humanoid.urdf");
-  sticky::game::SessionConfig cfg;
-  cfg.scenario = sticky::scenarios::LoadScenario(std::string(STICKY_SOURCE_DIR) +
-                                                 "/assets/scenarios/circle.toml");
-  sticky::game::Session session(model, cfg);
+  Game g;
+  sticky::game::Session& session = g.session;
+  ParamPanelState params;
+  params.learner = g.cfg.learner;
+  params.control = g.cfg.control;
   SimClock clock(0.002);
   CameraControl camera;
   PanelState state;
@@ -57,6 +121,8 @@ TEST_F(Panels, DrawWithNoBackendAndAskForNothingUntouched) {
     SimulationPanel(session, clock, stats, state, req);
     ViewPanel(camera, state, req);
     HelpPanel(state);
+    LearnerPanel(session, params, req);
+    ControllerPanel(session, params, req);
     ImGui::Render();
     EXPECT_FALSE(req.reset || req.resume || req.view_changed || req.reset_camera) << frame;
     ASSERT_NE(ImGui::GetDrawData(), nullptr);
@@ -65,11 +131,13 @@ TEST_F(Panels, DrawWithNoBackendAndAskForNothingUntouched) {
       EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 100) << "the panels drew";
     }
   }
-  for (const char* name : {"Simulation", "View", "Help"})
+  for (const char* name : {"Simulation", "View", "Help", "Learner", "Controller"})
     EXPECT_NE(ImGui::FindWindowByName(name), nullptr) << name;
   EXPECT_FALSE(clock.Paused());
   EXPECT_EQ(clock.Speed(), 1.0);
   EXPECT_TRUE(state.show_help);
+  EXPECT_EQ(params.learner, g.cfg.learner) << "drawing changes no parameter";
+  EXPECT_EQ(params.control, g.cfg.control);
 }
 
 }  // namespace
