@@ -224,12 +224,15 @@ int RunGui(const GuiOptions& opt) {
     // the simulation's steps for this frame, then its picture
     const int steps = clock.Advance(wall_dt);
     for (int i = 0; i < steps; ++i) session->Step();
-    builder.Fill(*session, panels.view, &frame);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glViewport(0, 0, fb_w, fb_h);
-    renderer->Draw(frame, camera.Camera(), fb_w, fb_h);
     ImGui::Render();
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    // a minimised window has no pixels: the game goes on, nothing is drawn
+    if (fb_w > 0 && fb_h > 0) {
+      builder.Fill(*session, panels.view, &frame);
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      glViewport(0, 0, fb_w, fb_h);
+      renderer->Draw(frame, camera.Camera(), fb_w, fb_h);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    }
     ++frames;
 
     if (wall_dt > 0) {
@@ -240,6 +243,8 @@ int RunGui(const GuiOptions& opt) {
     }
     const bool last_frame = opt.smoke_frames > 0 && frames >= opt.smoke_frames;
     if (last_frame && !opt.screenshot.empty()) {
+      if (fb_w <= 0 || fb_h <= 0)
+        throw UsageError("--screenshot: the window has no pixels (minimised?)");
       try {
         render::WritePng(opt.screenshot, ReadBackBuffer(fb_w, fb_h));
       } catch (const render::RenderError& e) {
