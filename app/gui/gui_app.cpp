@@ -115,13 +115,13 @@ int RunGui(const GuiOptions& opt) {
     app::CheckOutputFile(opt.screenshot);
   }
 
-  // the window: GL 3.3 core, 4x multisampled
+  // the window: GL 3.3 core, multisampled as asked
   GlfwScope glfw;
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  glfwWindowHint(GLFW_SAMPLES, 4);
+  glfwWindowHint(GLFW_SAMPLES, opt.samples);
   const std::string title = "sticky-hands: " + setup.scenario.name;
   std::unique_ptr<GLFWwindow, WindowDeleter> window(
       glfwCreateWindow(opt.width, opt.height, title.c_str(), nullptr, nullptr));
@@ -146,6 +146,7 @@ int RunGui(const GuiOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
   int frames = 0;
+  double sim_seconds_spent = 0, draw_seconds_spent = 0;  // wall time in steps, in drawing
   double sim_at_start = session->Time();
   while (!glfwWindowShouldClose(window.get())) {
     glfwPollEvents();
@@ -223,7 +224,10 @@ int RunGui(const GuiOptions& opt) {
 
     // the simulation's steps for this frame, then its picture
     const int steps = clock.Advance(wall_dt);
+    const auto sim0 = std::chrono::steady_clock::now();
     for (int i = 0; i < steps; ++i) session->Step();
+    const auto sim1 = std::chrono::steady_clock::now();
+    sim_seconds_spent += std::chrono::duration<double>(sim1 - sim0).count();
     ImGui::Render();
     // a minimised window has no pixels: the game goes on, nothing is drawn
     if (fb_w > 0 && fb_h > 0) {
@@ -252,6 +256,9 @@ int RunGui(const GuiOptions& opt) {
       }
     }
     glfwSwapBuffers(window.get());
+    // drawing: the scene, the panels, the swap (it waits for the rasteriser)
+    draw_seconds_spent +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - sim1).count();
     if (last_frame) break;
   }
 
@@ -267,6 +274,10 @@ int RunGui(const GuiOptions& opt) {
     j["sim_seconds"] = session->Time() - sim_at_start;
     j["steps"] = clock.Steps();
     j["dropped_steps"] = clock.DroppedSteps();
+    // where a frame's time went (ms, means over the frames)
+    j["step_ms_per_frame"] = frames > 0 ? 1000.0 * sim_seconds_spent / frames : 0.0;
+    j["draw_ms_per_frame"] = frames > 0 ? 1000.0 * draw_seconds_spent / frames : 0.0;
+    j["samples"] = opt.samples;
     j["width"] = fb_w;
     j["height"] = fb_h;
     j["scenario"] = setup.scenario.name;

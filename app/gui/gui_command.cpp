@@ -20,6 +20,11 @@ CLI::App* AddGuiCommand(CLI::App& app, GuiOptions& opt) {
   cmd->add_option("--load-memory", opt.load_memory, "start the learner from a saved state")
       ->check(CLI::ExistingFile);
   cmd->add_option("--urdf", opt.game.urdf, "the robot (default: assets/robots/humanoid.urdf)");
+  cmd->add_option("--samples", opt.samples,
+                  "multisampling of the window: 0, 2, 4 or 8 (smoother edges; costly on a "
+                  "software rasteriser)")
+      ->check(CLI::IsMember({0, 2, 4, 8}))
+      ->capture_default_str();
   cmd->add_option("--smoke-frames", opt.smoke_frames,
                   "draw N frames with the scenario playing, print one JSON line (frames, fps) "
                   "and quit (a check that the window works)")
