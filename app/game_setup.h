@@ -15,8 +15,8 @@ namespace sticky::app {
 
 /// What the command line says about the game to play.
 struct GameOptions {
-  std::string scenario;  ///< a name in assets/scenarios or a TOML file
-  int64_t seed = -1;     ///< -1: the scenario's
+  std::string scenario;           ///< a name in assets/scenarios or a TOML file
+  int64_t seed = -1;              ///< -1: the scenario's
   std::vector<std::string> sets;  ///< NAME=VALUE for the learner or the controller
   std::string partner_csv;
   std::string urdf;  ///< "": assets/robots/humanoid.urdf

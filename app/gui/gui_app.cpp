@@ -99,7 +99,9 @@ render::Image ReadBackBuffer(int width, int height) {
 }
 
 // a running mean over about `n` frames
-double Smooth(double mean, double x, double n) { return mean == 0 ? x : mean + (x - mean) / n; }
+double Smooth(double mean, double x, double n) {
+  return mean == 0 ? x : mean + (x - mean) / n;
+}
 
 }  // namespace
 
@@ -172,17 +174,43 @@ int RunGui(const GuiOptions& opt) {
       if (ImGui::IsKeyPressed(k, false)) pressed.push_back(k);
     for (Action a : KeyActions(pressed, io.WantCaptureKeyboard)) {
       switch (a) {
-        case Action::kTogglePause: clock.TogglePause(); break;
-        case Action::kStep: clock.SetPaused(true); clock.RequestStep(); break;
-        case Action::kReset: req.reset = true; break;
-        case Action::kFaster: clock.SetSpeed(clock.Speed() * 2); break;
-        case Action::kSlower: clock.SetSpeed(clock.Speed() / 2); break;
-        case Action::kResetCamera: req.reset_camera = true; break;
-        case Action::kViewFront: req.view_changed = true; req.view = scene::ViewPreset::kFront; break;
-        case Action::kViewSide: req.view_changed = true; req.view = scene::ViewPreset::kSide; break;
-        case Action::kViewTop: req.view_changed = true; req.view = scene::ViewPreset::kTop; break;
-        case Action::kViewThreeQuarter: req.view_changed = true; req.view = scene::ViewPreset::kThreeQuarter; break;
-        case Action::kNone: break;
+        case Action::kTogglePause:
+          clock.TogglePause();
+          break;
+        case Action::kStep:
+          clock.SetPaused(true);
+          clock.RequestStep();
+          break;
+        case Action::kReset:
+          req.reset = true;
+          break;
+        case Action::kFaster:
+          clock.SetSpeed(clock.Speed() * 2);
+          break;
+        case Action::kSlower:
+          clock.SetSpeed(clock.Speed() / 2);
+          break;
+        case Action::kResetCamera:
+          req.reset_camera = true;
+          break;
+        case Action::kViewFront:
+          req.view_changed = true;
+          req.view = scene::ViewPreset::kFront;
+          break;
+        case Action::kViewSide:
+          req.view_changed = true;
+          req.view = scene::ViewPreset::kSide;
+          break;
+        case Action::kViewTop:
+          req.view_changed = true;
+          req.view = scene::ViewPreset::kTop;
+          break;
+        case Action::kViewThreeQuarter:
+          req.view_changed = true;
+          req.view = scene::ViewPreset::kThreeQuarter;
+          break;
+        case Action::kNone:
+          break;
       }
     }
     int fb_w = 0, fb_h = 0;

@@ -9,8 +9,9 @@ namespace sticky::gui {
 
 CLI::App* AddGuiCommand(CLI::App& app, GuiOptions& opt) {
   auto* cmd = app.add_subcommand(
-      "gui", "Play in a window: the robot, its partner, the camera and live panels (the "
-             "default with no subcommand; needs a display)");
+      "gui",
+      "Play in a window: the robot, its partner, the camera and live panels (the "
+      "default with no subcommand; needs a display)");
   cmd->add_option("--scenario", opt.game.scenario,
                   "a scenario name (" + app::ScenarioList() + ") or a TOML file (default: circle)");
   cmd->add_option("--seed", opt.game.seed, "the partner's tremor seed (default: the scenario's)")

@@ -9,27 +9,37 @@ namespace sticky::gui {
 
 Action KeyAction(int key) {
   switch (key) {
-    case GLFW_KEY_SPACE: return Action::kTogglePause;
-    case GLFW_KEY_N: return Action::kStep;
-    case GLFW_KEY_R: return Action::kReset;
+    case GLFW_KEY_SPACE:
+      return Action::kTogglePause;
+    case GLFW_KEY_N:
+      return Action::kStep;
+    case GLFW_KEY_R:
+      return Action::kReset;
     case GLFW_KEY_EQUAL:
-    case GLFW_KEY_KP_ADD: return Action::kFaster;
+    case GLFW_KEY_KP_ADD:
+      return Action::kFaster;
     case GLFW_KEY_MINUS:
-    case GLFW_KEY_KP_SUBTRACT: return Action::kSlower;
-    case GLFW_KEY_C: return Action::kResetCamera;
-    case GLFW_KEY_1: return Action::kViewFront;
-    case GLFW_KEY_2: return Action::kViewSide;
-    case GLFW_KEY_3: return Action::kViewTop;
-    case GLFW_KEY_4: return Action::kViewThreeQuarter;
-    default: return Action::kNone;
+    case GLFW_KEY_KP_SUBTRACT:
+      return Action::kSlower;
+    case GLFW_KEY_C:
+      return Action::kResetCamera;
+    case GLFW_KEY_1:
+      return Action::kViewFront;
+    case GLFW_KEY_2:
+      return Action::kViewSide;
+    case GLFW_KEY_3:
+      return Action::kViewTop;
+    case GLFW_KEY_4:
+      return Action::kViewThreeQuarter;
+    default:
+      return Action::kNone;
   }
 }
 
 const std::vector<int>& BoundKeys() {
   static const std::vector<int> keys = {
-      GLFW_KEY_SPACE, GLFW_KEY_N, GLFW_KEY_R, GLFW_KEY_EQUAL, GLFW_KEY_KP_ADD,
-      GLFW_KEY_MINUS, GLFW_KEY_KP_SUBTRACT, GLFW_KEY_C, GLFW_KEY_1, GLFW_KEY_2,
-      GLFW_KEY_3, GLFW_KEY_4};
+      GLFW_KEY_SPACE,       GLFW_KEY_N, GLFW_KEY_R, GLFW_KEY_EQUAL, GLFW_KEY_KP_ADD, GLFW_KEY_MINUS,
+      GLFW_KEY_KP_SUBTRACT, GLFW_KEY_C, GLFW_KEY_1, GLFW_KEY_2,     GLFW_KEY_3,      GLFW_KEY_4};
   return keys;
 }
 

@@ -13,15 +13,15 @@ namespace sticky::gui {
 
 enum class Action {
   kNone,
-  kTogglePause,  ///< Space
-  kStep,         ///< N: one step (pauses first)
-  kReset,        ///< R: the session rebuilt from its configuration
-  kFaster,       ///< + (or =): speed x2
-  kSlower,       ///< -: speed / 2
-  kResetCamera,  ///< C: the current preset's view again
-  kViewFront,    ///< 1
-  kViewSide,     ///< 2
-  kViewTop,      ///< 3
+  kTogglePause,       ///< Space
+  kStep,              ///< N: one step (pauses first)
+  kReset,             ///< R: the session rebuilt from its configuration
+  kFaster,            ///< + (or =): speed x2
+  kSlower,            ///< -: speed / 2
+  kResetCamera,       ///< C: the current preset's view again
+  kViewFront,         ///< 1
+  kViewSide,          ///< 2
+  kViewTop,           ///< 3
   kViewThreeQuarter,  ///< 4
 };
 
@@ -37,7 +37,7 @@ const std::vector<int>& BoundKeys();
 
 /// The mouse over the scene for one frame.
 struct PointerInput {
-  bool imgui_wants_mouse = false;  ///< the pointer is over (or dragging) a panel
+  bool imgui_wants_mouse = false;                    ///< the pointer is over (or dragging) a panel
   bool left = false, right = false, middle = false;  ///< buttons held
   bool shift = false;
   double dx = 0, dy = 0;  ///< pointer motion since the last frame (pixels, y down)

@@ -76,13 +76,13 @@ void ViewPanel(const CameraControl& camera, PanelState& state, PanelRequests& re
   }
   // the camera's presets (the current one highlighted) and reset
   const scene::ViewPreset presets[] = {scene::ViewPreset::kFront, scene::ViewPreset::kSide,
-                                       scene::ViewPreset::kTop,
-                                       scene::ViewPreset::kThreeQuarter};
+                                       scene::ViewPreset::kTop, scene::ViewPreset::kThreeQuarter};
   for (size_t i = 0; i < 4; ++i) {
     if (i > 0) ImGui::SameLine();
     const std::string name(scene::ViewName(presets[i]));
     const bool current = camera.Preset() == presets[i];
-    if (current) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
+    if (current)
+      ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
     if (ImGui::Button(name.c_str())) {
       req.view_changed = true;
       req.view = presets[i];

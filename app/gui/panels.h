@@ -22,7 +22,7 @@ struct FrameStats {
 
 /// The requests of one frame's panels.
 struct PanelRequests {
-  bool reset = false;  ///< rebuild the session (with `seed`)
+  bool reset = false;   ///< rebuild the session (with `seed`)
   bool resume = false;  ///< leave the robot's freeze
   bool view_changed = false;
   scene::ViewPreset view = scene::ViewPreset::kThreeQuarter;

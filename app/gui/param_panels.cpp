@@ -107,9 +107,9 @@ void LearnerPanel(game::Session& session, ParamPanelState& state, PanelRequests&
               static_cast<unsigned long long>(l.stats().searches),
               static_cast<unsigned long long>(l.stats().cut));
   if (!state.learner_message.empty())
-    ImGui::TextColored(state.learner_needs_reset ? ImVec4(0.95f, 0.75f, 0.2f, 1)
-                                                 : ImVec4(1, 0.4f, 0.4f, 1),
-                       "%s", state.learner_message.c_str());
+    ImGui::TextColored(
+        state.learner_needs_reset ? ImVec4(0.95f, 0.75f, 0.2f, 1) : ImVec4(1, 0.4f, 0.4f, 1), "%s",
+        state.learner_message.c_str());
   if (state.learner_needs_reset && ImGui::Button("Reset now")) req.reset = true;
   ImGui::Separator();
   ParamRows(learning::ParamTable(), state.learner, state.editing,

@@ -18,15 +18,14 @@ int SimClock::Advance(double wall_dt) {
   // the steps that bring the count up to the time due (a hair under a whole step counts: the
   // rounding of wall_dt / dt must not lose a step now and then)
   const double whole = std::floor(due_steps_ + 1e-7);
-  int n = whole > static_cast<double>(steps_) ? static_cast<int>(std::min<double>(
-                                                    whole - static_cast<double>(steps_), 1e9))
-                                              : 0;
+  int n = whole > static_cast<double>(steps_)
+              ? static_cast<int>(std::min<double>(whole - static_cast<double>(steps_), 1e9))
+              : 0;
   if (n > max_steps_) {
     // drop the backlog: the time due is what the cap allows
     dropped_ += static_cast<uint64_t>(n - max_steps_);
     n = max_steps_;
-    due_steps_ = static_cast<double>(steps_ + static_cast<uint64_t>(n)) +
-                 (due_steps_ - whole);
+    due_steps_ = static_cast<double>(steps_ + static_cast<uint64_t>(n)) + (due_steps_ - whole);
   }
   if (step_requested_) {
     step_requested_ = false;

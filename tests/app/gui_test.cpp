@@ -48,12 +48,12 @@ TEST_F(GuiNoDisplay, SaysSoInOneLineAndHowToRunHeadless) {
 }
 
 TEST_F(GuiNoDisplay, BadInputIsRefusedBeforeAnyWindow) {
-  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--scenario", "no-such-scenario"},
-                                             {"DISPLAY="}),
-                     {"no-such-scenario"});
-  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--screenshot", P("x.png")},
-                                             {"DISPLAY="}),
-                     {"--screenshot", "--smoke-frames"});
+  ExpectOneLineError(
+      sticky_test::RunProgram(io_, {"gui", "--scenario", "no-such-scenario"}, {"DISPLAY="}),
+      {"no-such-scenario"});
+  ExpectOneLineError(
+      sticky_test::RunProgram(io_, {"gui", "--screenshot", P("x.png")}, {"DISPLAY="}),
+      {"--screenshot", "--smoke-frames"});
 }
 
 // an Xvfb of our own on a display it picks (-displayfd), stopped at the end
@@ -69,8 +69,8 @@ class Xvfb {
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
     posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
     posix_spawn_file_actions_adddup2(&fa, fds[1], 3);
-    std::vector<std::string> args = {kBinary, "-displayfd", "3", "-screen", "0",
-                                     "1280x720x24", "-nolisten", "tcp"};
+    std::vector<std::string> args = {kBinary, "-displayfd",  "3",         "-screen",
+                                     "0",     "1280x720x24", "-nolisten", "tcp"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -164,8 +164,8 @@ TEST_F(GuiSmoke, RunsFramesAndTheScreenshotHoldsTheRobotAndThePanels) {
   ASSERT_GE(shape, 0) << "the torso has a shape";
   const auto cam = sticky::scene::Camera::Preset(sticky::scene::ViewPreset::kThreeQuarter);
   Eigen::Vector3d px;
-  ASSERT_TRUE(cam.Project(frame.solids[static_cast<size_t>(shape)].X_WS.translation(), 1280, 720,
-                          &px));
+  ASSERT_TRUE(
+      cam.Project(frame.solids[static_cast<size_t>(shape)].X_WS.translation(), 1280, 720, &px));
   const sticky::render::RenderStyle style;
   const int bg_r = static_cast<int>(std::lround(style.background[0] * 255)),
             bg_g = static_cast<int>(std::lround(style.background[1] * 255)),

@@ -18,8 +18,8 @@ using namespace sticky::gui;
 
 // a session of the circle scenario
 struct Game {
-  sticky::sim::RobotModel model = sticky::sim::RobotModel::Load(
-      std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf");
+  sticky::sim::RobotModel model = sticky::sim::RobotModel::Load(std::string(STICKY_SOURCE_DIR) +
+                                                                "/assets/robots/humanoid.urdf");
   sticky::game::SessionConfig cfg = [] {
     sticky::game::SessionConfig c;
     c.scenario = sticky::scenarios::LoadScenario(std::string(STICKY_SOURCE_DIR) +
@@ -99,7 +99,8 @@ TEST(PanelsSpeed, TheSliderIsLogarithmicOverTheSpeedRange) {
   EXPECT_DOUBLE_EQ(SpeedFromSlider(0), SimClock::kMinSpeed);
   EXPECT_DOUBLE_EQ(SpeedFromSlider(1), SimClock::kMaxSpeed);
   EXPECT_NEAR(SpeedFromSlider(0.4), 1.0, 1e-12) << "1x at 2/5 of the way (0.25 * 32^0.4)";
-  for (double s : {0.25, 0.5, 1.0, 3.0, 8.0}) EXPECT_NEAR(SpeedFromSlider(SliderFromSpeed(s)), s, 1e-12);
+  for (double s : {0.25, 0.5, 1.0, 3.0, 8.0})
+    EXPECT_NEAR(SpeedFromSlider(SliderFromSpeed(s)), s, 1e-12);
   EXPECT_DOUBLE_EQ(SpeedFromSlider(-1), SimClock::kMinSpeed);
   EXPECT_DOUBLE_EQ(SpeedFromSlider(2), SimClock::kMaxSpeed);
 }

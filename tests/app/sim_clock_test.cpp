@@ -2,11 +2,11 @@
 // slow frame, and no drift over a minute of frames.
 #include "sim_clock.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <stdexcept>
-#include <algorithm>
 
 #include <gtest/gtest.h>
 
