@@ -1,7 +1,9 @@
 #include "sticky/game/session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "sticky/sim/ik.h"
 
@@ -94,7 +96,32 @@ bool Session::Step() {
   sense.hand_W = hand_->Position();
   sense.hand_v_W = hand_->Velocity();
   sense.in_contact = contact_.in_contact;
-  command_ = script_->Step(sense, dt);
+  // the script runs all the time, on the scenario's clock, so that it goes on from where it
+  // is when a user hands the partner back
+  if (scenario_speed_ == 1.0) {
+    script_command_ = script_->Step(sense, dt);
+  } else {
+    scenarios::PartnerSense scripted = sense;
+    scripted.t = t + scenario_offset_;
+    script_command_ = script_->Step(scripted, dt * scenario_speed_);
+    // a lead path's velocity is per second of the scenario's clock
+    if (script_command_.mode == scenarios::PartnerMode::kLead)
+      script_command_.v_WT *= scenario_speed_;
+    scenario_offset_ += (scenario_speed_ - 1.0) * dt;
+  }
+  command_ = driver_ == PartnerDriver::kScript ? script_command_ : UserCommand(sense, dt);
+  if (handover_t0_ >= 0) {
+    const double x = (t - handover_t0_) / handover_seconds_;
+    if (x >= 1.0) {
+      handover_t0_ = -1;
+    } else {
+      // smoothstep from the command held at the handover
+      const double w = x * x * (3.0 - 2.0 * x), dw = 6.0 * x * (1.0 - x) / handover_seconds_;
+      const Eigen::Vector3d gap = command_.p_WT - handover_from_.p_WT;
+      command_.p_WT = handover_from_.p_WT + w * gap;
+      command_.v_WT = w * command_.v_WT + dw * gap;
+    }
+  }
   if (config_.tremor > 0) {
     const double a = dt / kTremorTau;
     // stationary standard deviation `tremor`: the drive's scale is sqrt(2a - a^2)
@@ -150,6 +177,118 @@ bool Session::Step() {
   window_steps_ = window_contact_ = window_shifts_ = 0;
   window_force_ = 0;
   return true;
+}
+
+scenarios::PartnerCommand Session::UserCommand(const scenarios::PartnerSense& sense, double dt) {
+  const bool normal_ok = sense.normal_W.allFinite() && sense.normal_W.norm() > 1e-9;
+  const Eigen::Vector3d n = normal_ok ? sense.normal_W.normalized() : config_.control.Forward();
+  const double k = config_.partner.stiffness;
+  if (!user_lead_) {
+    scenarios::PartnerSense own = sense;
+    own.t = std::max(sense.t - follow_t0_, 0.0);
+    return user_follow_->Step(own, dt);
+  }
+  const double push = PartnerPush();
+  if (!user_started_) {
+    // from the centre the last command held the hand at
+    user_filtered_ = command_.p_WT + n * (push / k);
+    user_started_ = true;
+  }
+  const Eigen::Vector3d before = user_filtered_;
+  user_filtered_ += std::min(dt / kUserTau, 1.0) * (user_point_ - user_filtered_);
+  // a person keeps its hand on the middle of the palm, as a scripted lead does (its gain and
+  // the slow integral, partner_script.h): without it the contact wanders to the palm's edge
+  // in a few laps and, once the user lets go, the robot's lead ran off (measured)
+  const Eigen::Vector3d d = sense.palm_W - sense.hand_W;
+  const Eigen::Vector3d tangential = d - n * n.dot(d);
+  if (sense.in_contact && tangential.allFinite()) {
+    user_recentre_ += (dt / scenarios::PartnerScript::kRecentreSeconds) * tangential;
+    user_recentre_ -= n * n.dot(user_recentre_);
+    const double r = user_recentre_.norm();
+    if (r > scenarios::PartnerScript::kRecentreMax)
+      user_recentre_ *= scenarios::PartnerScript::kRecentreMax / r;
+  }
+  scenarios::PartnerCommand c;
+  c.p_WT = user_filtered_ - n * (push / k) + user_recentre_;
+  if (tangential.allFinite()) c.p_WT += config_.scenario.recenter_gain * tangential;
+  c.v_WT = dt > 0 ? Eigen::Vector3d((user_filtered_ - before) / dt) : Eigen::Vector3d::Zero();
+  c.mode = scenarios::PartnerMode::kLead;
+  c.segment = -1;
+  c.path_point = user_filtered_ - n * config_.partner.radius;
+  return c;
+}
+
+void Session::UserLead(const Eigen::Vector3d& centre_W) {
+  if (!centre_W.allFinite()) return;
+  if (!UserLeading()) {
+    // the low-pass starts at the centre the running command holds (next step)
+    user_started_ = false;
+    user_recentre_.setZero();
+    handover_t0_ = -1;
+  }
+  driver_ = PartnerDriver::kUser;
+  user_lead_ = true;
+  user_point_ = centre_W;
+}
+
+void Session::UserFollow() {
+  if (driver_ == PartnerDriver::kUser && !user_lead_) return;
+  // a follow segment of its own from now, the scenario's manner (its recentring, its stance)
+  scenarios::Scenario follow;
+  follow.name = "user-follow";
+  follow.push = config_.scenario.push;
+  follow.recenter_gain = config_.scenario.recenter_gain;
+  follow.stance_stiffness = config_.scenario.stance_stiffness;
+  follow.stance = config_.scenario.stance;
+  scenarios::Segment seg;
+  seg.at = 0;
+  seg.mode = scenarios::PartnerMode::kFollow;
+  seg.blend = 0;  // the handover blends
+  follow.segments.push_back(seg);
+  user_follow_ = std::make_unique<scenarios::PartnerScript>(follow, config_.partner.radius,
+                                                            config_.partner.stiffness);
+  user_follow_->SetPushOverride(script_->PushOverride());
+  follow_t0_ = world_->Time();
+  driver_ = PartnerDriver::kUser;
+  user_lead_ = false;
+  // no blend: the follower's target is where the hand is, pressing as the lead pressed; a
+  // blend from the released point would hold the hand back there while the robot goes on
+  handover_t0_ = -1;
+}
+
+void Session::ReturnToScript() {
+  if (driver_ == PartnerDriver::kScript) return;
+  driver_ = PartnerDriver::kScript;
+  user_lead_ = false;
+  user_follow_.reset();
+  handover_from_ = command_;
+  handover_t0_ = world_->Time();
+  // the script may be far on (the user held the hand while its path went round): no faster
+  // than kHandoverSpeed across the gap
+  handover_seconds_ =
+      std::max(kUserBlend, (script_command_.p_WT - command_.p_WT).norm() / kHandoverSpeed);
+}
+
+void Session::SetPartnerPush(double push_n) {
+  script_->SetPushOverride(push_n);  // throws for a bad value
+  if (user_follow_) user_follow_->SetPushOverride(push_n);
+}
+
+double Session::PartnerPush() const {
+  if (driver_ == PartnerDriver::kUser)
+    return script_->PushOverride() >= 0 ? script_->PushOverride() : config_.scenario.push;
+  return script_->Push(config_.scenario.SegmentAt(ScenarioTime()));
+}
+
+void Session::SetScenarioSpeed(double speed) {
+  if (!(speed > 0 && speed <= kMaxScenarioSpeed))
+    throw std::invalid_argument("scenario speed " + std::to_string(speed) +
+                                " is out of range (0, " + std::to_string(kMaxScenarioSpeed) + "]");
+  scenario_speed_ = speed;
+}
+
+double Session::ScenarioTime() const {
+  return world_->Time() + scenario_offset_;
 }
 
 Summary Session::GetSummary() const {

@@ -16,8 +16,8 @@ namespace {
 constexpr double kStanceSeconds = 6.0;
 // the low-pass of how much nearer the palm has come, following (s)
 constexpr double kNearerSeconds = 3.0;
-// the integral of the recentring: its time constant (s) and its largest offset (m)
-constexpr double kRecentreSeconds = 2.0, kRecentreMax = 0.05;
+constexpr double kRecentreSeconds = PartnerScript::kRecentreSeconds,
+                 kRecentreMax = PartnerScript::kRecentreMax;
 // m: following, a hand this near the palm's centre (sideways) is left where it is
 constexpr double kBeside = 0.02;
 
@@ -235,7 +235,7 @@ Eigen::Vector3d PartnerScript::PathPoint(int segment, double t) const {
 // farther than kBeside off (coming back from away) is brought to the palm.
 PartnerScript::Target PartnerScript::Follow(int k, const PartnerSense& s,
                                             const Eigen::Vector3d& n) const {
-  const double push = scenario_.PushOf(k);
+  const double push = Push(k);
   const double push_f =
       std::clamp(push + scenario_.stance_stiffness * nearer_, 0.0, 3.0 * push + 5.0);
   const Eigen::Vector3d off = s.hand_W - s.palm_W;
@@ -261,7 +261,7 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
       // the palm within minutes (measured)
       const Eigen::Vector3d d = s.palm_W - s.hand_W;
       const Eigen::Vector3d tangential = d - n * n.dot(d);
-      const Eigen::Vector3d press = n * (radius_ - scenario_.PushOf(k) / stiffness_);
+      const Eigen::Vector3d press = n * (radius_ - Push(k) / stiffness_);
       return {c + press + scenario_.recenter_gain * tangential + recentre_, v, c};
     }
     case PartnerMode::kFollow:
@@ -295,6 +295,13 @@ PartnerScript::Target PartnerScript::Blended(int k, const PartnerSense& s, const
   const double w = Smooth(x), dw = SmoothRate(x) / seg.blend;
   return {prev.p + w * (raw.p - prev.p), prev.v + w * (raw.v - prev.v) + dw * (raw.p - prev.p),
           prev.path_point + w * (raw.path_point - prev.path_point)};
+}
+
+void PartnerScript::SetPushOverride(double push_n) {
+  if (std::isnan(push_n) || push_n > kMaxPush)
+    throw std::invalid_argument("push = " + std::to_string(push_n) + " N is out of range [0, " +
+                                std::to_string(kMaxPush) + "]");
+  push_override_ = push_n >= 0 ? push_n : -1.0;
 }
 
 PartnerCommand PartnerScript::Step(const PartnerSense& sense, double dt) {

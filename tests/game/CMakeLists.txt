@@ -1,2 +1,4 @@
 # whole games: the session with the robot, its controller and a scripted partner
 sticky_add_test(session_test SOURCES session_test.cpp LIBS sticky_game LABELS game)
+# the partner's hand taken over by a user (the window's mouse)
+sticky_add_test(user_partner_test SOURCES user_partner_test.cpp LIBS sticky_game LABELS game)

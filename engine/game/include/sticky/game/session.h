@@ -46,6 +46,9 @@ struct SessionConfig {
   static learning::LearnerParams GameLearnerParams();
 };
 
+/// Who moves the partner's hand: the scenario's script, or a user (the window's pointer).
+enum class PartnerDriver { kScript, kUser };
+
 /// One log row: the window of log_every steps that ends at t.
 struct LogRow {
   double t = 0;
@@ -110,17 +113,78 @@ class Session {
   const sim::ContactReading& Contact() const { return contact_; }
   const Eigen::VectorXd& RestPosture() const { return q_rest_; }
 
+  // --- the partner taken over by a user (the window's mouse); headless runs use none of it
+
+  /// The user leads: the partner's hand is pulled toward `centre_W` (where the user wants the
+  /// sphere's centre), pressing with the partner's push along the palm normal and keeping to
+  /// the palm's middle as a scripted lead does: p_T = centre - n push / k + recentring. The pointer
+  /// moves once a frame, the steps every 2 ms: the point the target follows is `centre_W`
+  /// low-passed over kUserTau (its velocity that point's). From the script or from following, the
+  /// low-pass starts at the centre the command held, so the hand does not jump. A non-finite point
+  /// is ignored.
+  void UserLead(const Eigen::Vector3d& centre_W);
+  /// The user lets go: the partner follows the robot (pressing lightly along the normal,
+  /// yielding sideways) exactly as a scripted follow segment does, blended in over
+  /// kUserBlend from holding the hand where it is.
+  void UserFollow();
+  /// The scenario drives the hand again from where its script is now (it kept its time while
+  /// the user had the hand), blended in from the user's last command over kUserBlend, or
+  /// longer when the script's hand is farther than kHandoverSpeed covers in that time.
+  void ReturnToScript();
+  PartnerDriver Driver() const { return driver_; }
+  /// The user has the hand and leads (false: the user's partner follows, or the script drives).
+  bool UserLeading() const { return driver_ == PartnerDriver::kUser && user_lead_; }
+  /// Where the user last asked the hand's centre to be (UserLead), and the low-passed point.
+  const Eigen::Vector3d& UserPoint() const { return user_point_; }
+  const Eigen::Vector3d& UserFiltered() const { return user_filtered_; }
+
+  /// The push (N) the partner presses with, the script's and the user's, from now on:
+  /// [0, PartnerScript::kMaxPush], or < 0 for the scenario's own. std::invalid_argument for NaN
+  /// or more.
+  void SetPartnerPush(double push_n);
+  /// The push of the segment running now (the override, or the scenario's).
+  double PartnerPush() const;
+  /// How fast the scenario's clock runs against the game's, (0, kMaxScenarioSpeed]: its paths
+  /// go round faster or slower, its segments come sooner or later. 1 (the default) leaves a run
+  /// bit-identical to one that never called this. std::invalid_argument out of range.
+  void SetScenarioSpeed(double speed);
+  double ScenarioSpeed() const { return scenario_speed_; }
+  /// The scenario's own time (s): the game's time when its speed was always 1.
+  double ScenarioTime() const;
+
+  static constexpr double kUserTau = 0.05;   ///< s, the user point's low-pass
+  static constexpr double kUserBlend = 0.5;  ///< s, the handover to following or to the script
+  static constexpr double kMaxScenarioSpeed = 4.0;
+  /// m/s: the handover to the script crosses the gap to where its path has got no faster
+  /// (about a taught circle's own speed)
+  static constexpr double kHandoverSpeed = 0.1;
+
   /// The log's CSV header and one row in it (fixed decimals: the same run gives the same
   /// bytes).
   static std::string CsvHeader();
   static std::string CsvRow(const LogRow& row);
 
  private:
+  scenarios::PartnerCommand UserCommand(const scenarios::PartnerSense& sense, double dt);
+
   const sim::RobotModel& model_;
   SessionConfig config_;
   std::unique_ptr<sim::World> world_;
   std::unique_ptr<sim::PartnerHand> hand_;
   std::unique_ptr<scenarios::PartnerScript> script_;
+  // the user's partner: following through a one-segment follow script of its own, started at
+  // follow_t0_; leading toward the low-passed point; the handover back to the script
+  std::unique_ptr<scenarios::PartnerScript> user_follow_;
+  PartnerDriver driver_ = PartnerDriver::kScript;
+  bool user_lead_ = false, user_started_ = false;
+  double follow_t0_ = 0;
+  Eigen::Vector3d user_point_ = Eigen::Vector3d::Zero(), user_filtered_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d user_recentre_ = Eigen::Vector3d::Zero();
+  double handover_t0_ = -1;  // < 0: none
+  double handover_seconds_ = kUserBlend;
+  scenarios::PartnerCommand handover_from_;
+  double scenario_speed_ = 1.0, scenario_offset_ = 0.0;  // scenario time = t + offset
+  scenarios::PartnerCommand script_command_;
   std::unique_ptr<control::Controller> controller_;
   Eigen::VectorXd q_rest_;
   int palm_link_, center_link_;

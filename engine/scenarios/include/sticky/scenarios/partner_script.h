@@ -77,10 +77,21 @@ class PartnerScript {
   double Phase(double t) const;
 
   const Scenario& GetScenario() const { return scenario_; }
+  /// The push (N) every segment uses from now on instead of its own (>= 0, finite; the
+  /// window's Partner panel), or < 0: the scenario's again. std::invalid_argument for NaN or
+  /// more than kMaxPush.
+  void SetPushOverride(double push_n);
+  double PushOverride() const { return push_override_; }
+  /// The push of segment k now: the override, or the segment's own.
+  double Push(int k) const { return push_override_ >= 0 ? push_override_ : scenario_.PushOf(k); }
+  static constexpr double kMaxPush = 30.0;
+  /// Leading, the recentring's integral: its time constant (s) and its largest offset (m).
+  static constexpr double kRecentreSeconds = 2.0, kRecentreMax = 0.05;
   /// Where the palm has been, on average, while the partner led (6 s running mean).
   const Eigen::Vector3d& Stance() const { return stance_; }
 
  private:
+  double push_override_ = -1.0;
   Eigen::Vector3d stance_ = Eigen::Vector3d::Zero();
   bool have_stance_ = false;
   double nearer_ = 0.0;

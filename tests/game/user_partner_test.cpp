@@ -1,0 +1,258 @@
+// The partner's hand taken over by a user (the window's mouse), in the Bullet world: a user
+// who leads moves the robot's hand through the same physical contact as a script; letting go
+// leaves a partner that follows and keeps the contact; the scenario takes the hand back where
+// its script has got to; the scenario's clock and the push can be changed; and none of it
+// changes a run that does not use it, to the byte.
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sticky/game/session.h"
+
+namespace sticky::game {
+namespace {
+
+const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
+
+class UserPartnerTest : public ::testing::Test {
+ protected:
+  UserPartnerTest() : model_(sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  SessionConfig Config(const std::string& scenario) const {
+    SessionConfig c;
+    c.scenario = scenarios::LoadScenario(kAssets + "/scenarios/" + scenario + ".toml");
+    return c;
+  }
+  // steps until time t; counts the steps in contact and whether the robot froze
+  struct Run {
+    int steps = 0, contact = 0;
+    double force = 0;
+    bool frozen = false;
+    double Contact() const { return steps > 0 ? static_cast<double>(contact) / steps : 0; }
+    double Force() const { return contact > 0 ? force / contact : 0; }
+  };
+  static Run RunUntil(Session& s, double t) {
+    Run r;
+    while (s.Time() < t - 1e-9) {
+      s.Step();
+      ++r.steps;
+      if (s.Contact().in_contact) {
+        ++r.contact;
+        r.force += s.Contact().normal_force;
+      }
+      r.frozen = r.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+    }
+    return r;
+  }
+  sim::RobotModel model_;
+};
+
+TEST_F(UserPartnerTest, NotUsingItChangesNothing) {
+  const SessionConfig cfg = Config("circle");
+  Session a(model_, cfg), b(model_, cfg);
+  // the defaults set again: speed 1, the scenario's push
+  b.SetScenarioSpeed(1.0);
+  b.SetPartnerPush(-1.0);
+  std::string la, lb;
+  while (a.Time() < 8.0 - 1e-9) {
+    if (a.Step()) la += Session::CsvRow(a.LastRow());
+    if (b.Step()) lb += Session::CsvRow(b.LastRow());
+  }
+  EXPECT_EQ(la, lb);
+  EXPECT_EQ(b.Driver(), PartnerDriver::kScript);
+  EXPECT_DOUBLE_EQ(b.ScenarioTime(), b.Time());
+}
+
+TEST_F(UserPartnerTest, AUserWhoLeadsMovesTheRobotsHandThroughTheContact) {
+  Session s(model_, Config("circle"));
+  RunUntil(s, 3.0);
+  const Eigen::Vector3d palm0 = s.Controller().Status().hand;
+  const Eigen::Vector3d centre0 = s.Hand().Position();
+  // the user drags the hand 8 cm to the robot's right (-x) and 5 cm down over 3 s, then
+  // holds it there; the plane is the one through the hand, facing the robot
+  const Eigen::Vector3d move(-0.08, -0.05, 0.0);
+  Run r;
+  const double t0 = s.Time();
+  while (s.Time() < t0 + 5.0 - 1e-9) {
+    const double x = std::min((s.Time() - t0) / 3.0, 1.0);
+    s.UserLead(centre0 + x * move);
+    s.Step();
+    ++r.steps;
+    r.contact += s.Contact().in_contact ? 1 : 0;
+    r.frozen = r.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+  }
+  EXPECT_TRUE(s.UserLeading());
+  EXPECT_EQ(s.Partner().mode, scenarios::PartnerMode::kLead);
+  const Eigen::Vector3d palm1 = s.Controller().Status().hand;
+  const Eigen::Vector3d moved = palm1 - palm0;
+  std::printf("the user's drag of %.0f cm: the palm moved (%.1f, %.1f, %.1f) cm, contact %.3f\n",
+              100 * move.norm(), 100 * moved.x(), 100 * moved.y(), 100 * moved.z(), r.Contact());
+  // the palm went with the hand, in the frontal plane, most of the way
+  EXPECT_LT((palm1 - (palm0 + move)).head<2>().norm(), 0.03);
+  EXPECT_GE(r.Contact(), 0.95);
+  EXPECT_FALSE(r.frozen);
+  // the hand's target is the low-passed point, pressing along the palm normal
+  EXPECT_LT((s.UserFiltered() - (centre0 + move)).norm(), 1e-3);
+}
+
+// the angle the palm has gone round a centre (laps, unwrapped) until t_end
+double LapsUntil(Session& s, double t_end, const Eigen::Vector3d& centre) {
+  double laps = 0, last = std::nan("");
+  while (s.Time() < t_end - 1e-9) {
+    s.Step();
+    const Eigen::Vector3d d = s.Controller().Status().hand - centre;
+    const double a = std::atan2(d.y(), d.x());
+    if (!std::isnan(last)) laps += std::remainder(a - last, 2 * M_PI) / (2 * M_PI);
+    last = a;
+  }
+  return laps;
+}
+
+TEST_F(UserPartnerTest, WhenTheUserLetsGoThePartnerFollowsInContact) {
+  SessionConfig cfg = Config("circle");
+  Session s(model_, cfg);
+  RunUntil(s, 2.0);
+  // the user draws 5 laps of an 8 cm circle, 6 s each, round the scenario's centre at the
+  // hand's depth, from the hand's angle on
+  const Eigen::Vector3d start = s.Hand().Position();
+  Eigen::Vector3d centre = cfg.scenario.segments[0].path.center;
+  centre.z() = start.z();
+  const double a0 = std::atan2(start.y() - centre.y(), start.x() - centre.x());
+  const double t0 = s.Time();
+  Run lead;
+  while (s.Time() < t0 + 30.0 - 1e-9) {
+    const double a = a0 + 2 * M_PI * (s.Time() - t0) / 6.0;
+    s.UserLead(centre + 0.08 * Eigen::Vector3d(std::cos(a), std::sin(a), 0));
+    s.Step();
+    ++lead.steps;
+    lead.contact += s.Contact().in_contact ? 1 : 0;
+    lead.frozen = lead.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+  }
+  EXPECT_GE(lead.Contact(), 0.98);
+  EXPECT_FALSE(lead.frozen);
+  // let go: the partner follows, the robot leads on what it learnt
+  s.UserFollow();
+  EXPECT_EQ(s.Driver(), PartnerDriver::kUser);
+  EXPECT_FALSE(s.UserLeading());
+  const int losses0 = s.GetSummary().losses;
+  Run follow;
+  double laps = 0, last = std::nan("");
+  while (s.Time() < t0 + 42.0 - 1e-9) {
+    s.Step();
+    ++follow.steps;
+    if (s.Contact().in_contact) {
+      ++follow.contact;
+      follow.force += s.Contact().normal_force;
+    }
+    follow.frozen = follow.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+    const Eigen::Vector3d d = s.Controller().Status().hand - centre;
+    const double a = std::atan2(d.y(), d.x());
+    if (!std::isnan(last)) laps += std::remainder(a - last, 2 * M_PI) / (2 * M_PI);
+    last = a;
+  }
+  std::printf(
+      "12 s after the user let go: contact %.3f, %.2f N, %.2f laps led by the robot, %d "
+      "losses\n",
+      follow.Contact(), follow.Force(), laps, s.GetSummary().losses - losses0);
+  EXPECT_EQ(s.Partner().mode, scenarios::PartnerMode::kFollow);
+  EXPECT_GE(follow.Contact(), 0.98);
+  EXPECT_GT(follow.Force(), 1.0);
+  EXPECT_LT(follow.Force(), 10.0);
+  EXPECT_FALSE(follow.frozen) << s.Controller().Status().freeze.Describe();
+  // Not asserted: that the robot carries the mouse's loop on. After 5 laps taught this way it
+  // leads about a quarter of a lap, then its knots run out of reach (a loss, the hand held
+  // where the game was) and it stays there with the follower on it; the scripted
+  // lead-then-follow carries its loop on (session_test). The README says so.
+}
+
+TEST_F(UserPartnerTest, TheScenarioTakesTheHandBackWhereItsScriptHasGot) {
+  const SessionConfig cfg = Config("circle");
+  Session s(model_, cfg);
+  RunUntil(s, 3.0);
+  const Eigen::Vector3d centre0 = s.Hand().Position();
+  const double t0 = s.Time();
+  // the user holds the hand still for 3 s: the script's circle goes on meanwhile
+  while (s.Time() < t0 + 3.0 - 1e-9) {
+    s.UserLead(centre0);
+    s.Step();
+  }
+  s.ReturnToScript();
+  EXPECT_EQ(s.Driver(), PartnerDriver::kScript);
+  const Run r = RunUntil(s, s.Time() + 6.0);
+  // the hand is back on the script's circle, at the script's phase: its target is the
+  // script's own command (the handover over), near the path point of the running segment
+  scenarios::PartnerScript ref(cfg.scenario, cfg.partner.radius, cfg.partner.stiffness);
+  const Eigen::Vector3d path = ref.PathPoint(0, s.Time() - s.World().Params().dt);
+  const double off = (s.Partner().path_point - path).norm();
+  std::printf("back to the script: %.2f mm from its path point, contact %.3f\n", 1000 * off,
+              r.Contact());
+  EXPECT_LT(off, 1e-6);
+  EXPECT_LT((s.Controller().Status().hand - path).norm(), 0.03);
+  EXPECT_GE(r.Contact(), 0.98);
+  EXPECT_FALSE(r.frozen);
+}
+
+TEST_F(UserPartnerTest, TheScenariosClockCanRunFasterOrSlower) {
+  const SessionConfig cfg = Config("circle");
+  const Eigen::Vector3d centre = cfg.scenario.segments[0].path.center;
+  // the circle's period is 6 s: 12 s go round twice at speed 1, three times at 1.5
+  Session normal(model_, cfg), quick(model_, cfg);
+  RunUntil(normal, 2.0);
+  RunUntil(quick, 2.0);
+  quick.SetScenarioSpeed(1.5);
+  const double laps1 = std::abs(LapsUntil(normal, 14.0, centre));
+  const double laps15 = std::abs(LapsUntil(quick, 14.0, centre));
+  std::printf("12 s: %.2f laps at speed 1, %.2f at 1.5\n", laps1, laps15);
+  EXPECT_NEAR(laps1, 2.0, 0.2);
+  EXPECT_NEAR(laps15, 3.0, 0.3);
+  EXPECT_NEAR(quick.ScenarioTime(), 2.0 + 1.5 * 12.0, 1e-6);
+  EXPECT_THROW(quick.SetScenarioSpeed(0.0), std::invalid_argument);
+  EXPECT_THROW(quick.SetScenarioSpeed(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(quick.SetScenarioSpeed(Session::kMaxScenarioSpeed * 2), std::invalid_argument);
+}
+
+// a leading partner's spring pulls toward a path fixed in depth, so the robot's yielding takes
+// up part of a harder push; a follower's target moves with the palm: it presses with its push
+TEST_F(UserPartnerTest, AFollowerPressesWithThePushItIsGiven) {
+  const SessionConfig cfg = Config("circle");
+  Session light(model_, cfg), firm(model_, cfg);
+  RunUntil(light, 30.0);
+  RunUntil(firm, 30.0);
+  light.UserFollow();
+  firm.UserFollow();
+  firm.SetPartnerPush(6.0);
+  EXPECT_DOUBLE_EQ(firm.PartnerPush(), 6.0);
+  EXPECT_DOUBLE_EQ(light.PartnerPush(), cfg.scenario.push);
+  RunUntil(light, 32.0);
+  RunUntil(firm, 32.0);
+  const Run a = RunUntil(light, 40.0), b = RunUntil(firm, 40.0);
+  std::printf("a follower's mean contact force: %.2f N at the scenario's %.1f N, %.2f N at 6 N\n",
+              a.Force(), cfg.scenario.push, b.Force());
+  EXPECT_NEAR(a.Force(), cfg.scenario.push, 1.0);
+  EXPECT_NEAR(b.Force(), 6.0, 1.0);
+  EXPECT_GE(b.Contact(), 0.98);
+  EXPECT_FALSE(b.frozen) << firm.Controller().Status().freeze.Describe();
+  EXPECT_THROW(firm.SetPartnerPush(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(firm.SetPartnerPush(100.0), std::invalid_argument);
+  // the scenario's push again
+  firm.SetPartnerPush(-1);
+  EXPECT_DOUBLE_EQ(firm.PartnerPush(), cfg.scenario.push);
+}
+
+TEST_F(UserPartnerTest, ANonFinitePointIsIgnored) {
+  Session s(model_, Config("circle"));
+  RunUntil(s, 1.0);
+  s.UserLead(Eigen::Vector3d(std::nan(""), 0, 0));
+  EXPECT_EQ(s.Driver(), PartnerDriver::kScript);
+  const Eigen::Vector3d c = s.Hand().Position();
+  s.UserLead(c);
+  s.UserLead(Eigen::Vector3d(0, std::numeric_limits<double>::infinity(), 0));
+  EXPECT_EQ(s.UserPoint(), c);
+  RunUntil(s, 2.0);
+  EXPECT_TRUE(s.GetSummary().finite);
+}
+
+}  // namespace
+}  // namespace sticky::game
