@@ -145,4 +145,22 @@ bool Camera::Project(const Eigen::Vector3d& p_W, int width, int height,
   return true;
 }
 
+bool Camera::Ray(double x_px, double y_px, int width, int height, Eigen::Vector3d* origin,
+                 Eigen::Vector3d* dir) const {
+  if (width <= 0 || height <= 0 || !std::isfinite(x_px) || !std::isfinite(y_px)) return false;
+  // the pixel's points on the near and far planes, back through the projection and the view
+  const Eigen::Matrix4d inv = (Projection(static_cast<double>(width) / height).cast<double>() *
+                               View().cast<double>())
+                                  .inverse();
+  const double nx = 2.0 * x_px / width - 1.0, ny = 1.0 - 2.0 * y_px / height;
+  const Eigen::Vector4d a = inv * Eigen::Vector4d(nx, ny, -1.0, 1.0);
+  const Eigen::Vector4d b = inv * Eigen::Vector4d(nx, ny, 1.0, 1.0);
+  const Eigen::Vector3d pa = a.head<3>() / a.w(), pb = b.head<3>() / b.w();
+  const Eigen::Vector3d d = pb - pa;
+  if (!pa.allFinite() || !(d.norm() > 0)) return false;
+  *origin = pa;
+  *dir = d.normalized();
+  return true;
+}
+
 }  // namespace sticky::scene

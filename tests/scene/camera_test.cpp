@@ -175,5 +175,43 @@ TEST(Camera, OrthographicShowsItsHeightAtAnyDepth) {
   EXPECT_GT(Px(c, nearer).x(), Px(c, side).x());
 }
 
+// a pixel's ray runs through every point that projects to that pixel (the mouse picks what
+// is drawn under it), in perspective and orthographic, at the presets and a turned camera
+TEST(Camera, ARaysPointsProjectToItsPixel) {
+  for (bool ortho : {false, true}) {
+    for (ViewPreset v : {ViewPreset::kFront, ViewPreset::kSide, ViewPreset::kTop,
+                         ViewPreset::kThreeQuarter}) {
+      Camera c = Camera::Preset(v);
+      c.orthographic = ortho;
+      c.Orbit(0.3, -0.2);
+      for (const Eigen::Vector2d& px : {Eigen::Vector2d(400, 300), Eigen::Vector2d(13, 590),
+                                       Eigen::Vector2d(790.5, 40.25)}) {
+        Eigen::Vector3d o, d;
+        ASSERT_TRUE(c.Ray(px.x(), px.y(), kW, kH, &o, &d));
+        EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+        for (double s : {0.1, 1.0, 3.0}) {
+          Eigen::Vector3d q;
+          ASSERT_TRUE(c.Project(o + s * d, kW, kH, &q));
+          EXPECT_NEAR(q.x(), px.x(), 1e-3) << ViewName(v) << (ortho ? " ortho" : "");
+          EXPECT_NEAR(q.y(), px.y(), 1e-3) << ViewName(v) << (ortho ? " ortho" : "");
+        }
+        // it goes away from the eye: the depth grows along it
+        Eigen::Vector3d q1, q2;
+        c.Project(o + 0.5 * d, kW, kH, &q1);
+        c.Project(o + 2.0 * d, kW, kH, &q2);
+        EXPECT_LT(q1.z(), q2.z());
+      }
+    }
+  }
+  // the centre pixel's ray passes through the target
+  const Camera c = Camera::Preset(ViewPreset::kThreeQuarter);
+  Eigen::Vector3d o, d;
+  ASSERT_TRUE(c.Ray(kW / 2.0, kH / 2.0, kW, kH, &o, &d));
+  const Eigen::Vector3d to = c.target - o;
+  EXPECT_LT((to - d * d.dot(to)).norm(), 1e-6);
+  EXPECT_FALSE(c.Ray(1, 1, 0, kH, &o, &d));
+  EXPECT_FALSE(c.Ray(std::nan(""), 1, kW, kH, &o, &d));
+}
+
 }  // namespace
 }  // namespace sticky::scene

@@ -57,6 +57,11 @@ struct Camera {
   /// p_W in pixels of a width x height image (origin top left, y down) and its window depth
   /// in [0, 1] (OpenGL's default depth range). False when the point is behind the eye.
   bool Project(const Eigen::Vector3d& p_W, int width, int height, Eigen::Vector3d* px) const;
+  /// The ray through pixel (x, y) of a width x height image (Project's pixels): it starts on
+  /// the near plane and runs along the unit `dir` into the scene. False for an empty image or
+  /// a non-finite pixel.
+  bool Ray(double x_px, double y_px, int width, int height, Eigen::Vector3d* origin,
+           Eigen::Vector3d* dir) const;
 };
 
 }  // namespace sticky::scene
