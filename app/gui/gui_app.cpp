@@ -13,6 +13,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -98,6 +99,35 @@ render::Image ReadBackBuffer(int width, int height) {
   return im;
 }
 
+// what the mouse does to the partner, drawn: a line from the hand to where the user pulls
+// it, and while the hand is held a square of the plane it moves on around that point
+void AddUserMarks(const game::Session& session, const HandGrab& grab, scene::SceneFrame* frame) {
+  if (!session.UserLeading()) return;
+  const Eigen::Vector3f hand = session.Hand().Position().cast<float>();
+  const Eigen::Vector3f point = session.UserPoint().cast<float>();
+  scene::Polyline pull;
+  pull.points = {hand, point};
+  pull.colour = {0.35f, 0.8f, 1.0f, 1.0f};
+  pull.width_px = 2.0f;
+  pull.on_top = true;
+  frame->lines.push_back(pull);
+  if (!grab.Active()) return;
+  // the plane faces the robot (its forward): a 6 cm square on it
+  const Eigen::Vector3f n = session.Config().control.Forward().cast<float>().normalized();
+  Eigen::Vector3f u = n.cross(Eigen::Vector3f::UnitY());
+  if (u.norm() < 1e-3f) u = n.cross(Eigen::Vector3f::UnitX());
+  u.normalize();
+  const Eigen::Vector3f v = n.cross(u);
+  const float h = 0.03f;
+  scene::Polyline square;
+  for (const auto& [a, b] : {std::pair{-h, -h}, {h, -h}, {h, h}, {-h, h}, {-h, -h}})
+    square.points.push_back(point + a * u + b * v);
+  square.colour = {0.35f, 0.8f, 1.0f, 1.0f};
+  square.width_px = 1.5f;
+  square.on_top = true;
+  frame->lines.push_back(square);
+}
+
 // a running mean over about `n` frames
 double Smooth(double mean, double x, double n) {
   return mean == 0 ? x : mean + (x - mean) / n;
@@ -141,6 +171,7 @@ int RunGui(const GuiOptions& opt) {
   PanelState panels;
   panels.seed = static_cast<int64_t>(setup.config.seed);
   FrameStats stats;
+  HandGrab grab;
   ParamPanelState params;
   params.learner = setup.config.learner;
   params.control = setup.config.control;
@@ -165,6 +196,7 @@ int RunGui(const GuiOptions& opt) {
     ViewPanel(camera, panels, req);
     LearnerPanel(*session, params, req);
     ControllerPanel(*session, params, req);
+    PartnerPanel(*session, grab, panels);
     HelpPanel(panels);
 
     // keys and mouse over the scene (none while ImGui wants them)
@@ -209,6 +241,16 @@ int RunGui(const GuiOptions& opt) {
           req.view_changed = true;
           req.view = scene::ViewPreset::kThreeQuarter;
           break;
+        case Action::kTogglePartnerLead:
+          if (session->UserLeading())
+            session->UserFollow();
+          else
+            session->UserLead(session->Hand().Position());  // held where it is
+          break;
+        case Action::kPartnerToScript:
+          grab.End();
+          session->ReturnToScript();
+          break;
         case Action::kNone:
           break;
       }
@@ -227,6 +269,37 @@ int RunGui(const GuiOptions& opt) {
     if (!ImGui::IsMousePosValid()) pointer.dx = pointer.dy = 0;
     pointer.wheel = io.MouseWheel;
     pointer.height_px = fb_h;
+    // the partner's hand under the pointer: a press takes it, a drag leads it, Ctrl + wheel
+    // moves its plane, the release lets the partner follow
+    {
+      const double sx = io.DisplaySize.x > 0 ? fb_w / io.DisplaySize.x : 1.0,
+                   sy = io.DisplaySize.y > 0 ? fb_h / io.DisplaySize.y : 1.0;
+      Eigen::Vector3d o, d;
+      const bool ray =
+          ImGui::IsMousePosValid() &&
+          camera.Camera().Ray(io.MousePos.x * sx, io.MousePos.y * sy, fb_w, fb_h, &o, &d);
+      const bool over_hand =
+          ray && !io.WantCaptureMouse &&
+          HandGrab::Hit(o, d, session->Hand().Position(), session->Hand().Params().radius) >= 0;
+      if (over_hand && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !io.KeyShift &&
+          grab.Begin(o, d, session->Hand().Position(), session->Config().control.Forward()))
+        session->UserLead(session->Hand().Position());
+      if (grab.Active()) {
+        if (!io.MouseDown[0]) {
+          grab.End();
+          session->UserFollow();
+        } else {
+          if (io.KeyCtrl && io.MouseWheel != 0) {
+            grab.Nudge(io.MouseWheel);
+            pointer.wheel = 0;  // not the camera's zoom
+          }
+          Eigen::Vector3d centre;
+          if (ray && grab.Target(o, d, &centre)) session->UserLead(centre);
+          pointer.left_taken = true;
+        }
+      }
+      if (over_hand || grab.Active()) ImGui::SetMouseCursor(ImGuiMouseCursor_Hand);
+    }
     camera.Apply(pointer);
 
     // the panels' requests
@@ -241,6 +314,8 @@ int RunGui(const GuiOptions& opt) {
       // the old session stays when the new one cannot be built (a memory file gone)
       try {
         session = app::StartSession(*setup.model, cfg, opt.load_memory);
+        ApplyPartnerSettings(panels, *session);
+        grab.End();
         clock.Reset();
         sim_at_start = session->Time();
         params.learner_needs_reset = false;
@@ -260,6 +335,7 @@ int RunGui(const GuiOptions& opt) {
     // a minimised window has no pixels: the game goes on, nothing is drawn
     if (fb_w > 0 && fb_h > 0) {
       builder.Fill(*session, panels.view, &frame);
+      if (session->Driver() == game::PartnerDriver::kUser) AddUserMarks(*session, grab, &frame);
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
       glViewport(0, 0, fb_w, fb_h);
       renderer->Draw(frame, camera.Camera(), fb_w, fb_h);

@@ -1,5 +1,6 @@
 #include "input.h"
 
+#include <algorithm>
 #include <cmath>
 
 #define GLFW_INCLUDE_NONE
@@ -31,6 +32,10 @@ Action KeyAction(int key) {
       return Action::kViewTop;
     case GLFW_KEY_4:
       return Action::kViewThreeQuarter;
+    case GLFW_KEY_L:
+      return Action::kTogglePartnerLead;
+    case GLFW_KEY_P:
+      return Action::kPartnerToScript;
     default:
       return Action::kNone;
   }
@@ -38,8 +43,9 @@ Action KeyAction(int key) {
 
 const std::vector<int>& BoundKeys() {
   static const std::vector<int> keys = {
-      GLFW_KEY_SPACE,       GLFW_KEY_N, GLFW_KEY_R, GLFW_KEY_EQUAL, GLFW_KEY_KP_ADD, GLFW_KEY_MINUS,
-      GLFW_KEY_KP_SUBTRACT, GLFW_KEY_C, GLFW_KEY_1, GLFW_KEY_2,     GLFW_KEY_3,      GLFW_KEY_4};
+      GLFW_KEY_SPACE, GLFW_KEY_N,           GLFW_KEY_R, GLFW_KEY_EQUAL, GLFW_KEY_KP_ADD,
+      GLFW_KEY_MINUS, GLFW_KEY_KP_SUBTRACT, GLFW_KEY_C, GLFW_KEY_1,     GLFW_KEY_2,
+      GLFW_KEY_3,     GLFW_KEY_4,           GLFW_KEY_L, GLFW_KEY_P};
   return keys;
 }
 
@@ -52,13 +58,18 @@ std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_
 }
 
 std::string BindingsHelp() {
-  return "Space        pause / resume\n"
+  return "left drag on the partner's hand   take it: the hand follows the pointer on a\n"
+         "             plane facing the robot; release: the partner follows\n"
+         "Ctrl + wheel (holding the hand)  the plane nearer the robot / farther\n"
+         "L            the mouse's partner leads (held still) / follows\n"
+         "P            the scenario plays the partner again\n"
+         "Space        pause / resume\n"
          "N            one step (paused)\n"
          "R            reset the game\n"
          "+ / -        speed x2 / half\n"
          "1 2 3 4      front, side, top, three-quarter view\n"
          "C            reset the camera\n"
-         "left drag    orbit (right drag too)\n"
+         "left drag    orbit, off the hand (right drag too)\n"
          "middle drag  pan (or Shift + drag)\n"
          "wheel        zoom\n"
          "Keys do nothing while a panel's text field has the keyboard.\n";
@@ -94,6 +105,65 @@ void CameraControl::Apply(const PointerInput& in) {
       break;
   }
   if (in.wheel != 0 && std::isfinite(in.wheel)) camera_.Zoom(std::pow(kZoomPerClick, in.wheel));
+}
+
+double HandGrab::Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                     const Eigen::Vector3d& centre, double radius) {
+  const double r = radius + kPickMargin;
+  const Eigen::Vector3d oc = o - centre;
+  const double b = oc.dot(d), c = oc.squaredNorm() - r * r;
+  const double disc = b * b - c;
+  if (!(disc >= 0)) return -1.0;
+  const double s = -b - std::sqrt(disc);
+  if (s >= 0) return s;
+  // the ray starts inside the sphere
+  return c <= 0 ? 0.0 : -1.0;
+}
+
+namespace {
+// where the ray meets the plane (p, n); false when it runs along it or away from it
+bool OnPlane(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& p,
+             const Eigen::Vector3d& n, Eigen::Vector3d* hit) {
+  const double dn = d.dot(n);
+  if (!(std::abs(dn) > 1e-6)) return false;
+  const double s = (p - o).dot(n) / dn;
+  if (!(s > 0) || !std::isfinite(s)) return false;
+  *hit = o + s * d;
+  return true;
+}
+}  // namespace
+
+bool HandGrab::Begin(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                     const Eigen::Vector3d& centre, const Eigen::Vector3d& toward_partner) {
+  if (!centre.allFinite() || !(toward_partner.norm() > 0)) return false;
+  const Eigen::Vector3d n = toward_partner.normalized();
+  Eigen::Vector3d hit;
+  if (!OnPlane(o, d, centre, n, &hit)) return false;
+  active_ = true;
+  start_ = centre;
+  normal_ = n;
+  offset_ = centre - hit;
+  depth_ = 0;
+  return true;
+}
+
+bool HandGrab::Target(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                      Eigen::Vector3d* centre) const {
+  if (!active_) return false;
+  const Eigen::Vector3d p = start_ - depth_ * normal_;
+  Eigen::Vector3d hit;
+  if (!OnPlane(o, d, p, normal_, &hit)) return false;
+  Eigen::Vector3d c = hit + offset_;
+  // within reach of where the grab began, on the plane
+  const Eigen::Vector3d along = c - p;
+  if (along.norm() > kMaxReach) c = p + along * (kMaxReach / along.norm());
+  *centre = c;
+  return true;
+}
+
+void HandGrab::Nudge(double clicks) {
+  if (!active_ || !std::isfinite(clicks)) return;
+  depth_ = std::clamp(depth_ + clicks * kDepthPerClick, -kMaxDepth, kMaxDepth);
 }
 
 }  // namespace sticky::gui

@@ -13,16 +13,18 @@ namespace sticky::gui {
 
 enum class Action {
   kNone,
-  kTogglePause,       ///< Space
-  kStep,              ///< N: one step (pauses first)
-  kReset,             ///< R: the session rebuilt from its configuration
-  kFaster,            ///< + (or =): speed x2
-  kSlower,            ///< -: speed / 2
-  kResetCamera,       ///< C: the current preset's view again
-  kViewFront,         ///< 1
-  kViewSide,          ///< 2
-  kViewTop,           ///< 3
-  kViewThreeQuarter,  ///< 4
+  kTogglePause,        ///< Space
+  kStep,               ///< N: one step (pauses first)
+  kReset,              ///< R: the session rebuilt from its configuration
+  kFaster,             ///< + (or =): speed x2
+  kSlower,             ///< -: speed / 2
+  kResetCamera,        ///< C: the current preset's view again
+  kViewFront,          ///< 1
+  kViewSide,           ///< 2
+  kViewTop,            ///< 3
+  kViewThreeQuarter,   ///< 4
+  kTogglePartnerLead,  ///< L: the mouse's partner leads (held where it is) or follows
+  kPartnerToScript,    ///< P: the scenario drives the partner again
 };
 
 /// The action a key (a GLFW key code) is bound to; kNone for unbound keys.
@@ -34,6 +36,45 @@ std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_
 std::string BindingsHelp();
 /// The GLFW key codes KeyAction binds (the app asks ImGui which of them were pressed).
 const std::vector<int>& BoundKeys();
+
+/// The partner's hand taken with the mouse: a press on the hand grabs it; while held, the hand's
+/// centre goes where the pointer's ray meets a plane through the hand facing the robot (the
+/// grab's offset kept, so the hand does not jump to the pointer); Ctrl + wheel moves that
+/// plane nearer the robot or farther. No window, no GL: rays in, points out.
+class HandGrab {
+ public:
+  /// m: the hand is picked within this much of its sphere
+  static constexpr double kPickMargin = 0.015;
+  static constexpr double kDepthPerClick = 0.01;  ///< m per wheel click
+  static constexpr double kMaxDepth = 0.15;       ///< m, the plane's offset either way at most
+  /// m: the hand's target stays within this of where the grab began (a ray almost along the
+  /// plane would throw it far)
+  static constexpr double kMaxReach = 0.5;
+
+  /// The distance along the unit ray (o, d) to the sphere (centre, radius + kPickMargin), or
+  /// a negative number when it misses.
+  static double Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                    const Eigen::Vector3d& centre, double radius);
+  /// Takes the hand: the plane through `centre` with the unit normal `toward_partner` (the
+  /// robot's forward). False (and nothing taken) when the ray runs along the plane.
+  bool Begin(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& centre,
+             const Eigen::Vector3d& toward_partner);
+  /// Where the hand's centre goes for the pointer's ray now; false (keep the last) when the
+  /// ray runs along the plane or away from it, or nothing is held.
+  bool Target(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Eigen::Vector3d* centre) const;
+  /// Wheel clicks with the modifier: + pushes the plane toward the robot, - draws it back.
+  void Nudge(double clicks);
+  void End() { active_ = false; }
+  bool Active() const { return active_; }
+  /// m: how far the plane has been moved toward the robot since the grab.
+  double Depth() const { return depth_; }
+
+ private:
+  bool active_ = false;
+  Eigen::Vector3d start_ = Eigen::Vector3d::Zero(), normal_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d offset_ = Eigen::Vector3d::Zero();  // centre - the ray's hit on the plane
+  double depth_ = 0;
+};
 
 /// The mouse over the scene for one frame.
 struct PointerInput {

@@ -116,4 +116,61 @@ void HelpPanel(PanelState& state) {
   ImGui::End();
 }
 
+void ApplyPartnerSettings(const PanelState& state, game::Session& session) {
+  const double push = std::clamp(static_cast<double>(state.push_n), 0.0, kMaxPanelPush);
+  session.SetPartnerPush(state.own_push ? push : -1.0);
+  session.SetScenarioSpeed(std::clamp(static_cast<double>(state.scenario_speed), kMinScenarioSpeed,
+                                      game::Session::kMaxScenarioSpeed));
+}
+
+void PartnerPanel(game::Session& session, const HandGrab& grab, PanelState& state) {
+  ImGui::SetNextWindowPos(ImVec2(300, 10), ImGuiCond_FirstUseEver);
+  if (!ImGui::Begin("Partner", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::End();
+    return;
+  }
+  const bool scripted = session.Driver() == game::PartnerDriver::kScript;
+  int who = scripted ? 0 : (session.UserLeading() ? 1 : 2);
+  const int was = who;
+  ImGui::RadioButton("scenario (P)", &who, 0);
+  ImGui::SameLine();
+  ImGui::RadioButton("mouse leads", &who, 1);
+  ImGui::SameLine();
+  ImGui::RadioButton("mouse follows", &who, 2);
+  if (who != was) {
+    if (who == 0) session.ReturnToScript();
+    if (who == 1) session.UserLead(session.Hand().Position());  // held where it is
+    if (who == 2) session.UserFollow();
+  }
+  const scenarios::PartnerCommand& c = session.Partner();
+  if (scripted)
+    ImGui::Text("%s, segment %d, scenario time %.1f s",
+                std::string(scenarios::ModeName(c.mode)).c_str(), c.segment + 1,
+                session.ScenarioTime());
+  else
+    ImGui::Text("the mouse's partner %s", session.UserLeading() ? "leads" : "follows the robot");
+  if (grab.Active())
+    ImGui::TextColored(ImVec4(0.4f, 0.8f, 1.0f, 1), "holding the hand: plane %+.0f mm to the robot",
+                       1000.0 * grab.Depth());
+  else
+    ImGui::TextDisabled("drag the partner's hand to lead (L: lead/follow)");
+
+  ImGui::SetNextItemWidth(180);
+  if (ImGui::SliderFloat("scenario speed", &state.scenario_speed,
+                         static_cast<float>(kMinScenarioSpeed),
+                         static_cast<float>(game::Session::kMaxScenarioSpeed), "%.2fx",
+                         ImGuiSliderFlags_Logarithmic))
+    ApplyPartnerSettings(state, session);
+  if (ImGui::Checkbox("own push", &state.own_push)) ApplyPartnerSettings(state, session);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!state.own_push);
+  ImGui::SetNextItemWidth(120);
+  if (ImGui::SliderFloat("N##push", &state.push_n, 0.0f, static_cast<float>(kMaxPanelPush), "%.1f"))
+    ApplyPartnerSettings(state, session);
+  ImGui::EndDisabled();
+  ImGui::Text("push %.1f N   contact %s, %.1f N", session.PartnerPush(),
+              session.Contact().in_contact ? "yes" : "no", session.Contact().normal_force);
+  ImGui::End();
+}
+
 }  // namespace sticky::gui

@@ -34,6 +34,10 @@ struct PanelState {
   int64_t seed = 1;  ///< the seed the next reset uses
   scene::SceneOptions view;
   bool show_help = false;
+  // the Partner panel's settings, applied again to a reset's new session
+  bool own_push = false;  ///< the push below, not the scenario's
+  float push_n = 4.0f;    ///< N
+  float scenario_speed = 1.0f;
 };
 
 /// The simulation panel: time, speed, pause, single step, reset with the seed field.
@@ -41,6 +45,15 @@ void SimulationPanel(const game::Session& session, SimClock& clock, const FrameS
                      PanelState& state, PanelRequests& req);
 /// The camera's presets and reset, and the View switches (SceneOptions).
 void ViewPanel(const CameraControl& camera, PanelState& state, PanelRequests& req);
+/// The partner: who moves its hand (the scenario, or the mouse leading or following), the
+/// scenario's speed and the push, applied to the session at once; what it does now and the
+/// contact force.
+void PartnerPanel(game::Session& session, const HandGrab& grab, PanelState& state);
+/// The Partner panel's ranges: the scenario's speed from kMinScenarioSpeed to the session's
+/// largest, the push up to kMaxPanelPush (N).
+inline constexpr double kMinScenarioSpeed = 0.25, kMaxPanelPush = 15.0;
+/// The Partner panel's push and speed applied to a (new) session.
+void ApplyPartnerSettings(const PanelState& state, game::Session& session);
 /// The keys and mouse bindings (shown when state.show_help).
 void HelpPanel(PanelState& state);
 

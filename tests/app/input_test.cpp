@@ -2,6 +2,8 @@
 // camera (none while ImGui has the mouse).
 #include "input.h"
 
+#include <cmath>
+
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -79,6 +81,82 @@ TEST(Input, TheCameraFollowsTheMouseUnlessImGuiHasIt) {
   cam.SetView(ViewPreset::kTop);
   EXPECT_EQ(cam.Preset(), ViewPreset::kTop);
   EXPECT_EQ(cam.Camera().pitch, Camera::Preset(ViewPreset::kTop).pitch);
+}
+
+}  // namespace
+
+namespace {
+
+using sticky::gui::HandGrab;
+
+// a camera's ray toward a point from an eye
+void RayTo(const Eigen::Vector3d& eye, const Eigen::Vector3d& p, Eigen::Vector3d* o,
+           Eigen::Vector3d* d) {
+  *o = eye;
+  *d = (p - eye).normalized();
+}
+
+TEST(HandGrab, PicksTheHandWithinItsMargin) {
+  const Eigen::Vector3d c(0.2, 0.3, 0.35), eye(0.5, 0.6, 1.5);
+  Eigen::Vector3d o, d;
+  RayTo(eye, c, &o, &d);
+  const double s = HandGrab::Hit(o, d, c, 0.04);
+  EXPECT_NEAR(s, (c - eye).norm() - 0.04 - HandGrab::kPickMargin, 1e-9);
+  // a ray passing 5 cm beside the centre misses a 4 cm hand (margin 1.5 cm); 5 cm does not
+  const Eigen::Vector3d side = d.cross(Eigen::Vector3d::UnitY()).normalized();
+  RayTo(eye, c + 0.06 * side, &o, &d);
+  EXPECT_LT(HandGrab::Hit(o, d, c, 0.04), 0.0);
+  RayTo(eye, c + 0.05 * side, &o, &d);
+  EXPECT_GT(HandGrab::Hit(o, d, c, 0.04), 0.0);
+  // behind the eye: no hit
+  EXPECT_LT(HandGrab::Hit(o, -d, c, 0.04), 0.0);
+}
+
+TEST(HandGrab, TheHandFollowsThePointerOnAPlaneFacingTheRobot) {
+  const Eigen::Vector3d c(0.2, 0.3, 0.35), eye(0.6, 0.5, 1.4), forward = Eigen::Vector3d::UnitZ();
+  HandGrab g;
+  EXPECT_FALSE(g.Active());
+  Eigen::Vector3d o, d, out;
+  EXPECT_FALSE(g.Target(eye, Eigen::Vector3d(0, 0, -1), &out)) << "nothing held";
+  // grabbed 2 cm off its centre: the same ray leaves the hand where it is (no jump)
+  RayTo(eye, c + Eigen::Vector3d(0.02, 0.01, 0), &o, &d);
+  ASSERT_TRUE(g.Begin(o, d, c, forward));
+  EXPECT_TRUE(g.Active());
+  ASSERT_TRUE(g.Target(o, d, &out));
+  EXPECT_LT((out - c).norm(), 1e-9);
+  // the pointer 10 cm left on the plane: the hand 10 cm left, at the same depth
+  RayTo(eye, c + Eigen::Vector3d(0.12, 0.01, 0), &o, &d);
+  ASSERT_TRUE(g.Target(o, d, &out));
+  EXPECT_LT((out - (c + Eigen::Vector3d(0.10, 0, 0))).norm(), 1e-9);
+  // two clicks nearer the robot: the plane (and the hand) 2 cm back along -forward
+  g.Nudge(2);
+  EXPECT_NEAR(g.Depth(), 0.02, 1e-12);
+  ASSERT_TRUE(g.Target(o, d, &out));
+  EXPECT_NEAR(out.z(), c.z() - 0.02, 1e-9);
+  // the depth is bounded either way
+  g.Nudge(100);
+  EXPECT_NEAR(g.Depth(), HandGrab::kMaxDepth, 1e-12);
+  g.Nudge(-1000);
+  EXPECT_NEAR(g.Depth(), -HandGrab::kMaxDepth, 1e-12);
+  g.Nudge(std::nan(""));
+  EXPECT_NEAR(g.Depth(), -HandGrab::kMaxDepth, 1e-12);
+  // a ray grazing the plane would throw the hand far: it stays within reach
+  g.Nudge(1000);
+  ASSERT_TRUE(g.Target(eye, Eigen::Vector3d(1, 0, -1e-3).normalized(), &out));
+  EXPECT_LE((out - (c - HandGrab::kMaxDepth * forward)).norm(), HandGrab::kMaxReach + 1e-9);
+  // along the plane or away from it: keep the last point
+  EXPECT_FALSE(g.Target(eye, Eigen::Vector3d(1, 0, 0), &out));
+  EXPECT_FALSE(g.Target(eye, Eigen::Vector3d(0, 0, 1), &out));
+  g.End();
+  EXPECT_FALSE(g.Active());
+  // a ray along the plane takes nothing
+  EXPECT_FALSE(g.Begin(Eigen::Vector3d(0, 0, 0.35), Eigen::Vector3d(1, 0, 0), c, forward));
+  EXPECT_FALSE(g.Active());
+}
+
+TEST(HandGrab, KeysSwitchThePartner) {
+  EXPECT_EQ(sticky::gui::KeyAction(GLFW_KEY_L), sticky::gui::Action::kTogglePartnerLead);
+  EXPECT_EQ(sticky::gui::KeyAction(GLFW_KEY_P), sticky::gui::Action::kPartnerToScript);
 }
 
 }  // namespace
