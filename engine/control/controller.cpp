@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include <Eigen/Cholesky>
 
@@ -119,12 +120,20 @@ void Controller::Start(double t, const Eigen::Vector3d& hand) {
   status_.mode = Mode::kPlaying;
   knots_.Reset(hand);
   learner_.Restart();
+  has_next_ = false;
   cycle_ = 0;
   sum_.setZero();
   unpushed_ = pushed_ = 0.0;
   depth_ = 0.0;
   // while the offset grows in, the hand moves out by itself: not the partner's motion
   settle_until_ = t + params_.offset_ramp;
+}
+
+void Controller::ReplaceLearner(learning::Learner learner) {
+  learner.SetParams(learner_.params());  // throws, changing nothing
+  learner_ = std::move(learner);
+  learner_.Restart();
+  has_next_ = false;
 }
 
 void Controller::Resume() {
@@ -158,7 +167,11 @@ void Controller::Learn(double t) {
   cycle_ = 0;
   if (status_.mode != Mode::kPlaying) return;
   if (!learner_.Observe(mean)) return;
+  // how far the last one-step prediction was from the sample it predicted
+  if (has_next_) status_.prediction_error = (mean - next_).norm();
   const std::vector<learning::Prediction> pred = learner_.Predict(params_.horizon);
+  has_next_ = !pred.empty();
+  if (has_next_) next_ = pred.front().p;
   status_.learned = true;
   ++status_.learner_steps;
   // the mean stands for the middle of its period; the knots follow one period apart
@@ -304,6 +317,7 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
         status_.mode = Mode::kPlaying;
         settle_until_ = t + kResumeSettle;
         learner_.Restart();
+        has_next_ = false;
         knots_.SetKnots({t}, {x}, t);
         cycle_ = 0;
         sum_.setZero();

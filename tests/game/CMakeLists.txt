@@ -1,2 +1,3 @@
 # whole games: the session with the robot, its controller and a scripted partner
 sticky_add_test(session_test SOURCES session_test.cpp LIBS sticky_game LABELS game)
+sticky_add_test(controller_data_test SOURCES controller_data_test.cpp LIBS sticky_game LABELS game)

@@ -71,6 +71,10 @@ struct ControlStatus {
   bool matched = false;   ///< the latest learner prediction came from memory
   int learner_steps = 0;  ///< learner steps so far
   int matched_steps = 0;  ///< of which matched
+  /// The latest one-step prediction error (m): the distance between the sample the learner
+  /// predicted one period ahead and the sample it then observed; -1 before the first (each
+  /// (re)start or new learner waits for a new prediction).
+  double prediction_error = -1.0;
   GazeTarget gaze = GazeTarget::kHand;
   Eigen::Vector3d gaze_point = Eigen::Vector3d::Zero();
   int freezes = 0;
@@ -104,6 +108,11 @@ class Controller {
   /// Live tuning; throws ParamError (and changes nothing) for bad values.
   void SetParams(const ControlParams& p);
   learning::Learner& GetLearner() { return learner_; }
+  /// Replaces the learner (a loaded or a fresh memory) keeping the running learner
+  /// parameters: the new one takes them, and its trajectory starts again from the next
+  /// sample. A learner whose memory those parameters cannot shape (voxel, grid, ...) throws
+  /// ParamError and changes nothing.
+  void ReplaceLearner(learning::Learner learner);
   const learning::Learner& GetLearner() const { return learner_; }
   const KnotPath& Knots() const { return knots_; }
   /// The degrees of freedom of the arm (those that move the palm), in q's order.
@@ -135,6 +144,8 @@ class Controller {
   int cycle_ = 0;           // cycles since the start of the current learner period
   int period_cycles_ = 50;  // cycles per learner period
   Eigen::Vector3d sum_ = Eigen::Vector3d::Zero();
+  bool has_next_ = false;  // next_: the learner's one-step prediction of its next sample
+  Eigen::Vector3d next_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();  // where a lost or frozen hand holds
   bool hold_posture_pending_ = false;     // frozen: take the posture of the next cycle as q_hold_
   double unpushed_ = 0.0, pushed_ = 0.0;  // lost detection timers
