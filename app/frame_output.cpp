@@ -150,13 +150,7 @@ std::string FindFfmpeg() {
   return "";
 }
 
-FrameOutput::FrameOutput(const sim::RobotModel& model, const FrameSettings& settings,
-                         const std::string& title)
-    : settings_(settings),
-      title_(title),
-      builder_(model),
-      camera_(scene::Camera::Preset(settings.view)) {
-  // the outputs first: a bad path or no ffmpeg fails before EGL starts
+FrameSink::FrameSink(const FrameSettings& settings) : settings_(settings) {
   std::string ffmpeg;
   if (!settings_.video.empty()) {
     ffmpeg = FindFfmpeg();
@@ -178,11 +172,6 @@ FrameOutput::FrameOutput(const sim::RobotModel& model, const FrameSettings& sett
     if (ec) throw UsageError(tmp_dir_ + ": cannot create the folder: " + ec.message());
     writer_ = std::make_unique<PngWriter>();
   }
-
-  egl_ = render::EglContext::Create();
-  renderer_ = std::make_unique<render::Renderer>();
-  target_ = std::make_unique<render::OffscreenTarget>(settings_.width, settings_.height, 4);
-
   if (!ffmpeg.empty()) {
     tmp_video_ = TempName(settings_.video);
     std::ostringstream cmd;
@@ -192,17 +181,80 @@ FrameOutput::FrameOutput(const sim::RobotModel& model, const FrameSettings& sett
     // a dead ffmpeg must fail the write, not kill the program
     std::signal(SIGPIPE, SIG_IGN);
     ffmpeg_ = popen(cmd.str().c_str(), "w");
-    if (!ffmpeg_) throw UsageError("--video: cannot start ffmpeg");
+    if (!ffmpeg_) {
+      // the folder made above goes too
+      writer_.reset();
+      std::error_code ec;
+      if (!tmp_dir_.empty()) fs::remove_all(tmp_dir_, ec);
+      throw UsageError("--video: cannot start ffmpeg");
+    }
   }
 }
 
-FrameOutput::~FrameOutput() {
+FrameSink::~FrameSink() {
   // not committed: stop writing, then take the temporary outputs away
   writer_.reset();
   if (ffmpeg_) pclose(ffmpeg_);
   std::error_code ec;
   if (!tmp_video_.empty()) fs::remove(tmp_video_, ec);
   if (!tmp_dir_.empty()) fs::remove_all(tmp_dir_, ec);
+}
+
+void FrameSink::Write(render::Image image) {
+  if (image.width != settings_.width || image.height != settings_.height)
+    throw UsageError("a frame of " + std::to_string(image.width) + "x" +
+                     std::to_string(image.height) + " for a recording of " +
+                     std::to_string(settings_.width) + "x" + std::to_string(settings_.height));
+  if (ffmpeg_ && std::fwrite(image.rgba.data(), 1, image.rgba.size(), ffmpeg_) != image.rgba.size())
+    throw UsageError("--video: ffmpeg stopped taking frames (see its message above)");
+  if (writer_) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/%05d.png", frames_);
+    writer_->Push(tmp_dir_ + name, std::move(image));
+  }
+  ++frames_;
+}
+
+void FrameSink::Commit() {
+  if (writer_) {
+    writer_->Finish();
+    writer_.reset();
+  }
+  if (ffmpeg_) {
+    const int status = pclose(ffmpeg_);
+    ffmpeg_ = nullptr;
+    if (status != 0) throw UsageError("--video: ffmpeg failed (exit status " +
+                                      std::to_string(status) + ")");
+    std::error_code ec;
+    fs::rename(tmp_video_, settings_.video, ec);
+    if (ec) throw UsageError(settings_.video + ": cannot write: " + ec.message());
+    tmp_video_.clear();
+  }
+  if (!tmp_dir_.empty()) {
+    std::error_code ec;
+    fs::remove_all(settings_.frames_dir, ec);
+    fs::rename(tmp_dir_, settings_.frames_dir, ec);
+    if (ec) throw UsageError(settings_.frames_dir + ": cannot write: " + ec.message());
+    tmp_dir_.clear();
+  }
+}
+
+FrameOutput::FrameOutput(const sim::RobotModel& model, const FrameSettings& settings,
+                         const std::string& title)
+    : settings_(settings),
+      title_(title),
+      builder_(model),
+      camera_(scene::Camera::Preset(settings.view)) {
+  // the outputs first: a bad path or no ffmpeg fails before EGL starts
+  sink_ = std::make_unique<FrameSink>(settings_);
+  egl_ = render::EglContext::Create();
+  renderer_ = std::make_unique<render::Renderer>();
+  target_ = std::make_unique<render::OffscreenTarget>(settings_.width, settings_.height, 4);
+}
+
+FrameOutput::~FrameOutput() {
+  // not committed: the sink takes its temporaries away
+  sink_.reset();
   // the GL objects go while the context is current
   target_.reset();
   renderer_.reset();
@@ -227,40 +279,10 @@ void FrameOutput::Capture(const game::Session& session) {
   overlay.texts.push_back({{0.6f * h, static_cast<float>(settings_.height) - 1.0f * h}, line,
                            {0.1f, 0.1f, 0.12f, 1.0f}, h, 0.0f});
   renderer_->DrawOverlay(overlay, settings_.width, settings_.height);
-  render::Image image = target_->Read();
-  if (ffmpeg_ && std::fwrite(image.rgba.data(), 1, image.rgba.size(), ffmpeg_) != image.rgba.size())
-    throw UsageError("--video: ffmpeg stopped taking frames (see its message above)");
-  if (writer_) {
-    char name[32];
-    std::snprintf(name, sizeof name, "/%05d.png", frames_);
-    writer_->Push(tmp_dir_ + name, std::move(image));
-  }
-  ++frames_;
+  sink_->Write(target_->Read());
   render_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void FrameOutput::Commit() {
-  if (writer_) {
-    writer_->Finish();
-    writer_.reset();
-  }
-  if (ffmpeg_) {
-    const int status = pclose(ffmpeg_);
-    ffmpeg_ = nullptr;
-    if (status != 0) throw UsageError("--video: ffmpeg failed (exit status " +
-                                      std::to_string(status) + ")");
-    std::error_code ec;
-    fs::rename(tmp_video_, settings_.video, ec);
-    if (ec) throw UsageError(settings_.video + ": cannot write: " + ec.message());
-    tmp_video_.clear();
-  }
-  if (!tmp_dir_.empty()) {
-    std::error_code ec;
-    fs::remove_all(settings_.frames_dir, ec);
-    fs::rename(tmp_dir_, settings_.frames_dir, ec);
-    if (ec) throw UsageError(settings_.frames_dir + ": cannot write: " + ec.message());
-    tmp_dir_.clear();
-  }
-}
+void FrameOutput::Commit() { sink_->Commit(); }
 
 }  // namespace sticky::app

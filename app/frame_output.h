@@ -15,6 +15,7 @@
 #include "sticky/scene/scene.h"
 
 namespace sticky::render {
+struct Image;
 class EglContext;
 class Renderer;
 class OffscreenTarget;
@@ -38,6 +39,34 @@ void ParseSize(const std::string& text, int* width, int* height);
 /// The ffmpeg program on PATH, or "" when there is none.
 std::string FindFfmpeg();
 
+/// Where frames go, whoever draws them (`play`'s EGL context, the window's Record panel):
+/// PNGs (00000.png, ...) into a temporary folder renamed to frames_dir by Commit(), and/or
+/// the raw frames piped into ffmpeg writing a temporary video renamed to `video` by Commit().
+/// Destroyed without Commit() (an error, a cancel), it removes the temporaries: the previous
+/// frames and video stay as they were. Needs no GL.
+class FrameSink {
+ public:
+  /// Checks and prepares the outputs (a bad path, a size ffmpeg refuses, no ffmpeg: UsageError).
+  explicit FrameSink(const FrameSettings& settings);
+  ~FrameSink();
+  FrameSink(const FrameSink&) = delete;
+  FrameSink& operator=(const FrameSink&) = delete;
+
+  /// Writes one frame of the settings' size (the PNG on a writer thread). Throws UsageError
+  /// when ffmpeg stopped, or naming the file when an earlier PNG could not be written.
+  void Write(render::Image image);
+  /// Waits for the last PNGs and moves the frames and the video into place (UsageError).
+  void Commit();
+  int Frames() const { return frames_; }
+
+ private:
+  FrameSettings settings_;
+  std::string tmp_dir_, tmp_video_;
+  std::unique_ptr<PngWriter> writer_;  // null without PNG frames
+  FILE* ffmpeg_ = nullptr;
+  int frames_ = 0;
+};
+
 class FrameOutput {
  public:
   /// Starts EGL and the renderer and prepares the outputs (checked now: a bad path or a
@@ -57,7 +86,7 @@ class FrameOutput {
   /// UsageError when that fails (a PNG's failure names the file).
   void Commit();
 
-  int Frames() const { return frames_; }
+  int Frames() const { return sink_->Frames(); }
   double RenderSeconds() const { return render_seconds_; }
 
  private:
@@ -69,10 +98,7 @@ class FrameOutput {
   scene::SceneBuilder builder_;
   scene::SceneFrame frame_;
   scene::Camera camera_;
-  std::string tmp_dir_, tmp_video_;
-  std::unique_ptr<PngWriter> writer_;  // null without PNG frames
-  FILE* ffmpeg_ = nullptr;
-  int frames_ = 0;
+  std::unique_ptr<FrameSink> sink_;
   double render_seconds_ = 0;
 };
 
