@@ -4,16 +4,17 @@ add_subdirectory(render)
 # library of their own, tested without a display
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(glfw3 3.3 REQUIRED)
-add_library(sticky_gui_core gui/sim_clock.cpp gui/input.cpp gui/panels.cpp gui/param_panels.cpp)
+add_library(sticky_gui_core gui/sim_clock.cpp gui/input.cpp gui/panels.cpp gui/param_panels.cpp
+  gui/history.cpp gui/recorder.cpp gui/data_panels.cpp)
 target_include_directories(sticky_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
 # glfw's header only, for the key codes
 target_include_directories(sticky_gui_core PRIVATE $<TARGET_PROPERTY:glfw,INTERFACE_INCLUDE_DIRECTORIES>)
-target_link_libraries(sticky_gui_core PUBLIC sticky_game sticky_scene PkgConfig::IMGUI
+target_link_libraries(sticky_gui_core PUBLIC sticky_game sticky_scene sticky_io PkgConfig::IMGUI
   PRIVATE sticky_warnings)
 
 add_executable(sticky-hands main.cpp cli_common.cpp game_setup.cpp learn_command.cpp demo_command.cpp
   trajectory_command.cpp play_command.cpp frame_output.cpp render_command.cpp
-  gui/gui_app.cpp gui/gui_command.cpp)
+  gui/gui_app.cpp gui/gui_command.cpp gui/frame_recorder.cpp)
 target_link_libraries(sticky-hands PRIVATE sticky_learning sticky_io sticky_scenarios sticky_game
   sticky_scene sticky_render sticky_gui_core glfw CLI11::CLI11 nlohmann_json::nlohmann_json
   sticky_warnings)

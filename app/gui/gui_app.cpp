@@ -18,6 +18,9 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli_common.h"
+#include "../frame_output.h"
+#include "data_panels.h"
+#include "frame_recorder.h"
 #include "input.h"
 #include "panels.h"
 #include "param_panels.h"
@@ -144,6 +147,13 @@ int RunGui(const GuiOptions& opt) {
   ParamPanelState params;
   params.learner = setup.config.learner;
   params.control = setup.config.control;
+  // the data panels: the plots' last 30 s, the memory's file, the log and the frames
+  History history(300);
+  MemoryPanelState memory;
+  RecordPanelState record;
+  record.ffmpeg_available = !app::FindFfmpeg().empty();
+  CsvRecorder csv_log;
+  FrameRecorder frame_rec;
 
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
@@ -166,6 +176,9 @@ int RunGui(const GuiOptions& opt) {
     LearnerPanel(*session, params, req);
     ControllerPanel(*session, params, req);
     HelpPanel(panels);
+    PlotsPanel(history);
+    MemoryPanel(*session, memory);
+    RecordPanel(csv_log, frame_rec.Info(), record, req);
 
     // keys and mouse over the scene (none while ImGui wants them)
     ImGuiIO& io = ImGui::GetIO();
@@ -245,6 +258,9 @@ int RunGui(const GuiOptions& opt) {
         sim_at_start = session->Time();
         params.learner_needs_reset = false;
         params.learner_message.clear();
+        // a new game: new plots; the log ends here (its time would start again)
+        history.Clear();
+        if (csv_log.Recording()) record.status = StopLog(csv_log);
       } catch (const UsageError& e) {
         std::cerr << "sticky-hands: reset failed: " << e.what() << "\n";
       }
@@ -252,8 +268,16 @@ int RunGui(const GuiOptions& opt) {
 
     // the simulation's steps for this frame, then its picture
     const int steps = clock.Advance(wall_dt);
+    if (req.frames_stop) record.status = frame_rec.Stop();
+    if (req.frames_start) record.status = frame_rec.Start(record, fb_w, fb_h, clock.Dt());
     const auto sim0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < steps; ++i) session->Step();
+    for (int i = 0; i < steps; ++i) {
+      if (session->Step()) {
+        history.Push(*session);
+        csv_log.Add(session->LastRow());
+      }
+      frame_rec.AfterStep();  // counts the frames due by simulated time
+    }
     const auto sim1 = std::chrono::steady_clock::now();
     sim_seconds_spent += std::chrono::duration<double>(sim1 - sim0).count();
     ImGui::Render();
@@ -263,7 +287,26 @@ int RunGui(const GuiOptions& opt) {
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
       glViewport(0, 0, fb_w, fb_h);
       renderer->Draw(frame, camera.Camera(), fb_w, fb_h);
+      // the Record panel's frames: the scene, before the panels are drawn over it
+      if (frame_rec.Due()) {
+        // an mp4's frame is the window less an odd row or column; another size is refused
+        const bool fits = fb_w - frame_rec.Width() <= 1 && fb_h - frame_rec.Height() <= 1;
+        frame_rec.Write(fits ? ReadBackBuffer(frame_rec.Width(), frame_rec.Height())
+                             : ReadBackBuffer(fb_w, fb_h));
+        if (Outcome e = frame_rec.TakeError(); !e.message.empty()) record.status = e;
+      }
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      // the Record panel's screenshot: the window as drawn, panels included
+      if (!req.screenshot.empty()) {
+        try {
+          render::WritePng(req.screenshot, ReadBackBuffer(fb_w, fb_h));
+          record.status = {true, "saved " + req.screenshot};
+        } catch (const render::RenderError& e) {
+          record.status = {false, std::string("screenshot failed: ") + e.what()};
+        }
+      }
+    } else if (!req.screenshot.empty()) {
+      record.status = {false, "screenshot: the window has no pixels (minimised)"};
     }
     ++frames;
 
@@ -289,6 +332,10 @@ int RunGui(const GuiOptions& opt) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - sim1).count();
     if (last_frame) break;
   }
+
+  // the log and the frames still running go into place (the window closes)
+  for (const Outcome& o : {StopLog(csv_log), frame_rec.Stop()})
+    if (!o.ok) std::cerr << "sticky-hands: " << o.message << "\n";
 
   if (opt.smoke_frames > 0) {
     const double wall =

@@ -27,6 +27,10 @@ struct PanelRequests {
   bool view_changed = false;
   scene::ViewPreset view = scene::ViewPreset::kThreeQuarter;
   bool reset_camera = false;
+  // the Record panel's (data_panels.h), carried out once the frame is drawn
+  std::string screenshot;     ///< write the window's picture to this PNG ("": none)
+  bool frames_start = false;  ///< start writing frames (RecordPanelState says where)
+  bool frames_stop = false;   ///< stop and move them into place
 };
 
 /// The settings the panels edit and keep between frames.

@@ -20,3 +20,13 @@ sticky_add_test(gui_test SOURCES gui_test.cpp
 add_dependencies(gui_test sticky-hands)
 sticky_add_test(panels_test SOURCES panels_test.cpp
   LIBS sticky_gui_core sticky_scenarios LABELS app)
+# the data panels (Plots, Memory, Record): the history, the memory's file, the CSV log and
+# the frames' schedule (ImGui, no backend), and where the frames go (no GL)
+sticky_add_test(history_test SOURCES history_test.cpp
+  LIBS sticky_gui_core sticky_scenarios LABELS app)
+sticky_add_test(data_panels_test SOURCES data_panels_test.cpp
+  LIBS sticky_gui_core sticky_scenarios LABELS app)
+sticky_add_test(frame_sink_test
+  SOURCES frame_sink_test.cpp ${CMAKE_SOURCE_DIR}/app/frame_output.cpp ${CMAKE_SOURCE_DIR}/app/cli_common.cpp
+  LIBS sticky_render sticky_game sticky_scene CLI11::CLI11 LABELS app)
+target_include_directories(frame_sink_test PRIVATE ${CMAKE_SOURCE_DIR}/app)
