@@ -2,3 +2,4 @@
 sticky_add_test(session_test SOURCES session_test.cpp LIBS sticky_game LABELS game)
 # the partner's hand taken over by a user (the window's mouse)
 sticky_add_test(user_partner_test SOURCES user_partner_test.cpp LIBS sticky_game LABELS game)
+sticky_add_test(controller_data_test SOURCES controller_data_test.cpp LIBS sticky_game LABELS game)
