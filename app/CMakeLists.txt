@@ -1,10 +1,12 @@
 add_subdirectory(render)
 
-# the window's pieces that need no window (the clock, the input bindings, the panels): a
+# the window's pieces that need no window (the clock, the input bindings, the panels, the
+# settings kept in imgui.ini, the demo's stages): a
 # library of their own, tested without a display
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(glfw3 3.3 REQUIRED)
-add_library(sticky_gui_core gui/sim_clock.cpp gui/input.cpp gui/panels.cpp gui/param_panels.cpp)
+add_library(sticky_gui_core gui/sim_clock.cpp gui/input.cpp gui/panels.cpp gui/param_panels.cpp
+  gui/settings.cpp gui/demo.cpp)
 target_include_directories(sticky_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
 # glfw's header only, for the key codes
 target_include_directories(sticky_gui_core PRIVATE $<TARGET_PROPERTY:glfw,INTERFACE_INCLUDE_DIRECTORIES>)

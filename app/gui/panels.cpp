@@ -116,4 +116,40 @@ void HelpPanel(PanelState& state) {
   ImGui::End();
 }
 
+void CaptionPanel(const DemoTour& tour, double t, PanelRequests& req) {
+  // at the bottom, in the middle: the robot and the partner stand in the upper half
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  constexpr float kWidth = 620;
+  ImGui::SetNextWindowPos(ImVec2(display.x * 0.5f, display.y - 10), ImGuiCond_FirstUseEver,
+                          ImVec2(0.5f, 1.0f));
+  ImGui::SetNextWindowBgAlpha(0.85f);
+  if (!ImGui::Begin("Caption", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::End();
+    return;
+  }
+  // a little larger than the other panels: read from across a room
+  ImGui::SetWindowFontScale(1.25f);
+  const DemoStage& stage = tour.Current();
+  ImGui::TextColored(ImVec4(0.55f, 0.8f, 1.0f, 1), "Stage %zu of %zu: %s", tour.StageIndex() + 1,
+                     tour.StageCount(), stage.title.c_str());
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + kWidth);
+  ImGui::TextUnformatted(tour.CaptionAt(t).c_str());
+  ImGui::PopTextWrapPos();
+
+  // the stage's progress in the game's time (a hold stretches it)
+  const double length = tour.EndTime() - stage.start;
+  const double into = std::clamp(t - stage.start, 0.0, length);
+  char label[64];
+  std::snprintf(label, sizeof label, "%.0f / %.0f s%s", into, length,
+                tour.Held() ? "  (held while you play)" : "");
+  if (ImGui::Button("< Previous")) req.demo_previous = true;
+  ImGui::SameLine();
+  if (ImGui::Button("Next >")) req.demo_next = true;
+  ImGui::SameLine();
+  ImGui::ProgressBar(length > 0 ? static_cast<float>(into / length) : 0.0f,
+                     ImVec2(kWidth - ImGui::GetCursorPosX() + ImGui::GetStyle().WindowPadding.x, 0),
+                     label);
+  ImGui::End();
+}
+
 }  // namespace sticky::gui

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "demo.h"
 #include "input.h"
 #include "sim_clock.h"
 #include "sticky/game/session.h"
@@ -27,6 +28,7 @@ struct PanelRequests {
   bool view_changed = false;
   scene::ViewPreset view = scene::ViewPreset::kThreeQuarter;
   bool reset_camera = false;
+  bool demo_next = false, demo_previous = false;  ///< the demo's stage buttons
 };
 
 /// The settings the panels edit and keep between frames.
@@ -43,6 +45,10 @@ void SimulationPanel(const game::Session& session, SimClock& clock, const FrameS
 void ViewPanel(const CameraControl& camera, PanelState& state, PanelRequests& req);
 /// The keys and mouse bindings (shown when state.show_help).
 void HelpPanel(PanelState& state);
+
+/// The demo's caption: the stage (number, title), what is happening now at the session's
+/// time t and what to look at, the stage's progress, Previous and Next.
+void CaptionPanel(const DemoTour& tour, double t, PanelRequests& req);
 
 /// Sets the speed from a slider's position in [0, 1] (logarithmic over 0.25x to 8x) and back.
 double SpeedFromSlider(double u);

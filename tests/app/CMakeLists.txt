@@ -20,3 +20,6 @@ sticky_add_test(gui_test SOURCES gui_test.cpp
 add_dependencies(gui_test sticky-hands)
 sticky_add_test(panels_test SOURCES panels_test.cpp
   LIBS sticky_gui_core sticky_scenarios LABELS app)
+# the settings kept in imgui.ini (an ImGui context with no backend) and the demo's tour
+sticky_add_test(settings_test SOURCES settings_test.cpp LIBS sticky_gui_core LABELS app)
+sticky_add_test(demo_test SOURCES demo_test.cpp LIBS sticky_gui_core sticky_scenarios LABELS app)
