@@ -7,20 +7,27 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
+#include <imgui_internal.h>  // MarkIniSettingsDirty
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "../cli_common.h"
+#include "demo.h"
 #include "input.h"
 #include "panels.h"
 #include "param_panels.h"
+#include "settings.h"
 #include "sim_clock.h"
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"
@@ -65,7 +72,8 @@ struct ImGuiScope {
   explicit ImGuiScope(GLFWwindow* w) {
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
-    // no imgui.ini in the working folder (the layout's persistence is for later)
+    // no imgui.ini written by ImGui itself (not atomic): the app reads and writes it
+    // (OpenSettings, SaveSettings)
     ImGui::GetIO().IniFilename = nullptr;
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForOpenGL(w, true);
@@ -98,6 +106,49 @@ render::Image ReadBackBuffer(int width, int height) {
   return im;
 }
 
+// the ini the options ask for (its folder created), read into ImGui and *s; none, for no
+// persistence (one line on stderr when the folder cannot be had). s outlives the context.
+std::optional<IniFile> OpenSettings(const GuiOptions& opt, AppSettings* s) {
+  RegisterSettingsHandler(s);
+  if (opt.no_settings) return std::nullopt;
+  std::string dir = opt.config_dir;
+  if (dir.empty()) {
+    // a smoke run is a check: it leaves the user's config alone
+    if (opt.smoke_frames > 0) return std::nullopt;
+    dir = ConfigDirFor(std::getenv("XDG_CONFIG_HOME"), std::getenv("HOME"));
+  }
+  std::string why = "no HOME";
+  IniFile ini((std::filesystem::path(dir) / "imgui.ini").string());
+  if (dir.empty() || !ini.PrepareFolder(&why)) {
+    std::cerr << "sticky-hands: " << why << ": the window's layout and settings are not kept\n";
+    return std::nullopt;
+  }
+  if (const auto text = ini.Read()) ImGui::LoadIniSettingsFromMemory(text->data(), text->size());
+  return ini;
+}
+
+// ImGui's ini (windows and AppSettings) written atomically; a failure said once, and then
+// no more tries
+void SaveSettings(std::optional<IniFile>& ini) {
+  if (!ini) return;
+  size_t size = 0;
+  const char* text = ImGui::SaveIniSettingsToMemory(&size);
+  std::string why;
+  if (!ini->Write(std::string_view(text, size), &why)) {
+    std::cerr << "sticky-hands: " << why << ": the window's layout and settings are not kept\n";
+    ini.reset();
+  }
+}
+
+// the demo's current stage: a session of its scenario (the options' seed and --set, no
+// memory loaded: each stage learns from nothing) for the robot the window already draws
+std::unique_ptr<game::Session> StageSession(const DemoTour& demo, app::GameOptions opt,
+                                            const sim::RobotModel& model) {
+  opt.scenario = demo.Current().scenario;
+  const app::GameSetup next = app::PrepareGame(opt);
+  return app::StartSession(model, next.config, "");
+}
+
 // a running mean over about `n` frames
 double Smooth(double mean, double x, double n) {
   return mean == 0 ? x : mean + (x - mean) / n;
@@ -109,6 +160,18 @@ int RunGui(const GuiOptions& opt) {
   // the game first: bad input fails before any window
   app::GameOptions game_opt = opt.game;
   if (game_opt.scenario.empty()) game_opt.scenario = "circle";
+  // the demo: its stages' scenarios (each checked here), starting at the stage asked for
+  std::unique_ptr<DemoTour> demo;
+  if (opt.demo) {
+    demo = std::make_unique<DemoTour>();
+    for (const DemoStage& stage : demo->Stages()) {
+      app::GameOptions o = game_opt;
+      o.scenario = stage.scenario;
+      app::PrepareGame(o);
+    }
+    demo->GoTo(static_cast<size_t>(std::max(opt.demo_stage, 1) - 1));
+    game_opt.scenario = demo->Current().scenario;
+  }
   app::GameSetup setup = app::PrepareGame(game_opt);
   std::unique_ptr<game::Session> session =
       app::StartSession(*setup.model, setup.config, opt.load_memory);
@@ -131,7 +194,9 @@ int RunGui(const GuiOptions& opt) {
   glfwMakeContextCurrent(window.get());
   glfwSwapInterval(opt.smoke_frames > 0 ? 0 : 1);
 
+  AppSettings settings;  // before the context: its ini handler writes from it
   ImGuiScope imgui(window.get());
+  std::optional<IniFile> ini = OpenSettings(opt, &settings);
   auto renderer = std::make_unique<render::Renderer>();
   scene::SceneBuilder builder(*setup.model);
   scene::SceneFrame frame;
@@ -144,6 +209,11 @@ int RunGui(const GuiOptions& opt) {
   ParamPanelState params;
   params.learner = setup.config.learner;
   params.control = setup.config.control;
+  // the settings the ini had (the defaults without one)
+  panels.view = settings.view;
+  panels.show_help = settings.show_help;
+  camera.SetView(settings.camera);
+  clock.SetSpeed(settings.speed);
 
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
@@ -166,6 +236,7 @@ int RunGui(const GuiOptions& opt) {
     LearnerPanel(*session, params, req);
     ControllerPanel(*session, params, req);
     HelpPanel(panels);
+    if (demo) CaptionPanel(*demo, session->Time(), req);
 
     // keys and mouse over the scene (none while ImGui wants them)
     ImGuiIO& io = ImGui::GetIO();
@@ -250,11 +321,50 @@ int RunGui(const GuiOptions& opt) {
       }
     }
 
-    // the simulation's steps for this frame, then its picture
-    const int steps = clock.Advance(wall_dt);
+    // the simulation's steps for this frame, then its picture; a demo stage that starts into
+    // its scenario plays up to there as fast as it can, a frame at least every 150 ms (the
+    // caption says it skips ahead)
+    const bool skipping = demo && session->Time() < demo->Current().start;
+    const int steps = skipping ? 0 : clock.Advance(wall_dt);
     const auto sim0 = std::chrono::steady_clock::now();
     for (int i = 0; i < steps; ++i) session->Step();
+    for (int i = 1; skipping && session->Time() < demo->Current().start; ++i) {
+      session->Step();
+      if (i % 64 == 0 && std::chrono::steady_clock::now() - sim0 > std::chrono::milliseconds(150))
+        break;
+    }
     const auto sim1 = std::chrono::steady_clock::now();
+
+    // the demo: the stage's buttons, its end (not while the user holds the partner's hand:
+    // the mouse's grab sets pointer.left_taken), a new stage's session from time 0
+    if (demo) {
+      demo->SetHold(pointer.left_taken);
+      if (req.demo_next) demo->Next();
+      if (req.demo_previous) demo->Previous();
+      if (req.demo_next || req.demo_previous || demo->Update(session->Time())) {
+        session = StageSession(*demo, game_opt, *setup.model);
+        clock.Reset();
+        sim_at_start = session->Time();
+        panels.seed = static_cast<int64_t>(session->Config().seed);
+        params.learner = session->Config().learner;
+        params.control = session->Config().control;
+        params.learner_needs_reset = false;
+        params.learner_message.clear();
+        glfwSetWindowTitle(window.get(),
+                           ("sticky-hands: " + session->Config().scenario.name).c_str());
+      }
+    }
+
+    // the app's settings, marked for ImGui's next save when they changed, and the save
+    const AppSettings now_settings{panels.view, camera.Preset(), clock.Speed(), panels.show_help};
+    if (now_settings != settings) {
+      settings = now_settings;
+      ImGui::MarkIniSettingsDirty();
+    }
+    if (io.WantSaveIniSettings) {
+      SaveSettings(ini);
+      io.WantSaveIniSettings = false;
+    }
     sim_seconds_spent += std::chrono::duration<double>(sim1 - sim0).count();
     ImGui::Render();
     // a minimised window has no pixels: the game goes on, nothing is drawn
@@ -308,11 +418,21 @@ int RunGui(const GuiOptions& opt) {
     j["samples"] = opt.samples;
     j["width"] = fb_w;
     j["height"] = fb_h;
-    j["scenario"] = setup.scenario.name;
+    j["scenario"] = session->Config().scenario.name;
+    // the settings in force (from the ini, when one was read)
+    j["camera"] = std::string(scene::ViewName(camera.Preset()));
+    j["speed"] = clock.Speed();
+    j["settings"] = ini ? ini->Path() : std::string();
+    if (demo) {
+      j["demo_stage"] = demo->StageIndex() + 1;
+      j["caption"] = demo->CaptionAt(session->Time());
+    }
     j["gl"] = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     if (!opt.screenshot.empty()) j["screenshot"] = opt.screenshot;
     std::cout << j.dump() << "\n";
   }
+  // the layout and settings as they are at the end
+  SaveSettings(ini);
   // GL objects go while the context is current
   renderer.reset();
   return 0;

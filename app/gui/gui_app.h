@@ -20,6 +20,15 @@ struct GuiOptions {
   /// (frames, fps, ...) on stdout
   int smoke_frames = 0;
   std::string screenshot;  ///< with smoke_frames: the last frame as a PNG
+  /// the guided tour (gui/demo.h) instead of one scenario; demo_stage: the stage to start
+  /// at (1-based)
+  bool demo = false;
+  int demo_stage = 1;
+  /// where imgui.ini (the layout and the app's settings) is kept: "" for the per-user
+  /// folder ($XDG_CONFIG_HOME/sticky-hands, else ~/.config/sticky-hands), which a smoke run
+  /// leaves alone; no_settings: none read or written
+  std::string config_dir;
+  bool no_settings = false;
 };
 
 /// Opens the window and runs until it is closed (or the smoke frames are done); returns the

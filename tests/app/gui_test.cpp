@@ -192,4 +192,115 @@ TEST_F(GuiSmoke, RunsFramesAndTheScreenshotHoldsTheRobotAndThePanels) {
   EXPECT_GT(dark, m / 2) << "the Simulation panel's background at the top left";
 }
 
+TEST_F(GuiNoDisplay, TheDemoPlaysItsOwnScenarios) {
+  ExpectOneLineError(
+      sticky_test::RunProgram(io_, {"gui", "--demo", "--scenario", "circle"}, {"DISPLAY="}),
+      {"--demo", "--scenario"});
+  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--demo-stage", "2"}, {"DISPLAY="}),
+                     {"--demo-stage", "--demo"});
+  ExpectOneLineError(
+      sticky_test::RunProgram(io_, {"gui", "--demo", "--demo-stage", "9"}, {"DISPLAY="}),
+      {"--demo-stage"});
+  // no display: refused before any config folder is made
+  const RunResult r = sticky_test::RunProgram(
+      io_, {"gui", "--demo"}, {"DISPLAY=", "HOME=" + P("home"), "XDG_CONFIG_HOME="});
+  ExpectOneLineError(r, {"no display"});
+  EXPECT_FALSE(fs::exists(P("home")));
+}
+
+// a smoke run under an Xvfb of its own; the JSON line it printed
+nlohmann::json Smoke(const fs::path& io, const std::vector<std::string>& args,
+                     std::vector<std::string> env = {}) {
+  Xvfb x;
+  if (x.Display().empty()) {
+    ADD_FAILURE() << "Xvfb did not start";
+    return {};
+  }
+  env.push_back("DISPLAY=" + x.Display());
+  std::vector<std::string> all = {"gui"};
+  all.insert(all.end(), args.begin(), args.end());
+  const RunResult r = sticky_test::RunProgram(io, all, env);
+  if (r.rc != 0 || std::count(r.out.begin(), r.out.end(), '\n') != 1) {
+    ADD_FAILURE() << Describe(r);
+    return {};
+  }
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  j["stderr"] = r.err;
+  return j;
+}
+
+TEST_F(GuiSmoke, TheDemoStartsAtItsFirstStageOrTheOneAskedFor) {
+  if (!fs::exists(Xvfb::kBinary)) GTEST_SKIP() << Xvfb::kBinary << " is not installed";
+  const nlohmann::json first = Smoke(io_, {"--demo", "--smoke-frames", "20"});
+  ASSERT_FALSE(first.is_null());
+  EXPECT_EQ(first.at("scenario"), "circle");
+  EXPECT_EQ(first.at("demo_stage"), 1);
+  EXPECT_NE(first.at("caption").get<std::string>().find("10 cm circle"), std::string::npos)
+      << first.at("caption");
+  // the shove's stage starts 12 s into its scenario: played up to there first
+  const nlohmann::json shove = Smoke(io_, {"--demo", "--demo-stage", "4", "--smoke-frames", "60"});
+  ASSERT_FALSE(shove.is_null());
+  EXPECT_EQ(shove.at("scenario"), "shove");
+  EXPECT_EQ(shove.at("demo_stage"), 4);
+  EXPECT_GE(shove.at("sim_seconds").get<double>(), 12.0) << "skipped ahead to the stage";
+  EXPECT_NE(shove.at("caption").get<std::string>().find("shove"), std::string::npos)
+      << shove.at("caption");
+}
+
+TEST_F(GuiSmoke, TheLayoutAndSettingsAreKeptInTheConfigFolder) {
+  if (!fs::exists(Xvfb::kBinary)) GTEST_SKIP() << Xvfb::kBinary << " is not installed";
+  const fs::path dir = P("cfg");
+  const nlohmann::json a = Smoke(io_, {"--smoke-frames", "5", "--config-dir", dir.string()});
+  ASSERT_FALSE(a.is_null());
+  EXPECT_EQ(a.at("settings"), (dir / "imgui.ini").string());
+  const std::string ini = sticky_test::ReadFile(dir / "imgui.ini");
+  EXPECT_NE(ini.find("[Window][Simulation]"), std::string::npos) << ini;
+  EXPECT_NE(ini.find("[StickyHands][Settings]"), std::string::npos) << ini;
+  EXPECT_NE(ini.find("camera=three-quarter"), std::string::npos) << ini;
+
+  // settings of its own, amid lines it cannot read: taken, the rest ignored, and kept
+  sticky_test::WriteFile(dir / "imgui.ini",
+                         "[StickyHands][Settings]\ncamera=top\nspeed=2\nspeed=zzz\nhelp=1\n"
+                         "nonsense\n[Window][Simulation\nPos=1,2\n[Broken]\n");
+  const nlohmann::json b = Smoke(io_, {"--smoke-frames", "5", "--config-dir", dir.string()});
+  ASSERT_FALSE(b.is_null());
+  EXPECT_EQ(b.at("camera"), "top");
+  EXPECT_EQ(b.at("speed").get<double>(), 2.0);
+  const std::string again = sticky_test::ReadFile(dir / "imgui.ini");
+  EXPECT_NE(again.find("camera=top"), std::string::npos) << again;
+  EXPECT_NE(again.find("help=1"), std::string::npos) << again;
+  EXPECT_EQ(again.find("nonsense"), std::string::npos) << again;
+
+  // --no-settings: neither read nor written
+  const nlohmann::json c =
+      Smoke(io_, {"--smoke-frames", "5", "--no-settings"}, {"XDG_CONFIG_HOME=" + P("xdg")});
+  ASSERT_FALSE(c.is_null());
+  EXPECT_EQ(c.at("camera"), "three-quarter");
+  EXPECT_EQ(c.at("settings"), "");
+  EXPECT_FALSE(fs::exists(P("xdg")));
+}
+
+TEST_F(GuiSmoke, ASmokeRunLeavesTheUsersFolderAloneAndABadFolderIsSaidOnce) {
+  if (!fs::exists(Xvfb::kBinary)) GTEST_SKIP() << Xvfb::kBinary << " is not installed";
+  const nlohmann::json a =
+      Smoke(io_, {"--smoke-frames", "5"}, {"HOME=" + P("home"), "XDG_CONFIG_HOME=" + P("xdg")});
+  ASSERT_FALSE(a.is_null());
+  EXPECT_EQ(a.at("settings"), "");
+  EXPECT_FALSE(fs::exists(P("home")));
+  EXPECT_FALSE(fs::exists(P("xdg")));
+
+  // a folder that cannot be made: one line, and the window runs all the same
+  sticky_test::WriteFile(P("file"), "x");
+  const nlohmann::json b =
+      Smoke(io_, {"--smoke-frames", "5", "--config-dir", (fs::path(P("file")) / "cfg").string()});
+  ASSERT_FALSE(b.is_null());
+  const std::string err = b.at("stderr");
+  // said once (whatever else the GL driver may say)
+  const size_t said = err.find("not kept");
+  EXPECT_NE(said, std::string::npos) << err;
+  EXPECT_EQ(err.find("not kept", said + 1), std::string::npos) << err;
+  EXPECT_NE(err.find("file"), std::string::npos) << "names the folder: " << err;
+  EXPECT_EQ(b.at("settings"), "");
+}
+
 }  // namespace
