@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "demo.h"
 #include "input.h"
 #include "sim_clock.h"
 #include "sticky/game/session.h"
@@ -31,6 +32,7 @@ struct PanelRequests {
   std::string screenshot;     ///< write the window's picture to this PNG ("": none)
   bool frames_start = false;  ///< start writing frames (RecordPanelState says where)
   bool frames_stop = false;   ///< stop and move them into place
+  bool demo_next = false, demo_previous = false;  ///< the demo's stage buttons
 };
 
 /// The settings the panels edit and keep between frames.
@@ -60,6 +62,10 @@ inline constexpr double kMinScenarioSpeed = 0.25, kMaxPanelPush = 15.0;
 void ApplyPartnerSettings(const PanelState& state, game::Session& session);
 /// The keys and mouse bindings (shown when state.show_help).
 void HelpPanel(PanelState& state);
+
+/// The demo's caption: the stage (number, title), what is happening now at the session's
+/// time t and what to look at, the stage's progress, Previous and Next.
+void CaptionPanel(const DemoTour& tour, double t, PanelRequests& req);
 
 /// Sets the speed from a slider's position in [0, 1] (logarithmic over 0.25x to 8x) and back.
 double SpeedFromSlider(double u);
