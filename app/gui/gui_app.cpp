@@ -278,6 +278,8 @@ int RunGui(const GuiOptions& opt) {
     ControllerPanel(*session, params, req);
     PartnerPanel(*session, grab, panels);
     HelpPanel(panels);
+    // a tour's caption takes the bottom of the window: the plots start folded there
+    if (demo) ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
     PlotsPanel(history);
     MemoryPanel(*session, memory);
     RecordPanel(csv_log, frame_rec.Info(), record, req);
@@ -434,10 +436,10 @@ int RunGui(const GuiOptions& opt) {
     }
     const auto sim1 = std::chrono::steady_clock::now();
 
-    // the demo: the stage's buttons, its end (not while the user holds the partner's hand:
-    // the mouse's grab sets pointer.left_taken), a new stage's session from time 0
+    // the demo: the stage's buttons, its end (not while the user has the partner's hand, held
+    // or following, until P gives it back to the scenario), a new stage's session from 0
     if (demo) {
-      demo->SetHold(pointer.left_taken);
+      demo->SetHold(pointer.left_taken || session->Driver() == game::PartnerDriver::kUser);
       if (req.demo_next) demo->Next();
       if (req.demo_previous) demo->Previous();
       if (req.demo_next || req.demo_previous || demo->Update(session->Time())) {

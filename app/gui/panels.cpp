@@ -69,7 +69,7 @@ void SimulationPanel(const game::Session& session, SimClock& clock, const FrameS
 }
 
 void ViewPanel(const CameraControl& camera, PanelState& state, PanelRequests& req) {
-  ImGui::SetNextWindowPos(ImVec2(10, 320), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(10, 410), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("View", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::End();
     return;
@@ -110,7 +110,7 @@ void ViewPanel(const CameraControl& camera, PanelState& state, PanelRequests& re
 
 void HelpPanel(PanelState& state) {
   if (!state.show_help) return;
-  ImGui::SetNextWindowPos(ImVec2(320, 10), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(300, 45), ImGuiCond_FirstUseEver);
   if (ImGui::Begin("Help", &state.show_help, ImGuiWindowFlags_AlwaysAutoResize))
     ImGui::TextUnformatted(BindingsHelp().c_str());
   ImGui::End();
@@ -124,7 +124,7 @@ void ApplyPartnerSettings(const PanelState& state, game::Session& session) {
 }
 
 void PartnerPanel(game::Session& session, const HandGrab& grab, PanelState& state) {
-  ImGui::SetNextWindowPos(ImVec2(300, 10), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(10, 250), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Partner", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::End();
     return;
