@@ -26,8 +26,8 @@
 #include "../cli_common.h"
 #include "../frame_output.h"
 #include "data_panels.h"
-#include "frame_recorder.h"
 #include "demo.h"
+#include "frame_recorder.h"
 #include "input.h"
 #include "panels.h"
 #include "param_panels.h"
@@ -62,7 +62,11 @@ struct GlfwScope {
     glfwSetErrorCallback(OnGlfwError);
     if (!glfwInit()) NoDisplay(glfw_error.empty() ? "glfwInit failed" : glfw_error);
   }
-  ~GlfwScope() { glfwTerminate(); }
+  // No glfwTerminate: the window is destroyed before this, and terminating unloads Mesa's GL
+  // driver, which leaves allocations of its own behind (LeakSanitizer: 112 bytes in 2 blocks
+  // from glfwTerminate under CI's ASan build, as eglTerminate did for the offscreen context);
+  // the process ends next, and the X connection with it.
+  ~GlfwScope() = default;
   GlfwScope(const GlfwScope&) = delete;
   GlfwScope& operator=(const GlfwScope&) = delete;
 };

@@ -1,5 +1,7 @@
 #include "param_panels.h"
 
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include <imgui.h>
@@ -106,6 +108,22 @@ void LearnerPanel(game::Session& session, ParamPanelState& state, PanelRequests&
   ImGui::Text("memory %.1f MB, searches %llu (cut %llu)", l.MemoryBytes() / 1e6,
               static_cast<unsigned long long>(l.stats().searches),
               static_cast<unsigned long long>(l.stats().cut));
+  ImGui::Text("learner step %.0f us, budget %s", st.learner_us,
+              l.params().search_budget > 0
+                  ? (std::to_string(l.params().search_budget) + " voxels").c_str()
+                  : "none");
+  // the blending gains on logarithmic sliders (0 at the left end), applied at once
+  for (const char* name : {"gp", "gv"}) {
+    float value = static_cast<float>(std::stod(state.learner.Get(name)));
+    ImGui::SetNextItemWidth(180);
+    if (ImGui::SliderFloat((std::string(name) + "##log").c_str(), &value, 0.0f, 1.0f, "%.5f",
+                           ImGuiSliderFlags_Logarithmic)) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.9g", static_cast<double>(value));
+      const ParamEdit e = EditLearnerParam(session, state.learner, name, text);
+      state.learner_message = e.message;
+    }
+  }
   if (!state.learner_message.empty())
     ImGui::TextColored(
         state.learner_needs_reset ? ImVec4(0.95f, 0.75f, 0.2f, 1) : ImVec4(1, 0.4f, 0.4f, 1), "%s",

@@ -1,6 +1,7 @@
 #include "sticky/control/controller.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -166,10 +167,14 @@ void Controller::Learn(double t) {
   sum_.setZero();
   cycle_ = 0;
   if (status_.mode != Mode::kPlaying) return;
+  // the wall time of the learner's step (shown, never used: the game stays deterministic)
+  const auto learn0 = std::chrono::steady_clock::now();
   if (!learner_.Observe(mean)) return;
   // how far the last one-step prediction was from the sample it predicted
   if (has_next_) status_.prediction_error = (mean - next_).norm();
   const std::vector<learning::Prediction> pred = learner_.Predict(params_.horizon);
+  status_.learner_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - learn0).count();
   has_next_ = !pred.empty();
   if (has_next_) next_ = pred.front().p;
   status_.learned = true;

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   int frames = 200, width = 1280, height = 720, samples = 4;
   bool ticks = true, changing = false, learning = false, cache = true;
   size_t prototypes = 20000;
+  std::string save_memory;  // the filled memory saved here, and nothing drawn (bench_gui.sh)
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--prototypes")) prototypes = std::strtoul(argv[i + 1], nullptr, 10);
@@ -70,8 +71,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--changing")) changing = std::atoi(argv[i + 1]) != 0;
     else if (!std::strcmp(argv[i], "--learning")) learning = std::atoi(argv[i + 1]) != 0;
     else if (!std::strcmp(argv[i], "--cache")) cache = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--save-memory")) save_memory = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: bench_render [--frames N] [--prototypes N] [--size WxH] [--samples N] [--ticks 0|1] [--changing 0|1] [--learning 0|1] [--cache 0|1]\n");
+      std::fprintf(stderr, "usage: bench_render [--frames N] [--prototypes N] [--size WxH] [--samples N] [--ticks 0|1] [--changing 0|1] [--learning 0|1] [--cache 0|1] [--save-memory F]\n");
       return 2;
     }
   }
@@ -90,6 +92,12 @@ int main(int argc, char** argv) {
   if (!bench::FillTo(filled, drift, prototypes, &next)) {
     std::fprintf(stderr, "bench_render: the memory never reached %zu prototypes\n", prototypes);
     return 1;
+  }
+  if (!save_memory.empty()) {
+    filled.Save(save_memory);
+    std::printf("bench_render: %zu prototypes saved to %s\n", filled.memory().Size(),
+                save_memory.c_str());
+    return 0;
   }
   scene::SceneFrame cloud;
   scene::SceneBuilder memory_builder(model);

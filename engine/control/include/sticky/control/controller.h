@@ -75,6 +75,9 @@ struct ControlStatus {
   /// predicted one period ahead and the sample it then observed; -1 before the first (each
   /// (re)start or new learner waits for a new prediction).
   double prediction_error = -1.0;
+  /// The wall time of the latest learner step (observe, search, predict the horizon), us: for
+  /// display only (nothing depends on it, so a game stays deterministic).
+  double learner_us = 0.0;
   GazeTarget gaze = GazeTarget::kHand;
   Eigen::Vector3d gaze_point = Eigen::Vector3d::Zero();
   int freezes = 0;

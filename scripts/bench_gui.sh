@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The window's frame rate and its real-time keeping (README "The window", RESULTS.md section
+# 8), under Xvfb with llvmpipe at 1280x720, the default panels open: the circle with an empty
+# memory, then with 20,000 prototypes shown (a memory bench_render fills and saves), then
+# about 60 s of frames to compare the simulated time with the wall clock's.
+# Usage: scripts/bench_gui.sh [BUILD_DIR]   (a Release build with STICKY_BUILD_BENCH)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+for tool in "$build/bin/sticky-hands" "$build/bin/bench_render"; do
+  [ -x "$tool" ] || { echo "bench_gui: $tool is not built (scripts/setup.sh $build)" >&2; exit 2; }
+done
+command -v xvfb-run > /dev/null || { echo "bench_gui: xvfb-run is not installed (apt-get install xvfb)" >&2; exit 2; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$build/bin/bench_render" --save-memory "$work/m20k.bin" > /dev/null
+run() {
+  xvfb-run -a -s "-screen 0 1280x800x24" "$build/bin/sticky-hands" gui --scenario circle \
+    --no-settings "$@"
+}
+echo "# empty memory, 600 frames"
+run --smoke-frames 600
+echo "# 20000 prototypes shown, 600 frames"
+run --load-memory "$work/m20k.bin" --smoke-frames 600
+echo "# real-time keeping: 2400 frames (about 60 s at 40 fps), empty memory"
+run --smoke-frames 2400
