@@ -22,5 +22,5 @@ echo "# empty memory, 600 frames"
 run --smoke-frames 600
 echo "# 20000 prototypes shown, 600 frames"
 run --load-memory "$work/m20k.bin" --smoke-frames 600
-echo "# real-time keeping: 2400 frames (about 60 s at 40 fps), empty memory"
-run --smoke-frames 2400
+echo "# real-time keeping: 4200 frames (about 60 s at 70 fps), 20000 prototypes shown"
+run --load-memory "$work/m20k.bin" --smoke-frames 4200
