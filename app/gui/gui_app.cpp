@@ -448,6 +448,8 @@ int RunGui(const GuiOptions& opt) {
       if (req.demo_previous) demo->Previous();
       if (req.demo_next || req.demo_previous || demo->Update(session->Time())) {
         session = StageSession(*demo, game_opt, *setup.model);
+        ApplyPartnerSettings(panels, *session);
+        grab.End();
         clock.Reset();
         sim_at_start = session->Time();
         panels.seed = static_cast<int64_t>(session->Config().seed);
