@@ -110,21 +110,21 @@ double LapsUntil(Session& s, double t_end, const Eigen::Vector3d& centre) {
   return laps;
 }
 
-TEST_F(UserPartnerTest, WhenTheUserLetsGoThePartnerFollowsInContact) {
-  SessionConfig cfg = Config("circle");
+// The user leads the lead-then-follow scenario's torsion loop (the pointer's plane moved in
+// and out along it, as Ctrl + wheel does) from 3 s to 60 s, then lets go: the partner follows and
+// the robot carries the loop on, as it does when the script itself turns to following.
+TEST_F(UserPartnerTest, ALoopTheUserTaughtIsCarriedOnWhenTheUserLetsGo) {
+  const SessionConfig cfg = Config("lead-then-follow");
+  const double switch_at = cfg.scenario.segments.at(1).at;
+  const scenarios::PartnerScript path(cfg.scenario, cfg.partner.radius, cfg.partner.stiffness);
   Session s(model_, cfg);
-  RunUntil(s, 2.0);
-  // the user draws 5 laps of an 8 cm circle, 6 s each, round the scenario's centre at the
-  // hand's depth, from the hand's angle on
-  const Eigen::Vector3d start = s.Hand().Position();
-  Eigen::Vector3d centre = cfg.scenario.segments[0].path.center;
-  centre.z() = start.z();
-  const double a0 = std::atan2(start.y() - centre.y(), start.x() - centre.x());
-  const double t0 = s.Time();
+  // the script brings the hand onto the loop (it starts at the loop's centre), then the user
+  // takes it there
+  RunUntil(s, 3.0);
   Run lead;
-  while (s.Time() < t0 + 30.0 - 1e-9) {
-    const double a = a0 + 2 * M_PI * (s.Time() - t0) / 6.0;
-    s.UserLead(centre + 0.08 * Eigen::Vector3d(std::cos(a), std::sin(a), 0));
+  while (s.Time() < switch_at - 1e-9) {
+    // the sphere's centre on the loop: the contact point a radius out along the robot's forward
+    s.UserLead(path.PathPoint(0, s.Time()) + cfg.partner.radius * cfg.control.Forward());
     s.Step();
     ++lead.steps;
     lead.contact += s.Contact().in_contact ? 1 : 0;
@@ -132,14 +132,14 @@ TEST_F(UserPartnerTest, WhenTheUserLetsGoThePartnerFollowsInContact) {
   }
   EXPECT_GE(lead.Contact(), 0.98);
   EXPECT_FALSE(lead.frozen);
-  // let go: the partner follows, the robot leads on what it learnt
   s.UserFollow();
   EXPECT_EQ(s.Driver(), PartnerDriver::kUser);
   EXPECT_FALSE(s.UserLeading());
   const int losses0 = s.GetSummary().losses;
+  const Eigen::Vector3d centre = cfg.scenario.segments[0].path.center;
   Run follow;
   double laps = 0, last = std::nan("");
-  while (s.Time() < t0 + 42.0 - 1e-9) {
+  while (s.Time() < switch_at + 12.0 - 1e-9) {
     s.Step();
     ++follow.steps;
     if (s.Contact().in_contact) {
@@ -152,19 +152,20 @@ TEST_F(UserPartnerTest, WhenTheUserLetsGoThePartnerFollowsInContact) {
     if (!std::isnan(last)) laps += std::remainder(a - last, 2 * M_PI) / (2 * M_PI);
     last = a;
   }
-  std::printf(
-      "12 s after the user let go: contact %.3f, %.2f N, %.2f laps led by the robot, %d "
-      "losses\n",
-      follow.Contact(), follow.Force(), laps, s.GetSummary().losses - losses0);
+  std::printf("12 s after the user let go: %.2f laps led by the robot, contact %.3f, %.2f N\n",
+              laps, follow.Contact(), follow.Force());
   EXPECT_EQ(s.Partner().mode, scenarios::PartnerMode::kFollow);
   EXPECT_GE(follow.Contact(), 0.98);
   EXPECT_GT(follow.Force(), 1.0);
   EXPECT_LT(follow.Force(), 10.0);
   EXPECT_FALSE(follow.frozen) << s.Controller().Status().freeze.Describe();
-  // Not asserted: that the robot carries the mouse's loop on. After 5 laps taught this way it
-  // leads about a quarter of a lap, then its knots run out of reach (a loss, the hand held
-  // where the game was) and it stays there with the follower on it; the scripted
-  // lead-then-follow carries its loop on (session_test). The README says so.
+  EXPECT_EQ(s.GetSummary().losses, losses0);
+  // the loop's 6 s laps go on, led by the robot: about 2 in 12 s
+  EXPECT_GT(std::abs(laps), 1.5);
+  EXPECT_LT(std::abs(laps), 2.5);
+  // Not asserted here: a flat loop (the pointer's plane never moved) is not carried on, whoever
+  // taught it; the scripted circle turned to following leads a quarter of a lap, then its
+  // knots run out of reach (a loss). README, "Not met".
 }
 
 TEST_F(UserPartnerTest, TheScenarioTakesTheHandBackWhereItsScriptHasGot) {
