@@ -183,6 +183,8 @@ scenarios::PartnerCommand Session::UserCommand(const scenarios::PartnerSense& se
   const bool normal_ok = sense.normal_W.allFinite() && sense.normal_W.norm() > 1e-9;
   const Eigen::Vector3d n = normal_ok ? sense.normal_W.normalized() : config_.control.Forward();
   const double k = config_.partner.stiffness;
+  // a broken state (NaN) keeps the last command, as the script does
+  if (!sense.palm_W.allFinite() || !sense.hand_W.allFinite()) return command_;
   if (!user_lead_) {
     scenarios::PartnerSense own = sense;
     own.t = std::max(sense.t - follow_t0_, 0.0);
@@ -196,21 +198,14 @@ scenarios::PartnerCommand Session::UserCommand(const scenarios::PartnerSense& se
   }
   const Eigen::Vector3d before = user_filtered_;
   user_filtered_ += std::min(dt / kUserTau, 1.0) * (user_point_ - user_filtered_);
-  // a person keeps its hand on the middle of the palm, as a scripted lead does (its gain and
-  // the slow integral, partner_script.h): without it the contact wanders to the palm's edge
-  // in a few laps and, once the user lets go, the robot's lead ran off (measured)
+  // a person keeps its hand on the middle of the palm: the scripted lead's recentring, its
+  // gain and its slow integral, so that the user's partner presses as the script's does
   const Eigen::Vector3d d = sense.palm_W - sense.hand_W;
   const Eigen::Vector3d tangential = d - n * n.dot(d);
-  if (sense.in_contact && tangential.allFinite()) {
-    user_recentre_ += (dt / scenarios::PartnerScript::kRecentreSeconds) * tangential;
-    user_recentre_ -= n * n.dot(user_recentre_);
-    const double r = user_recentre_.norm();
-    if (r > scenarios::PartnerScript::kRecentreMax)
-      user_recentre_ *= scenarios::PartnerScript::kRecentreMax / r;
-  }
+  scenarios::PartnerScript::Recentre(sense, n, dt, sense.in_contact, &user_recentre_);
   scenarios::PartnerCommand c;
-  c.p_WT = user_filtered_ - n * (push / k) + user_recentre_;
-  if (tangential.allFinite()) c.p_WT += config_.scenario.recenter_gain * tangential;
+  c.p_WT = user_filtered_ - n * (push / k) + user_recentre_ +
+           config_.scenario.recenter_gain * tangential;
   c.v_WT = dt > 0 ? Eigen::Vector3d((user_filtered_ - before) / dt) : Eigen::Vector3d::Zero();
   c.mode = scenarios::PartnerMode::kLead;
   c.segment = -1;

@@ -16,8 +16,6 @@ namespace {
 constexpr double kStanceSeconds = 6.0;
 // the low-pass of how much nearer the palm has come, following (s)
 constexpr double kNearerSeconds = 3.0;
-constexpr double kRecentreSeconds = PartnerScript::kRecentreSeconds,
-                 kRecentreMax = PartnerScript::kRecentreMax;
 // m: following, a hand this near the palm's centre (sideways) is left where it is
 constexpr double kBeside = 0.02;
 
@@ -297,6 +295,16 @@ PartnerScript::Target PartnerScript::Blended(int k, const PartnerSense& s, const
           prev.path_point + w * (raw.path_point - prev.path_point)};
 }
 
+void PartnerScript::Recentre(const PartnerSense& s, const Eigen::Vector3d& n, double step,
+                             bool integrate, Eigen::Vector3d* r) {
+  if (integrate) {
+    const Eigen::Vector3d d = s.palm_W - s.hand_W;
+    *r += (step / kRecentreSeconds) * (d - n * n.dot(d));
+  }
+  *r -= n * n.dot(*r);
+  if (r->norm() > kRecentreMax) *r *= kRecentreMax / r->norm();
+}
+
 void PartnerScript::SetPushOverride(double push_n) {
   if (std::isnan(push_n) || push_n > kMaxPush)
     throw std::invalid_argument("push = " + std::to_string(push_n) + " N is out of range [0, " +
@@ -340,12 +348,7 @@ PartnerCommand PartnerScript::Step(const PartnerSense& sense, double dt) {
                     : nearer_ + std::min(step / kNearerSeconds, 1.0) *
                                     (n.dot(sense.palm_W - stance_) - nearer_);
   // the recentring's integral: how far off the palm's middle the hand has been
-  if (sense.in_contact && leading) {
-    const Eigen::Vector3d d = sense.palm_W - sense.hand_W;
-    recentre_ += (step / kRecentreSeconds) * (d - n * n.dot(d));
-  }
-  recentre_ -= n * n.dot(recentre_);
-  if (recentre_.norm() > kRecentreMax) recentre_ *= kRecentreMax / recentre_.norm();
+  Recentre(sense, n, step, sense.in_contact && leading, &recentre_);
   const Target tg = Blended(k, sense, n, t);
   if (!Finite(tg.p) || !Finite(tg.v) || !Finite(tg.path_point)) return last_;
   last_.p_WT = tg.p;

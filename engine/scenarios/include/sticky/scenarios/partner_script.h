@@ -87,6 +87,12 @@ class PartnerScript {
   static constexpr double kMaxPush = 30.0;
   /// Leading, the recentring's integral: its time constant (s) and its largest offset (m).
   static constexpr double kRecentreSeconds = 2.0, kRecentreMax = 0.05;
+  /// One step of a leading hand's recentring integral *r: with `integrate`, the hand's
+  /// sideways offset from the palm's middle (sideways to the unit normal n) accumulated over
+  /// kRecentreSeconds; then *r kept sideways to n and at most kRecentreMax long. The script's
+  /// own lead and a user's (game::Session::UserLead) share it.
+  static void Recentre(const PartnerSense& s, const Eigen::Vector3d& n, double step, bool integrate,
+                       Eigen::Vector3d* r);
   /// Where the palm has been, on average, while the partner led (6 s running mean).
   const Eigen::Vector3d& Stance() const { return stance_; }
 
