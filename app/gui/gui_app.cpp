@@ -248,12 +248,27 @@ int RunGui(const GuiOptions& opt) {
   params.learner = setup.config.learner;
   params.control = setup.config.control;
   // the data panels: the plots' last 30 s, the memory's file, the log and the frames
-  History history(300);
+  History history;  // 30 s of log rows
   MemoryPanelState memory;
   RecordPanelState record;
   record.ffmpeg_available = !app::FindFfmpeg().empty();
   CsvRecorder csv_log;
   FrameRecorder frame_rec;
+  double sim_at_start = session->Time();
+  // a new game in the window (a Reset, a demo stage): the Partner panel's settings, no grab,
+  // the clock from 0, no pending learner note, new plots; a CSV log ends here (its time
+  // would start again)
+  const auto adopt = [&](std::unique_ptr<game::Session> next) {
+    session = std::move(next);
+    ApplyPartnerSettings(panels, *session);
+    grab.End();
+    clock.Reset();
+    sim_at_start = session->Time();
+    params.learner_needs_reset = false;
+    params.learner_message.clear();
+    history.Clear();
+    if (csv_log.Recording()) record.status = StopLog(csv_log);
+  };
   // the settings the ini had (the defaults without one)
   panels.view = settings.view;
   panels.show_help = settings.show_help;
@@ -264,7 +279,6 @@ int RunGui(const GuiOptions& opt) {
   auto last = t0;
   int frames = 0;
   double sim_seconds_spent = 0, draw_seconds_spent = 0;  // wall time in steps, in drawing
-  double sim_at_start = session->Time();
   while (!glfwWindowShouldClose(window.get())) {
     glfwPollEvents();
     const auto now = std::chrono::steady_clock::now();
@@ -316,20 +330,11 @@ int RunGui(const GuiOptions& opt) {
           req.reset_camera = true;
           break;
         case Action::kViewFront:
-          req.view_changed = true;
-          req.view = scene::ViewPreset::kFront;
-          break;
         case Action::kViewSide:
-          req.view_changed = true;
-          req.view = scene::ViewPreset::kSide;
-          break;
         case Action::kViewTop:
-          req.view_changed = true;
-          req.view = scene::ViewPreset::kTop;
-          break;
         case Action::kViewThreeQuarter:
           req.view_changed = true;
-          req.view = scene::ViewPreset::kThreeQuarter;
+          req.view = *ViewOf(a);
           break;
         case Action::kTogglePartnerLead:
           if (session->UserLeading())
@@ -403,16 +408,7 @@ int RunGui(const GuiOptions& opt) {
       cfg.control = params.control;
       // the old session stays when the new one cannot be built (a memory file gone)
       try {
-        session = app::StartSession(*setup.model, cfg, opt.load_memory);
-        ApplyPartnerSettings(panels, *session);
-        grab.End();
-        clock.Reset();
-        sim_at_start = session->Time();
-        params.learner_needs_reset = false;
-        params.learner_message.clear();
-        // a new game: new plots; the log ends here (its time would start again)
-        history.Clear();
-        if (csv_log.Recording()) record.status = StopLog(csv_log);
+        adopt(app::StartSession(*setup.model, cfg, opt.load_memory));
       } catch (const UsageError& e) {
         std::cerr << "sticky-hands: reset failed: " << e.what() << "\n";
       }
@@ -447,16 +443,10 @@ int RunGui(const GuiOptions& opt) {
       if (req.demo_next) demo->Next();
       if (req.demo_previous) demo->Previous();
       if (req.demo_next || req.demo_previous || demo->Update(session->Time())) {
-        session = StageSession(*demo, game_opt, *setup.model);
-        ApplyPartnerSettings(panels, *session);
-        grab.End();
-        clock.Reset();
-        sim_at_start = session->Time();
+        adopt(StageSession(*demo, game_opt, *setup.model));
         panels.seed = static_cast<int64_t>(session->Config().seed);
         params.learner = session->Config().learner;
         params.control = session->Config().control;
-        params.learner_needs_reset = false;
-        params.learner_message.clear();
         glfwSetWindowTitle(window.get(),
                            ("sticky-hands: " + session->Config().scenario.name).c_str());
       }

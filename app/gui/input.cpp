@@ -41,6 +41,21 @@ Action KeyAction(int key) {
   }
 }
 
+std::optional<scene::ViewPreset> ViewOf(Action a) {
+  switch (a) {
+    case Action::kViewFront:
+      return scene::ViewPreset::kFront;
+    case Action::kViewSide:
+      return scene::ViewPreset::kSide;
+    case Action::kViewTop:
+      return scene::ViewPreset::kTop;
+    case Action::kViewThreeQuarter:
+      return scene::ViewPreset::kThreeQuarter;
+    default:
+      return std::nullopt;
+  }
+}
+
 const std::vector<int>& BoundKeys() {
   static const std::vector<int> keys = {
       GLFW_KEY_SPACE, GLFW_KEY_N,           GLFW_KEY_R, GLFW_KEY_EQUAL, GLFW_KEY_KP_ADD,

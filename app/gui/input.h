@@ -4,6 +4,7 @@
 // without one.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,8 @@ enum class Action {
 
 /// The action a key (a GLFW key code) is bound to; kNone for unbound keys.
 Action KeyAction(int glfw_key);
+/// The camera preset a view action picks (1-4); nullopt for the other actions.
+std::optional<scene::ViewPreset> ViewOf(Action a);
 /// The keys' actions in order, none of them while ImGui wants the keyboard (a text field
 /// has the focus).
 std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_wants_keyboard);

@@ -154,6 +154,15 @@ TEST(HandGrab, TheHandFollowsThePointerOnAPlaneFacingTheRobot) {
   EXPECT_FALSE(g.Active());
 }
 
+TEST(Input, ViewKeysPickTheirPresets) {
+  using sticky::gui::ViewOf;
+  EXPECT_EQ(ViewOf(KeyAction(GLFW_KEY_1)), ViewPreset::kFront);
+  EXPECT_EQ(ViewOf(KeyAction(GLFW_KEY_2)), ViewPreset::kSide);
+  EXPECT_EQ(ViewOf(KeyAction(GLFW_KEY_3)), ViewPreset::kTop);
+  EXPECT_EQ(ViewOf(KeyAction(GLFW_KEY_4)), ViewPreset::kThreeQuarter);
+  EXPECT_FALSE(ViewOf(Action::kReset).has_value());
+}
+
 TEST(HandGrab, KeysSwitchThePartner) {
   EXPECT_EQ(sticky::gui::KeyAction(GLFW_KEY_L), sticky::gui::Action::kTogglePartnerLead);
   EXPECT_EQ(sticky::gui::KeyAction(GLFW_KEY_P), sticky::gui::Action::kPartnerToScript);
