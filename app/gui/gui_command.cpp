@@ -5,6 +5,7 @@
 #include "../cli_common.h"
 #include "../game_setup.h"
 #include "demo.h"
+#include "input.h"
 
 namespace sticky::gui {
 
@@ -13,6 +14,7 @@ CLI::App* AddGuiCommand(CLI::App& app, GuiOptions& opt) {
       "gui",
       "Play in a window: the robot, its partner, the camera and live panels (the "
       "default with no subcommand; needs a display)");
+  cmd->footer("In the window (the Help panel lists every binding):\n" + BindingsHelp());
   auto* scenario = cmd->add_option(
       "--scenario", opt.game.scenario,
       "a scenario name (" + app::ScenarioList() + ") or a TOML file (default: circle)");
