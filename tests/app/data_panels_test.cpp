@@ -11,13 +11,16 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <imgui.h>
+
 #include <imgui_internal.h>
+#include "headless_imgui.h"
 
 #include "sticky/learning/learner.h"
 #include "sticky/scenarios/scenario.h"
@@ -225,19 +228,13 @@ class DataPanelsUi : public DataPanels {
  protected:
   void SetUp() override {
     DataPanels::SetUp();
-    ImGui::CreateContext();
-    ImGuiIO& io = ImGui::GetIO();
-    io.IniFilename = nullptr;
-    io.DisplaySize = ImVec2(1280, 720);
-    io.DeltaTime = 1.0f / 60;
-    unsigned char* pixels = nullptr;
-    int w = 0, h = 0;
-    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+    imgui_.emplace();
   }
   void TearDown() override {
-    ImGui::DestroyContext();
+    imgui_.reset();
     DataPanels::TearDown();
   }
+  std::optional<sticky_test::HeadlessImGui> imgui_;
   // one frame of the three panels (expanded: they start collapsed)
   PanelRequests Frame() {
     ImGui::NewFrame();

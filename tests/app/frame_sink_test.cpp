@@ -90,12 +90,14 @@ TEST_F(FrameSinkTest, ASinkNotCommittedLeavesTheOldFrames) {
   EXPECT_EQ(Files(dir_.string()), 1u) << "no temporary folder left";
 }
 
-TEST_F(FrameSinkTest, AnMp4ThroughFfmpegOrAClearMessageWithoutIt) {
+// (without ffmpeg: the next test, which hides it)
+TEST_F(FrameSinkTest, AnMp4ThroughFfmpeg) {
   FrameSettings s = Settings();
   s.video = Path("video.mp4");
-  if (sticky::app::FindFfmpeg().empty()) {
-    GTEST_SKIP() << "ffmpeg is not installed";
-  }
+  // scripts/setup.sh installs ffmpeg (CI has it): this skips only on a machine set up otherwise
+  if (sticky::app::FindFfmpeg().empty())
+    GTEST_SKIP() << "ffmpeg is not installed (apt-get install ffmpeg, or scripts/setup.sh): "
+                    "no mp4 to write here";
   {
     FrameSink sink(s);
     for (int i = 0; i < 10; ++i) sink.Write(Picture(32, 24, static_cast<uint8_t>(20 * i)));

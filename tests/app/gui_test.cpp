@@ -113,6 +113,16 @@ class Xvfb {
   std::string display_;
 };
 
+// the window tests need a virtual X server; scripts/setup.sh installs it (CI has it), so they
+// skip only on a machine set up otherwise, and say how to get it
+#define SKIP_WITHOUT_XVFB()                                                                \
+  do {                                                                                     \
+    if (!fs::exists(Xvfb::kBinary))                                                        \
+      GTEST_SKIP() << Xvfb::kBinary                                                        \
+                   << " is not installed (apt-get install xvfb, or scripts/setup.sh): no " \
+                      "window to open here";                                               \
+  } while (0)
+
 class GuiSmoke : public sticky_test::ProgramTest {
  protected:
   GuiSmoke() : ProgramTest("sticky_gui_smoke_") {}
@@ -124,8 +134,7 @@ int Diff(const uint8_t* p, int r, int g, int b) {
 }
 
 TEST_F(GuiSmoke, RunsFramesAndTheScreenshotHoldsTheRobotAndThePanels) {
-  if (!fs::exists(Xvfb::kBinary))
-    GTEST_SKIP() << Xvfb::kBinary << " is not installed (apt-get install xvfb): no window here";
+  SKIP_WITHOUT_XVFB();
   Xvfb x;
   ASSERT_FALSE(x.Display().empty()) << "Xvfb did not start";
   const std::string shot = P("smoke.png");
@@ -230,7 +239,7 @@ nlohmann::json Smoke(const fs::path& io, const std::vector<std::string>& args,
 }
 
 TEST_F(GuiSmoke, TheDemoStartsAtItsFirstStageOrTheOneAskedFor) {
-  if (!fs::exists(Xvfb::kBinary)) GTEST_SKIP() << Xvfb::kBinary << " is not installed";
+  SKIP_WITHOUT_XVFB();
   const nlohmann::json first = Smoke(io_, {"--demo", "--smoke-frames", "20"});
   ASSERT_FALSE(first.is_null());
   EXPECT_EQ(first.at("scenario"), "circle");
@@ -248,7 +257,7 @@ TEST_F(GuiSmoke, TheDemoStartsAtItsFirstStageOrTheOneAskedFor) {
 }
 
 TEST_F(GuiSmoke, TheLayoutAndSettingsAreKeptInTheConfigFolder) {
-  if (!fs::exists(Xvfb::kBinary)) GTEST_SKIP() << Xvfb::kBinary << " is not installed";
+  SKIP_WITHOUT_XVFB();
   const fs::path dir = P("cfg");
   const nlohmann::json a = Smoke(io_, {"--smoke-frames", "5", "--config-dir", dir.string()});
   ASSERT_FALSE(a.is_null());
@@ -281,7 +290,7 @@ TEST_F(GuiSmoke, TheLayoutAndSettingsAreKeptInTheConfigFolder) {
 }
 
 TEST_F(GuiSmoke, ASmokeRunLeavesTheUsersFolderAloneAndABadFolderIsSaidOnce) {
-  if (!fs::exists(Xvfb::kBinary)) GTEST_SKIP() << Xvfb::kBinary << " is not installed";
+  SKIP_WITHOUT_XVFB();
   const nlohmann::json a =
       Smoke(io_, {"--smoke-frames", "5"}, {"HOME=" + P("home"), "XDG_CONFIG_HOME=" + P("xdg")});
   ASSERT_FALSE(a.is_null());

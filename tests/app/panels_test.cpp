@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 #include <imgui.h>
+
 #include <imgui_internal.h>
+#include "headless_imgui.h"
 
 #include "sticky/scenarios/scenario.h"
 #include "sticky/sim/robot_model.h"
@@ -82,17 +84,7 @@ TEST(ParamEdits, AControllerParameterAppliesAtOnce) {
 
 class Panels : public ::testing::Test {
  protected:
-  void SetUp() override {
-    ImGui::CreateContext();
-    ImGuiIO& io = ImGui::GetIO();
-    io.IniFilename = nullptr;
-    io.DisplaySize = ImVec2(1280, 720);
-    io.DeltaTime = 1.0f / 60;
-    unsigned char* pixels = nullptr;
-    int w = 0, h = 0;
-    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
-  }
-  void TearDown() override { ImGui::DestroyContext(); }
+  sticky_test::HeadlessImGui imgui_;
 };
 
 TEST(PanelsSpeed, TheSliderIsLogarithmicOverTheSpeedRange) {
