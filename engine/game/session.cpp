@@ -39,6 +39,8 @@ Session::Session(const sim::RobotModel& model, const SessionConfig& config)
       palm_link_(model.LinkIndex("l_palm")),
       center_link_(model.LinkIndex("l_palm_center")),
       rng_(config.seed) {
+  // the scenario's partner may have a tremor of its own
+  if (config_.scenario.tremor >= 0) config_.tremor = config_.scenario.tremor;
   config_.control.Validate();
   config_.learner.Validate();
   if (!(config_.tremor >= 0 && config_.tremor < 0.05))

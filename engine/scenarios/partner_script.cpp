@@ -28,10 +28,13 @@ Eigen::Vector3d ClampSideways(const Eigen::Vector3d& d, const Eigen::Vector3d& n
 }
 
 constexpr double kTwoPi = 6.28318530717958647692;
-constexpr double kRelease = 0.2;    // s, a shove's release back to following
-constexpr double kJoin = 0.5;       // s of a looping recording bent toward its start
-constexpr double kDiffStep = 1e-4;  // s, central difference of the path for v_T
-constexpr double kReach = 2.0;      // m, no recorded point beyond this in any coordinate
+constexpr double kRelease = 0.2;         // s, a shove's release back to following
+constexpr double kJoin = 0.5;            // s of a looping recording bent toward its start
+constexpr double kDiffStep = 1e-4;       // s, central difference of the path for v_T
+constexpr double kReach = 2.0;           // m, no recorded point beyond this in any coordinate
+constexpr int kNearestSamples = 720;     // points of a lap searched for the one nearest the palm
+constexpr double kNearestMoving = 0.02;  // m/s: a palm this fast has a way to go
+constexpr double kNearestTurn = 0.05;    // m: what going against the palm costs, as a distance
 
 double Smooth(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -204,18 +207,32 @@ Eigen::Vector3d PartnerScript::PathPoint(int segment, double t) const {
   if (seg.mode != PartnerMode::kLead)
     throw std::invalid_argument("segment " + std::to_string(segment) + " is " +
                                 std::string(ModeName(seg.mode)) + ", not lead: it has no path");
-  const double u = Phase(t);
+  return PathAt(segment, t, Phase(t) + plan_[static_cast<size_t>(segment)].shift);
+}
+
+Eigen::Vector3d PartnerScript::PathAt(int segment, double t, double u) const {
+  const Segment& seg = scenario_.segments[static_cast<size_t>(segment)];
   const Eigen::Vector3d c = seg.CenterAt(t);
   const PathSpec& p = seg.path;
+  // the loop about its centre, then its plane tilted about x (top toward the partner)
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();
   switch (p.kind) {
     case PathKind::kCircle:
-      return Circle{c, p.radius, 1.0}.At(u);
+      d = Circle{Eigen::Vector3d::Zero(), p.radius, 1.0}.At(u);
+      break;
+    case PathKind::kEllipse: {
+      const double a = kTwoPi * u;
+      d = Eigen::Vector3d(p.radius * std::cos(a), p.radius_y * std::sin(a), 0);
+      break;
+    }
     case PathKind::kTorsionLoop:
-      return TorsionLoop{c, p.radius, p.height, 1.0}.At(u);
+      d = TorsionLoop{Eigen::Vector3d::Zero(), p.radius, p.height, 1.0}.At(u);
+      break;
     case PathKind::kFigureEight: {
       // lemniscate of Gerono: through the centre at phase 0 and 1/2, lobes left and right
       const double a = kTwoPi * u;
-      return c + Eigen::Vector3d(p.radius * std::sin(a), p.radius * std::sin(a) * std::cos(a), 0);
+      d = Eigen::Vector3d(p.radius * std::sin(a), p.radius * std::sin(a) * std::cos(a), 0);
+      break;
     }
     case PathKind::kCsv: {
       const Recording& rec =
@@ -223,7 +240,11 @@ Eigen::Vector3d PartnerScript::PathPoint(int segment, double t) const {
       return RecordingAt(rec, p, u) + (c - p.center);
     }
   }
-  return c;
+  if (p.tilt != 0) {
+    const double ct = std::cos(p.tilt), st = std::sin(p.tilt);
+    d = Eigen::Vector3d(d.x(), ct * d.y() - st * d.z(), st * d.y() + ct * d.z());
+  }
+  return c + d;
 }
 
 // follow: press lightly along the normal and yield sideways, the hand's target beside it
@@ -231,8 +252,12 @@ Eigen::Vector3d PartnerScript::PathPoint(int segment, double t) const {
 // the friction sticking, that pull drags the palm along, the target with it: a runaway
 // (measured). v_T: sideways the hand's own velocity, along the normal the palm's. A hand
 // farther than kBeside off (coming back from away) is brought to the palm.
-PartnerScript::Target PartnerScript::Follow(int k, const PartnerSense& s,
-                                            const Eigen::Vector3d& n) const {
+PartnerScript::Target PartnerScript::Follow(int k, const PartnerSense& now) const {
+  // the palm as felt (late by the delay), the partner's own hand as it is
+  PartnerSense s = felt_;
+  s.hand_W = now.hand_W;
+  s.hand_v_W = now.hand_v_W;
+  const Eigen::Vector3d n = s.normal_W.normalized();
   const double push = Push(k);
   const double push_f =
       std::clamp(push + scenario_.stance_stiffness * nearer_, 0.0, 3.0 * push + 5.0);
@@ -263,7 +288,7 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
       return {c + press + scenario_.recenter_gain * tangential + recentre_, v, c};
     }
     case PartnerMode::kFollow:
-      return Follow(k, s, n);
+      return Follow(k, s);
     case PartnerMode::kAway:
       return {plan.palm0 + plan.n0 * (radius_ + seg.away_distance), Eigen::Vector3d::Zero(),
               s.palm_W};
@@ -271,14 +296,14 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
       const Eigen::Vector3d hold = plan.palm0 - plan.n0 * (seg.shove_distance - radius_);
       const double x = (t - seg.at - seg.shove_seconds) / kRelease;
       if (x <= 0) return {hold, Eigen::Vector3d::Zero(), s.palm_W};
-      const Target follow = Follow(k, s, n);
+      const Target follow = Follow(k, s);
       if (x >= 1) return follow;
       const Eigen::Vector3d gap = follow.p - hold;
       return {hold + Smooth(x) * gap, Smooth(x) * follow.v + SmoothRate(x) / kRelease * gap,
               s.palm_W};
     }
   }
-  return Follow(k, s, n);
+  return Follow(k, s);
 }
 
 PartnerScript::Target PartnerScript::Blended(int k, const PartnerSense& s, const Eigen::Vector3d& n,
@@ -293,6 +318,38 @@ PartnerScript::Target PartnerScript::Blended(int k, const PartnerSense& s, const
   const double w = Smooth(x), dw = SmoothRate(x) / seg.blend;
   return {prev.p + w * (raw.p - prev.p), prev.v + w * (raw.v - prev.v) + dw * (raw.p - prev.p),
           prev.path_point + w * (raw.path_point - prev.path_point)};
+}
+
+void PartnerScript::StartPath(int k, double t, const Eigen::Vector3d& palm,
+                              const Eigen::Vector3d& palm_v) {
+  // the phase shift of the segment before carries on; a lead after another mode starts its
+  // path where the hands are, as a person taking the lead does
+  Plan& p = plan_[static_cast<size_t>(k)];
+  p.shift = k > 0 ? plan_[static_cast<size_t>(k) - 1].shift : 0.0;
+  const Segment& seg = scenario_.segments[static_cast<size_t>(k)];
+  const bool after_other =
+      k > 0 && scenario_.segments[static_cast<size_t>(k) - 1].mode != PartnerMode::kLead;
+  if (seg.mode != PartnerMode::kLead || !after_other) return;
+  // the nearest point, going the way the palm goes (a figure eight crosses itself)
+  const double u0 = Phase(t);
+  const double rate = RateIn(static_cast<size_t>(k), 0.0);
+  const bool moving = palm_v.norm() > kNearestMoving;
+  double best = 0.0, best_cost = 1e300;
+  for (int i = 0; i < kNearestSamples; ++i) {
+    const double du = static_cast<double>(i) / kNearestSamples;
+    const Eigen::Vector3d c = PathAt(k, t, u0 + du);
+    double cost = (c - palm).squaredNorm();
+    if (moving) {
+      const Eigen::Vector3d ahead = PathAt(k, t, u0 + du + kDiffStep * rate) - c;
+      if (ahead.norm() > 0)
+        cost += kNearestTurn * kNearestTurn * (1.0 - ahead.normalized().dot(palm_v.normalized()));
+    }
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = du;
+    }
+  }
+  p.shift = best;
 }
 
 void PartnerScript::Recentre(const PartnerSense& s, const Eigen::Vector3d& n, double step,
@@ -320,6 +377,16 @@ PartnerCommand PartnerScript::Step(const PartnerSense& sense, double dt) {
                      Finite(sense.hand_W) && Finite(sense.hand_v_W) && sense.normal_W.norm() > 1e-9;
   if (!valid) return last_;
   const Eigen::Vector3d n = sense.normal_W.normalized();
+  // what the partner feels now: the sense of `delay` seconds ago (the first one until then)
+  if (scenario_.delay > 0) {
+    felt_history_.push_back(sense);
+    felt_history_.back().t = t;
+    while (felt_history_.size() > 1 && felt_history_[1].t <= t - scenario_.delay + 1e-9)
+      felt_history_.pop_front();
+    felt_ = felt_history_.front();
+  } else {
+    felt_ = sense;
+  }
   if (!have_hand0_) {
     hand0_ = sense.hand_W;
     have_hand0_ = true;
@@ -332,6 +399,7 @@ PartnerCommand PartnerScript::Step(const PartnerSense& sense, double dt) {
     p.started = true;
     p.palm0 = sense.palm_W;
     p.n0 = n;
+    StartPath(j, t, sense.palm_W, sense.palm_v_W);
   }
   const bool leading = scenario_.segments[static_cast<size_t>(k)].mode == PartnerMode::kLead;
   const double step = std::isfinite(dt) && dt > 0 ? dt : 0.0;
@@ -344,9 +412,10 @@ PartnerCommand PartnerScript::Step(const PartnerSense& sense, double dt) {
   }
   // how much nearer than the game's place the palm has come, low-passed so that the partner
   // answers a drift of the pair, not the loop's own motion along the normal
-  nearer_ = leading ? 0.0
-                    : nearer_ + std::min(step / kNearerSeconds, 1.0) *
-                                    (n.dot(sense.palm_W - stance_) - nearer_);
+  nearer_ = leading
+                ? 0.0
+                : nearer_ + std::min(step / kNearerSeconds, 1.0) *
+                                (felt_.normal_W.normalized().dot(felt_.palm_W - stance_) - nearer_);
   // the recentring's integral: how far off the palm's middle the hand has been
   Recentre(sense, n, step, sense.in_contact && leading, &recentre_);
   const Target tg = Blended(k, sense, n, t);

@@ -20,15 +20,16 @@ constexpr double kMaxTime = 86400;  // s
 // the keys each table allows, in the order the messages list them
 constexpr const char* kTopKeys[] = {"name",    "description", "seconds", "seed",
                                     "partner", "set",         "segment"};
-constexpr const char* kPartnerKeys[] = {"push", "recenter_gain", "stance_stiffness", "face",
-                                        "shoulder"};
+constexpr const char* kPartnerKeys[] = {"push",   "recenter_gain", "stance_stiffness", "delay",
+                                        "tremor", "face",          "shoulder"};
 constexpr const char* kCommonKeys[] = {"at", "mode", "blend", "push"};
 constexpr const char* kLeadKeys[] = {
-    "path",     "center",        "radius", "height",   "period", "speed",      "direction",
-    "drift_to", "drift_seconds", "csv",    "recenter", "scale",  "time_scale", "loop"};
+    "path",      "center",   "radius",        "height", "radius_y", "tilt",  "period",     "speed",
+    "direction", "drift_to", "drift_seconds", "csv",    "recenter", "scale", "time_scale", "loop"};
 constexpr const char* kAwayKeys[] = {"away_distance"};
 constexpr const char* kShoveKeys[] = {"shove_distance", "shove_seconds"};
 constexpr const char* kCsvOnlyKeys[] = {"csv", "recenter", "scale", "time_scale", "loop"};
+constexpr double kMaxTilt = 1.2;  // rad
 
 template <size_t N>
 bool Contains(const char* const (&keys)[N], std::string_view k) {
@@ -166,10 +167,10 @@ PartnerMode ParseMode(const Reader& rd, const toml::node& n) {
 
 PathKind ParseKind(const Reader& rd, const toml::node& n) {
   const std::string s = rd.String(n, "path");
-  for (PathKind k :
-       {PathKind::kCircle, PathKind::kFigureEight, PathKind::kTorsionLoop, PathKind::kCsv})
+  for (PathKind k : {PathKind::kCircle, PathKind::kEllipse, PathKind::kFigureEight,
+                     PathKind::kTorsionLoop, PathKind::kCsv})
     if (s == PathKindName(k)) return k;
-  rd.Fail(n, "path '" + s + "' is not one of circle, figure-eight, torsion-loop, csv");
+  rd.Fail(n, "path '" + s + "' is not one of circle, ellipse, figure-eight, torsion-loop, csv");
 }
 
 void ReadPartner(const Reader& rd, const toml::node& node, Scenario& s) {
@@ -180,6 +181,8 @@ void ReadPartner(const Reader& rd, const toml::node& node, Scenario& s) {
   if (auto* n = t->get("recenter_gain")) s.recenter_gain = rd.Real(*n, "recenter_gain", {0, 1});
   if (auto* n = t->get("stance_stiffness"))
     s.stance_stiffness = rd.Real(*n, "stance_stiffness", {0, 1000});
+  if (auto* n = t->get("delay")) s.delay = rd.Real(*n, "delay", {0, Scenario::kMaxDelay});
+  if (auto* n = t->get("tremor")) s.tremor = rd.Real(*n, "tremor", {0, Scenario::kMaxTremor});
   if (auto* n = t->get("face")) s.stance.face = rd.Point(*n, "face");
   if (auto* n = t->get("shoulder")) s.stance.shoulder = rd.Point(*n, "shoulder");
 }
@@ -284,12 +287,18 @@ Segment ReadSegment(const Reader& rd, const toml::table& t, int index, const Seg
       rd.Fail(line, k + " is for path = \"csv\" only, not " + kind_name);
     if (k == "height" && p.kind != PathKind::kTorsionLoop)
       rd.Fail(line, "height is for path = \"torsion-loop\" only, not " + kind_name);
+    if (k == "radius_y" && p.kind != PathKind::kEllipse)
+      rd.Fail(line, "radius_y is for path = \"ellipse\" only, not " + kind_name);
+    if (k == "tilt" && p.kind == PathKind::kCsv)
+      rd.Fail(line, "tilt does nothing for a recording (tilt the recording itself)");
     if ((k == "radius" || k == "period") && p.kind == PathKind::kCsv)
       rd.Fail(line, k + " does nothing for a recording (use scale and time_scale)");
   }
   if (auto* n = t.get("center")) p.center = rd.Point(*n, "center");
   if (auto* n = t.get("radius")) p.radius = rd.Real(*n, "radius", {0, 0.5, true});
   if (auto* n = t.get("height")) p.height = rd.Real(*n, "height", {0, 0.5});
+  if (auto* n = t.get("radius_y")) p.radius_y = rd.Real(*n, "radius_y", {0, 0.5, true});
+  if (auto* n = t.get("tilt")) p.tilt = rd.Real(*n, "tilt", {-kMaxTilt, kMaxTilt});
   if (auto* n = t.get("period")) p.period = rd.Real(*n, "period", {0.5, 600});
   if (auto* n = t.get("speed")) p.speed = rd.Real(*n, "speed", {0, 10, true});
   if (auto* n = t.get("direction")) {
@@ -335,6 +344,8 @@ std::string_view PathKindName(PathKind kind) {
   switch (kind) {
     case PathKind::kCircle:
       return "circle";
+    case PathKind::kEllipse:
+      return "ellipse";
     case PathKind::kFigureEight:
       return "figure-eight";
     case PathKind::kTorsionLoop:

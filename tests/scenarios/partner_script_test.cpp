@@ -8,12 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <sstream>
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <Eigen/Geometry>
 
 #include "sticky/scenarios/paths.h"
 
@@ -109,6 +110,51 @@ TEST(PartnerScript, TorsionLoopAndFigureEight) {
   ExpectNear(eight.PathPoint(0, 0), c, 1e-15);
   ExpectNear(eight.PathPoint(0, 4), c, 1e-12);
   ExpectNear(eight.PathPoint(0, 2), c + Eigen::Vector3d(0.1, 0, 0), 1e-12);
+}
+
+TEST(PartnerScript, EllipseAndTilt) {
+  const Scenario s = ParseScenario(
+      "[[segment]]\nat = 0\nmode = \"lead\"\npath = \"ellipse\"\nradius = 0.12\n"
+      "radius_y = 0.07\nperiod = 4\n"
+      "[[segment]]\nat = 10\nmode = \"lead\"\npath = \"circle\"\nradius = 0.1\ntilt = 0.5\n"
+      "blend = 0\n",
+      "shapes.toml");
+  const PartnerScript ps(s, kR, kK);
+  const Eigen::Vector3d c(0.18, 0.28, 0.30);
+  // the ellipse: 2 x 12 cm wide, 2 x 7 cm tall, starting on the right (phase 0) going up
+  ExpectNear(ps.PathPoint(0, 0), c + Eigen::Vector3d(0.12, 0, 0), 1e-12);
+  ExpectNear(ps.PathPoint(0, 1), c + Eigen::Vector3d(0, 0.07, 0), 1e-12);
+  // the tilted circle: its top turned toward the partner by 0.5 rad about x
+  const double u = ps.Phase(10.0);
+  const double a = 2 * kPi * u;
+  const Eigen::Vector3d flat(0.1 * std::cos(a), 0.1 * std::sin(a), 0);
+  ExpectNear(ps.PathPoint(1, 10.0),
+             c + Eigen::Vector3d(flat.x(), std::cos(0.5) * flat.y(), std::sin(0.5) * flat.y()),
+             1e-12);
+  // every point of the tilted circle stays 10 cm from the centre
+  for (double t = 10; t < 14; t += 0.1) EXPECT_NEAR((ps.PathPoint(1, t) - c).norm(), 0.1, 1e-12);
+}
+
+// a follower's reaction delay: it answers where the palm was `delay` seconds ago, while it
+// knows its own hand at once
+TEST(PartnerScript, ALateFollowerAnswersThePalmLate) {
+  for (const double delay : {0.0, 0.2}) {
+    std::ostringstream text;
+    text << "[partner]\ndelay = " << delay
+         << "\n[[segment]]\nat = 0\nmode = \"follow\"\npush = 3\nblend = 0\n";
+    PartnerScript ps(ParseScenario(text.str(), "late.toml"), kR, kK);
+    std::vector<PartnerSense> senses;
+    for (int i = 0; i < 2000; ++i) {
+      PartnerSense sense = Wandering(i * kDt);
+      senses.push_back(sense);
+      const PartnerCommand cmd = ps.Step(sense, kDt);
+      if (i * kDt < delay + 0.01) continue;
+      // the palm it answers: where it was `delay` ago, its normal then
+      const PartnerSense& felt = senses[static_cast<size_t>(i - std::lround(delay / kDt))];
+      const Eigen::Vector3d n = felt.normal_W.normalized();
+      ASSERT_LE(std::abs((cmd.p_WT - felt.palm_W).dot(n) - (kR - 3.0 / kK)), 1e-12) << i;
+    }
+  }
 }
 
 TEST(PartnerScript, LeadPressesPushAlongTheNormalAndMovesWithThePath) {
@@ -255,9 +301,15 @@ TEST(PartnerScript, LetGoBlendsContinuously) {
   // v_T leaves out the turning of the palm normal (a sense has no palm rotation): the target
   // sits 2 cm along a normal turning at 0.13 rad/s, 2.5 mm/s
   ExpectSmooth(ps, 70, 2e-3, 5e-3, Wandering);
-  // from t = 40 (after the 2 s blend) the circle is led again, its rhythm carried on
+  // from t = 38 the circle is led again at its rhythm, from where the palm was then, as a
+  // person taking the lead does: the path point at 38 is the circle's point nearest the palm
   EXPECT_NEAR(ps.Phase(40), 40 / 6.0, 1e-12);
-  ExpectNear(ps.PathPoint(3, 40), ps.PathPoint(0, 40), 1e-15);
+  const Eigen::Vector3d palm = Wandering(38).palm_W;
+  const double nearest = (ps.PathPoint(3, 38) - palm).norm();
+  for (int i = 0; i < 60; ++i)
+    EXPECT_LE(nearest, (ps.PathPoint(0, 38 + i * 0.1) - palm).norm() + 1e-3) << i;
+  // the shift is a phase shift: the same circle, the same speed
+  EXPECT_NEAR((ps.PathPoint(3, 40) - Eigen::Vector3d(0.18, 0.28, 0.30)).norm(), 0.10, 1e-9);
 }
 
 TEST(PartnerScript, LeadToLeadSwitchesNeverJump) {

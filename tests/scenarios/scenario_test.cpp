@@ -167,6 +167,28 @@ TEST(Scenario, DefaultsAndNameFromTheFile) {
   EXPECT_FALSE(s.NeedsCsv());
 }
 
+TEST(Scenario, FollowerOptionsEllipsesAndTilts) {
+  const Scenario s = ParseScenario(
+      "[partner]\ndelay = 0.25\ntremor = 0.002\nstance_stiffness = 40\n"
+      "[[segment]]\nat = 0\nmode = \"lead\"\npath = \"ellipse\"\nradius = 0.12\n"
+      "radius_y = 0.07\ntilt = -0.4\n"
+      "[[segment]]\nat = 30\nmode = \"follow\"\n",
+      "zoo.toml");
+  EXPECT_EQ(s.delay, 0.25);
+  EXPECT_EQ(s.tremor, 0.002);
+  EXPECT_EQ(s.stance_stiffness, 40);
+  const PathSpec& p = s.segments[0].path;
+  EXPECT_EQ(p.kind, PathKind::kEllipse);
+  EXPECT_EQ(p.radius, 0.12);
+  EXPECT_EQ(p.radius_y, 0.07);
+  EXPECT_EQ(p.tilt, -0.4);
+  // not given: no delay, the session's own tremor, a flat loop
+  const Scenario d = ParseScenario("[[segment]]\nat = 0\nmode = \"lead\"\n", "d.toml");
+  EXPECT_EQ(d.delay, 0.0);
+  EXPECT_LT(d.tremor, 0.0);
+  EXPECT_EQ(d.segments[0].path.tilt, 0.0);
+}
+
 TEST(Scenario, SetKeepsFileOrderAsText) {
   const Scenario s = ParseScenario(
       "[set]\n"
@@ -266,7 +288,8 @@ TEST_F(ScenarioFile, MalformedFilesNameFileLineAndProblem) {
       // unknown keys, with the allowed ones listed
       {"colour = \"red\"\n" + kLead, 1, "unknown key 'colour' in the top level (allowed: name"},
       {"[partner]\npush = 3\nhieght = 1\n" + kLead, 3,
-       "unknown key 'hieght' in [partner] (allowed: push, recenter_gain, stance_stiffness, face, shoulder)"},
+       "unknown key 'hieght' in [partner] (allowed: push, recenter_gain, stance_stiffness, delay, "
+       "tremor, face, shoulder)"},
       {kLead + "radios = 0.1\n", 4, "unknown key 'radios' in [[segment]]"},
       {kLead + "radios = 0.1\n", 4, "radius"},
       // types and non-finite numbers
@@ -292,6 +315,12 @@ TEST_F(ScenarioFile, MalformedFilesNameFileLineAndProblem) {
       {kLead + "push = -1\n", 4, "push = -1 is out of range [0, 30]"},
       {"[partner]\npush = 31\n" + kLead, 2, "push = 31 is out of range [0, 30]"},
       {"[partner]\nrecenter_gain = 1.5\n" + kLead, 2, "recenter_gain = 1.5 is out of range [0, 1]"},
+      {"[partner]\ndelay = 1.5\n" + kLead, 2, "delay = 1.5 is out of range [0, 1]"},
+      {"[partner]\ntremor = -0.1\n" + kLead, 2, "tremor = -0.1 is out of range [0, 0.02]"},
+      {kLead + "radius_y = 0.05\n", 4, "radius_y is for path = \"ellipse\" only, not circle"},
+      {kLead + "path = \"ellipse\"\nradius_y = 0\n", 5, "radius_y = 0 is out of range (0, 0.5]"},
+      {kLead + "tilt = 2\n", 4, "tilt = 2 is out of range [-1.2, 1.2]"},
+      {kLead + "path = \"csv\"\ntilt = 0.3\n", 5, "tilt does nothing for a recording"},
       {kLead + "blend = 31\n", 4, "blend = 31 is out of range [0, 30]"},
       {kLead + "center = [0.1, 2.5, 0.3]\n", 4, "center y = 2.5 is out of range [-2, 2]"},
       {"[partner]\nshoulder = [0, 0, -3]\n" + kLead, 2, "shoulder z = -3 is out of range"},
@@ -315,7 +344,7 @@ TEST_F(ScenarioFile, MalformedFilesNameFileLineAndProblem) {
       {"[[segment]]\nat = 0\nmode = \"dance\"\n", 3,
        "mode 'dance' is not one of lead, follow, away, shove"},
       {kLead + "path = \"square\"\n", 4,
-       "path 'square' is not one of circle, figure-eight, torsion-loop, csv"},
+       "path 'square' is not one of circle, ellipse, figure-eight, torsion-loop, csv"},
       // keys that do nothing for the mode or the path kind
       {kLead + "[[segment]]\nat = 5\nmode = \"follow\"\nradius = 0.1\n", 7,
        "radius is a path key: only lead segments have a path, and this one is follow"},

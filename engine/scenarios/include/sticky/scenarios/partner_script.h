@@ -26,6 +26,7 @@
 #pragma once
 
 #include <cstddef>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -116,6 +117,7 @@ class PartnerScript {
     double phase0 = 0;  // laps at the segment's start
     int recording = -1;
     bool started = false;
+    double shift = 0;  // laps added to the phase on this segment's path
     Eigen::Vector3d palm0 = Eigen::Vector3d::Zero(), n0 = Eigen::Vector3d::UnitZ();
   };
   struct Target {
@@ -125,9 +127,13 @@ class PartnerScript {
   // the rate and the phase `tau` seconds into segment k
   double RateIn(size_t k, double tau) const;
   double PhaseIn(size_t k, double tau) const;
+  // segment k's path at time t (its centre) and phase u
+  Eigen::Vector3d PathAt(int segment, double t, double u) const;
+  // at segment k's first step: its phase shift (see Step)
+  void StartPath(int k, double t, const Eigen::Vector3d& palm, const Eigen::Vector3d& palm_v);
   Eigen::Vector3d RecordingAt(const Recording& rec, const PathSpec& path, double phase) const;
   Target Raw(int k, const PartnerSense& s, const Eigen::Vector3d& n, double t) const;
-  Target Follow(int k, const PartnerSense& s, const Eigen::Vector3d& n) const;
+  Target Follow(int k, const PartnerSense& s) const;
   Target Blended(int k, const PartnerSense& s, const Eigen::Vector3d& n, double t) const;
 
   Scenario scenario_;
@@ -138,6 +144,10 @@ class PartnerScript {
   bool have_hand0_ = false;
   double last_t_ = 0;
   PartnerCommand last_;
+  // following: what the partner feels of the palm, Scenario::delay late (felt_), from the
+  // senses of the last delay seconds (oldest first)
+  std::deque<PartnerSense> felt_history_;
+  PartnerSense felt_;
 };
 
 }  // namespace sticky::scenarios

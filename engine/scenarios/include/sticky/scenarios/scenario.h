@@ -11,6 +11,8 @@
 //   push = 4.0                       # N, the light push along the palm normal, [0, 30]
 //   recenter_gain = 0.5              # how strongly the hand keeps to the palm's middle, [0, 1]
 //   stance_stiffness = 0             # N/m, following: the push grows as the palm comes nearer
+//   delay = 0.1                      # s, following: how late the partner answers the palm
+//   tremor = 0.001                   # m, the tremor on its hand (the session's when absent)
 //   face = [0.05, 0.55, 0.80]        # the partner's face and right shoulder (gaze, drawing)
 //   shoulder = [0.20, 0.42, 0.78]
 //   [set]                            # controller/learner parameters, name = number|bool|string
@@ -21,10 +23,12 @@
 //   blend = 1.0                      # s, smoothstep from the previous segment's command [0, 30]
 //   push = 4.0                       # lead, follow, shove: overrides [partner].push
 //   # lead only: the path the intended contact point follows
-//   path = "circle"                  # circle | figure-eight | torsion-loop | csv
+//   path = "circle"                  # circle | ellipse | figure-eight | torsion-loop | csv
 //   center = [0.18, 0.28, 0.30]
 //   radius = 0.10                    # circle, figure-eight (half-width), torsion-loop: (0, 0.5]
 //   height = 0.04                    # torsion-loop z amplitude, [0, 0.5]
+//   radius_y = 0.06                  # ellipse half-height, (0, 0.5]
+//   tilt = 0.3                       # rad, the plane turned about x, top toward the partner
 //   period = 6.0                     # s per lap at speed 1 (not csv), [0.5, 600]
 //   speed = 1.0                      # rate multiplier, (0, 10]
 //   direction = 1                    # 1 or -1, see PathSpec::direction
@@ -61,8 +65,8 @@ enum class PartnerMode { kLead, kFollow, kAway, kShove };
 /// "lead", "follow", "away", "shove".
 std::string_view ModeName(PartnerMode mode);
 
-enum class PathKind { kCircle, kFigureEight, kTorsionLoop, kCsv };
-/// "circle", "figure-eight", "torsion-loop", "csv".
+enum class PathKind { kCircle, kEllipse, kFigureEight, kTorsionLoop, kCsv };
+/// "circle", "ellipse", "figure-eight", "torsion-loop", "csv".
 std::string_view PathKindName(PathKind kind);
 
 /// The path a leading partner's intended contact point follows. Its phase counts laps; paths
@@ -71,12 +75,16 @@ std::string_view PathKindName(PathKind kind);
 struct PathSpec {
   PathKind kind = PathKind::kCircle;
   Eigen::Vector3d center{0.18, 0.28, 0.30};
-  /// m; circle: radius, figure eight: half-width (x = r sin a, y = r sin a cos a), torsion
-  /// loop: radius (TorsionLoop of paths.h).
+  /// m; circle: radius, ellipse: half-width, figure eight: half-width (x = r sin a,
+  /// y = r sin a cos a), torsion loop: radius (TorsionLoop of paths.h).
   double radius = 0.10;
-  double height = 0.04;  ///< torsion loop z amplitude, m
-  double period = 6.0;   ///< s per lap at speed 1 (csv: the recording's length times time_scale)
-  double speed = 1.0;    ///< multiplies the rate of going round (1 = one lap per period)
+  double height = 0.04;    ///< torsion loop z amplitude, m
+  double radius_y = 0.06;  ///< ellipse half-height, m
+  /// rad: the loop's plane turned about the x axis through its centre, its top toward the
+  /// partner for a positive tilt (a loop with depth); not for csv.
+  double tilt = 0.0;
+  double period = 6.0;  ///< s per lap at speed 1 (csv: the recording's length times time_scale)
+  double speed = 1.0;   ///< multiplies the rate of going round (1 = one lap per period)
   /// +1: from +x (the robot's left, the partner's right) toward +y (up) first, which is
   /// counter-clockwise seen by the partner and clockwise seen by the robot; -1 reverses
   /// (a csv recording then plays backwards).
@@ -134,6 +142,14 @@ struct Scenario {
   /// stance of 20 N/m or more the loop the robot leads grows until a safety limit trips
   /// (measured: README, "Not met").
   double stance_stiffness = 0.0;
+  /// s: following, the partner answers what it feels of the palm (where it is, which way it
+  /// faces, how it moves) this late: a person's reaction time. Its own hand it knows at once.
+  double delay = 0.0;
+  static constexpr double kMaxDelay = 1.0;
+  /// m: the standard deviation per axis of the tremor on the partner's hand (low-passed
+  /// Gaussian noise, game::SessionConfig); < 0: the session's own.
+  double tremor = -1.0;
+  static constexpr double kMaxTremor = 0.02;
   Stance stance;
   std::vector<Segment> segments;
   /// [set]: controller and learner parameters as name and value text, in file order; the
