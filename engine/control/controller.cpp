@@ -22,8 +22,12 @@ constexpr double kProjectorDamping = 1e-3;
 constexpr double kStepDamping = 0.1;
 // m/s: a hand slower than this has settled (for resuming after a lost partner)
 constexpr double kSettledSpeed = 0.03;
-// s after resuming during which the depth filter follows the hand's depth at once
+// s after resuming during which the press is held and the depth kept from the learner
 constexpr double kResumeSettle = 1.0;
+// s, the low-pass of the sideways tracking error that tells who leads
+constexpr double kLeadWindow = 0.5;
+// s, the fast and the slow low-pass of the push: a press that changes shows between them
+constexpr double kPushFast = 0.2, kPushSlow = 3.0;
 
 }  // namespace
 
@@ -125,7 +129,13 @@ void Controller::Start(double t, const Eigen::Vector3d& hand) {
   cycle_ = 0;
   sum_.setZero();
   unpushed_ = pushed_ = 0.0;
-  depth_ = 0.0;
+  // a new game: the press the offset sets, the partner leading
+  press_ = params_.stiffness * params_.offset;
+  lead_ = 1.0;
+  side_error_ = 0.0;
+  push_fast_ = push_slow_ = press_;
+  depth_held_ = false;
+  taken_.fill(0.0);
   // while the offset grows in, the hand moves out by itself: not the partner's motion
   settle_until_ = t + params_.offset_ramp;
 }
@@ -160,10 +170,19 @@ void Controller::EnterFreeze(double t, const FreezeEvent& e) {
   saccade_until_ = -1.0;
 }
 
+double Controller::Ramp(double t) const {
+  if (status_.mode == Mode::kFrozen) return 0.0;
+  return params_.offset_ramp > 0 ? Smoothstep((t - t_start_) / params_.offset_ramp) : 1.0;
+}
+
+double Controller::PressScale() const {
+  const double nominal = params_.stiffness * params_.offset;
+  return nominal > 0 ? press_ / nominal : 1.0;
+}
+
 void Controller::Learn(double t) {
-  // the hand's mean over the period, less the depth the partner's steady push holds it at
-  const Eigen::Vector3d mean = sum_ / static_cast<double>(period_cycles_) -
-                               (params_.depth_tau > 0 ? depth_ : 0.0) * Forward();
+  // the hand's mean over the period, less the depth that was the partner's press
+  const Eigen::Vector3d mean = sum_ / static_cast<double>(period_cycles_);
   sum_.setZero();
   cycle_ = 0;
   if (status_.mode != Mode::kPlaying) return;
@@ -171,7 +190,12 @@ void Controller::Learn(double t) {
   const auto learn0 = std::chrono::steady_clock::now();
   if (!learner_.Observe(mean)) return;
   // how far the last one-step prediction was from the sample it predicted
-  if (has_next_) status_.prediction_error = (mean - next_).norm();
+  if (has_next_) {
+    status_.prediction_error = (mean - next_).norm();
+    // the learner's surprise along the normal, as far as it saw the depth, of late
+    taken_[taken_next_] = (1.0 - own_normal_) * (mean - next_).dot(Forward());
+    taken_next_ = (taken_next_ + 1) % taken_.size();
+  }
   const std::vector<learning::Prediction> pred = learner_.Predict(params_.horizon);
   status_.learner_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - learn0).count();
@@ -183,10 +207,8 @@ void Controller::Learn(double t) {
   const double period = period_cycles_ * dt_;
   const double t_mean = t - 0.5 * (period_cycles_ - 1) * dt_;
   // the spline starts where the suggestion is now, not at the hand's mean: anchored at the
-  // hand, every lag of the hand behind the suggestion would be fed back into it, and a loop
-  // the robot leads alone would slow down lap after lap (measured: to a third of its speed
-  // within 20 s of following); the learner sees the hand, so its knots still go where the
-  // partner takes the hand
+  // hand, the hand's lag behind a loop it leads alone would be fed back and slow the loop
+  // (SessionTest.WhenThePartnerFollowsTheRobotCarriesTheLoopOn)
   std::vector<double> kt{t};
   std::vector<Eigen::Vector3d> kp{knots_.Spline(t) + knots_.Smoothing()};
   for (size_t h = 0; h < pred.size(); ++h) {
@@ -198,7 +220,7 @@ void Controller::Learn(double t) {
   if (status_.matched) ++status_.matched_steps;
 }
 
-bool Controller::CheckSafety(double t) {
+bool Controller::TripLimit(double t) {
   if (!params_.safety) return false;
   FreezeEvent e;
   // !(value <= limit) also trips on NaN
@@ -223,64 +245,155 @@ bool Controller::CheckSafety(double t) {
 const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
                                           const Eigen::VectorXd& qd, const sim::LinkFrames& X_WL,
                                           const Eigen::Vector3d& face_W) {
-  const Eigen::Vector3d f = Forward();
+  // the hand as it is; a first cycle (re)starts the game from there
+  Sense(t, qd, X_WL);
+  if (!started_) Start(t, x_);
+  // the suggestion: the learner's period, the knots, the contact along the normal
+  Accumulate(t);
+  Suggestion s = Suggest(t);
+  EstimateContact(t, s);
+  AimHand(s, X_WL);
+  // the partner: lost when nobody pushes, found again when the held hand is pushed back
+  WatchPartner(t, s);
+  // the arm, the safety limits, the torques
+  ArmColumns(q, qd);
+  CheckLimits(t, q, &s);
+  HandTorques(X_WL, s);
+  NullSpaceTorques(X_WL);
+  GazeTorques(X_WL, q, qd, face_W);
+  if (!tau_.allFinite()) tau_.setZero();  // never hand Bullet a NaN (the state was bad)
+  return tau_;
+}
+
+void Controller::Sense(double t, const Eigen::VectorXd& qd, const sim::LinkFrames& X_WL) {
   const Eigen::Isometry3d& X_WC = X_WL[static_cast<size_t>(center_link_)];
   kin_.PointJacobian(X_WL, center_link_, Eigen::Vector3d::Zero(), &J_);
-  const Eigen::Vector3d x = X_WC.translation();
-  const Eigen::Vector3d v = J_.topRows<3>() * qd;
-  const Eigen::Vector3d w = J_.bottomRows<3>() * qd;
-  const Eigen::Vector3d n_W = X_WC.linear().col(2);
-
+  x_ = X_WC.translation();
+  v_ = J_.topRows<3>() * qd;
+  w_ = J_.bottomRows<3>() * qd;
+  n_ = X_WC.linear().col(2);
+  shoulder_ = X_WL[static_cast<size_t>(shoulder_link_)].translation();
   status_.t = t;
-  status_.hand = x;
-  status_.hand_v = v;
+  status_.hand = x_;
+  status_.hand_v = v_;
   status_.shifted = false;
   status_.learned = false;
-  if (!started_) Start(t, x);
+}
 
-  // the learner's period: the mean of the hand over it
-  sum_ += x;
+void Controller::Accumulate(double t) {
+  // the hand, the suggestion in what the learner must not take from it
+  const Eigen::Vector3d f = Forward();
+  const Eigen::Vector3d e = x_ - status_.suggested;
+  const double depth = e.dot(f);
+  sum_ += x_ - own_normal_ * depth * f - own_side_ * (e - depth * f);
   if (++cycle_ >= period_cycles_) Learn(t);
+}
 
-  // the suggested point and the hand's target
+Suggestion Controller::Suggest(double t) {
   Suggestion s;
-  double ramp = 0.0;
   if (status_.mode == Mode::kFrozen) {
     s.p = hold_;
   } else {
-    s = knots_.Update(t, x, status_.mode == Mode::kPlaying);
-    ramp = params_.offset_ramp > 0 ? Smoothstep((t - t_start_) / params_.offset_ramp) : 1.0;
+    // a depth that is the partner's press does not translate the knots
+    const double normal_share = params_.press_tau > 0 ? lead_ : 1.0;
+    s = knots_.Update(t, x_, status_.mode == Mode::kPlaying, normal_share);
   }
-  if (status_.mode == Mode::kPlaying && params_.depth_tau > 0) {
-    // the depth follows at once while the offset grows in after a start and while nobody
-    // pushes (the hand moves out by itself: a learner seeing it would carry it on, out of
-    // reach), and just after the game resumed (the partner is still pushing the hand back
-    // into the game, all depth, and a restarted learner would extrapolate that into a
-    // runaway: measured, a joint-speed freeze 0.6 s on)
-    const double d = (x - s.p).dot(f);
-    const double held = std::clamp(d, -params_.depth_max, params_.depth_max);
-    depth_ = t < settle_until_ || unpushed_ > 0
-                 ? d
-                 : depth_ + std::min(dt_ / params_.depth_tau, 1.0) * (held - depth_);
-  }
-  Eigen::Vector3d target = s.p + ramp * params_.offset * f;
-  const Eigen::Vector3d shoulder = X_WL[static_cast<size_t>(shoulder_link_)].translation();
-  const Eigen::Vector3d reach = target - shoulder;
-  const bool beyond = reach.norm() > params_.max_reach;
-  if (beyond) target = shoulder + reach * (params_.max_reach / reach.norm());
   status_.suggested = s.p;
-  status_.target = target;
-  status_.push = params_.stiffness * (target - x).dot(f);
   if (s.shifted) {
     status_.shifted = true;
     ++status_.shifts;
     saccade_until_ = t + params_.saccade_dwell;
   }
+  return s;
+}
 
-  // losing the partner, finding it again
-  if (status_.mode == Mode::kPlaying && params_.lost_detection && ramp >= 1.0) {
+// Along the palm's normal a change of the hand's depth is either the partner's press or the
+// partner moving the pair; the hand alone cannot tell them apart (docs/game.md). Who leads:
+// a partner that leads pulls the hand off its suggestion sideways, one that follows lets it
+// go where it is led, so the partner's share of the lead rises with the sideways tracking
+// error and fades while the hand follows. Along the normal the robot keeps the taught depth
+// only once a partner that agrees with its loop presses otherwise: it has stopped leading
+// and only presses (PartnerZooTest); a leader that keeps its press is followed in and out as
+// before (PlayTest, paper-session).
+void Controller::EstimateContact(double t, const Suggestion& s) {
+  const Eigen::Vector3d f = Forward();
+  if (params_.press_tau <= 0) {
+    // the paper's scheme: a fixed offset, the learner sees the hand
+    press_ = params_.stiffness * params_.offset;
+    own_normal_ = own_side_ = 0.0;
+    return;
+  }
+  if (status_.mode != Mode::kPlaying) return;
+  // who leads: the sideways tracking error, low-passed, against the robot's own
+  const Eigen::Vector3d e = x_ - s.p;
+  const double side = (e - e.dot(f) * f).norm();
+  side_error_ += std::min(dt_ / kLeadWindow, 1.0) * (side - side_error_);
+  const double evidence = std::clamp(side_error_ / params_.lead_error - 1.0, 0.0, 1.0);
+  const double tau = evidence > lead_ ? params_.lead_rise : params_.lead_fall;
+  lead_ += std::min(dt_ / tau, 1.0) * (evidence - lead_);
+  if (s.shifted) lead_ = 1.0;
+  // a change of the press: the push low-passed fast against slow
+  push_fast_ += std::min(dt_ / kPushFast, 1.0) * (status_.push - push_fast_);
+  push_slow_ += std::min(dt_ / kPushSlow, 1.0) * (status_.push - push_slow_);
+  const bool pressing = std::abs(push_fast_ - push_slow_) > params_.press_step;
+  // the depth kept from a change of the press while the robot leads; what the new press
+  // moved the pair before it was told from a move goes back
+  if (lead_ > 0.5) {
+    depth_held_ = false;
+  } else if (pressing && !depth_held_) {
+    depth_held_ = true;
+    TakeBack();
+  }
+  // the press the target is set for: the push low-passed, within a band about K x offset
+  // while the pair follows the hand's depth (a firmer or lighter press then moves the pair,
+  // which the learner sees), widening to the partner's own press as the depth is kept
+  const double keep = depth_held_ ? 1.0 - lead_ : 0.0;
+  const double nominal = params_.stiffness * params_.offset;
+  const double band = params_.stiffness * params_.depth_max;
+  const double lo = nominal - band + keep * (params_.press_min - nominal + band);
+  const double hi = nominal + band + keep * (params_.press_max - nominal - band);
+  // nothing is learnt of the press while the offset grows in, while nobody pushes, or
+  // without an offset
+  const bool settling = t < settle_until_ || unpushed_ > 0 || nominal <= 0 ||
+                        status_.push < params_.lost_push * PressScale();
+  if (!settling)
+    press_ += std::min(dt_ / params_.press_tau, 1.0) * (std::clamp(status_.push, lo, hi) - press_);
+  // what the learner takes from the suggestion instead of the hand: the depth kept (it is
+  // press), all of it while the offset grows in and while nobody pushes (the hand moves out
+  // by itself); sideways own_share of the lag behind a loop the robot leads
+  own_normal_ = settling ? 1.0 : keep;
+  own_side_ = params_.own_share * (1.0 - lead_);
+  status_.press = press_;
+  status_.partner_leads = lead_;
+  status_.depth_held = depth_held_;
+}
+
+void Controller::TakeBack() {
+  double run = 0.0;
+  for (const double n : taken_) run += n;
+  taken_.fill(0.0);
+  const Eigen::Vector3d d = -run * Forward();
+  knots_.Translate(d);
+  learner_.Shift(d);
+  has_next_ = false;
+  ++status_.taken_back;
+}
+
+void Controller::AimHand(const Suggestion& s, const sim::LinkFrames& X_WL) {
+  (void)X_WL;
+  const Eigen::Vector3d f = Forward();
+  Eigen::Vector3d target = s.p + Ramp(status_.t) * (press_ / params_.stiffness) * f;
+  const Eigen::Vector3d reach = target - shoulder_;
+  beyond_ = reach.norm() > params_.max_reach;
+  if (beyond_) target = shoulder_ + reach * (params_.max_reach / reach.norm());
+  status_.target = target;
+  status_.push = params_.stiffness * (target - x_).dot(f);
+}
+
+void Controller::WatchPartner(double t, const Suggestion& s) {
+  if (status_.mode == Mode::kPlaying && params_.lost_detection && Ramp(t) >= 1.0) {
     // the push weakens: remember where the game was, and watch the hand
-    if (status_.push < params_.weak_push) {
+    if (status_.push < params_.weak_push * PressScale()) {
       if (!weak_) {
         weak_ = true;
         weak_from_ = s.p;
@@ -290,108 +403,120 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
     }
     // nobody pushes back: the hand near its full offset for lost_seconds; or the knots have
     // run out of reach (the push estimated there is the arm's shortfall, not a partner's)
-    const bool unpushed = status_.push < params_.lost_push || beyond;
+    const bool unpushed = status_.push < params_.lost_push * PressScale() || beyond_;
     unpushed_ = unpushed ? unpushed_ + dt_ : 0.0;
-    if (unpushed_ >= params_.lost_seconds) {
-      status_.mode = Mode::kLost;
-      ++status_.losses;
-      // where the game was, kept within reach with the offset
-      hold_ = weak_ ? weak_from_ : s.p;
-      const Eigen::Vector3d r = hold_ + params_.offset * f - shoulder;
-      if (r.norm() > params_.max_reach)
-        hold_ = shoulder + r * (params_.max_reach / r.norm()) - params_.offset * f;
-      knots_.SetKnots({t}, {hold_}, t);  // glide back to where the game was
-      pushed_ = 0.0;
-      weak_ = false;
-      has_settled_ = false;
-    }
+    if (unpushed_ >= params_.lost_seconds) LoseTrack(t, s);
   } else if (status_.mode == Mode::kLost) {
     // the push must come back once the hand has settled where it holds (while it glides
     // there, lagging its target reads as a push): someone pushes the settled hand back by
     // resume_push / K, as long as resume_seconds
     const bool settled =
-        knots_.Smoothing().norm() < 0.1 * params_.offset + 1e-3 && v.norm() < kSettledSpeed;
+        knots_.Smoothing().norm() < 0.1 * params_.offset + 1e-3 && v_.norm() < kSettledSpeed;
     if (!has_settled_ && settled) {
       has_settled_ = true;
-      settled_at_ = x;
+      settled_at_ = x_;
     }
-    const double back = has_settled_ ? (settled_at_ - x).dot(f) : 0.0;
+    const double back = has_settled_ ? (settled_at_ - x_).dot(Forward()) : 0.0;
     if (has_settled_ && back > params_.resume_push / params_.stiffness) {
       pushed_ += dt_;
-      if (pushed_ >= params_.resume_seconds) {
-        status_.mode = Mode::kPlaying;
-        settle_until_ = t + kResumeSettle;
-        learner_.Restart();
-        has_next_ = false;
-        knots_.SetKnots({t}, {x}, t);
-        cycle_ = 0;
-        sum_.setZero();
-        unpushed_ = 0.0;
-        weak_ = false;
-      }
+      if (pushed_ >= params_.resume_seconds) TakeUpAgain(t);
     } else {
       pushed_ = 0.0;
     }
   }
+}
 
-  // the arm's part of the Jacobian, and the damped pseudo-inverses
+void Controller::LoseTrack(double t, const Suggestion& s) {
+  const Eigen::Vector3d f = Forward();
+  status_.mode = Mode::kLost;
+  ++status_.losses;
+  // where the game was, kept within reach with the offset
+  const double offset = press_ / params_.stiffness;
+  hold_ = weak_ ? weak_from_ : s.p;
+  const Eigen::Vector3d r = hold_ + offset * f - shoulder_;
+  if (r.norm() > params_.max_reach)
+    hold_ = shoulder_ + r * (params_.max_reach / r.norm()) - offset * f;
+  knots_.SetKnots({t}, {hold_}, t);  // glide back to where the game was
+  pushed_ = 0.0;
+  weak_ = false;
+  has_settled_ = false;
+}
+
+void Controller::TakeUpAgain(double t) {
+  status_.mode = Mode::kPlaying;
+  // the partner is still pushing the hand back into the game, all depth: a restarted learner
+  // would extrapolate that (SessionTest.APartnerThatLetsGoIsNotChasedAndTheGameResumes)
+  settle_until_ = t + kResumeSettle;
+  lead_ = 1.0;
+  learner_.Restart();
+  has_next_ = false;
+  knots_.SetKnots({t}, {x_}, t);
+  cycle_ = 0;
+  sum_.setZero();
+  unpushed_ = 0.0;
+  weak_ = false;
+}
+
+void Controller::ArmColumns(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  // the arm's part of the Jacobian (kept between cycles: no allocation per cycle)
   const int na = static_cast<int>(arm_.size());
-  // kept between cycles (sized in the constructor): no allocation per cycle
-  Eigen::Matrix<double, 3, Eigen::Dynamic>& Jv = Jv_;
-  Eigen::VectorXd &qa = qa_, &qda = qda_, &qr = qr_;
   const Eigen::VectorXd& q_ref = status_.mode == Mode::kFrozen ? q_hold_ : q_rest_;
   for (int i = 0; i < na; ++i) {
     const int k = arm_[static_cast<size_t>(i)];
-    Jv.col(i) = J_.col(k).head<3>();
-    qa(i) = q(k);
-    qda(i) = qd(k);
-    qr(i) = q_ref(k);
+    Jv_.col(i) = J_.col(k).head<3>();
+    qa_(i) = q(k);
+    qda_(i) = qd(k);
+    qr_(i) = q_ref(k);
   }
-  const Eigen::Matrix3d JJt = Jv * Jv.transpose();
-
-  // the safety quantities
-  if (status_.mode != Mode::kFrozen) {
-    Eigen::VectorXd& dq = dq_;
-    dq.noalias() =
-        Jv.transpose() *
-        (JJt + kStepDamping * kStepDamping * Eigen::Matrix3d::Identity()).ldlt().solve(target - x);
-    status_.joint_error = 0.0;
-    status_.joint_speed = 0.0;
-    joint_error_dof_ = joint_speed_dof_ = arm_.front();
-    for (int i = 0; i < na; ++i) {
-      const int k = arm_[static_cast<size_t>(i)];
-      if (!(std::abs(dq(i)) <= status_.joint_error)) {
-        status_.joint_error = std::abs(dq(i));
-        joint_error_dof_ = k;
-      }
-      if (!(std::abs(qda(i)) <= status_.joint_speed)) {
-        status_.joint_speed = std::abs(qda(i));
-        joint_speed_dof_ = k;
-      }
-    }
-    status_.hand_error = (target - x).norm();
-    status_.hand_speed = v.norm();
-    if (CheckSafety(t)) {
-      target = hold_;
-      s.v.setZero();
-      status_.target = target;
-    }
-  }
-  // a freeze holds the posture it came in: this cycle's
+  JJt_ = Jv_ * Jv_.transpose();
+  // a freeze holds the posture it came in: the first cycle's
   if (status_.mode == Mode::kFrozen && hold_posture_pending_) {
     q_hold_ = q;
-    qr = qa;
+    qr_ = qa_;
     hold_posture_pending_ = false;
   }
-  const bool frozen = status_.mode == Mode::kFrozen;
+}
 
-  // the torques: gravity, the hand's impedance, the palm's orientation
+void Controller::CheckLimits(double t, const Eigen::VectorXd& q, Suggestion* s) {
+  if (status_.mode == Mode::kFrozen) return;
+  const Eigen::Vector3d& target = status_.target;
+  // the joint step toward the target (damped, so it stays finite near singularities)
+  dq_.noalias() =
+      Jv_.transpose() *
+      (JJt_ + kStepDamping * kStepDamping * Eigen::Matrix3d::Identity()).ldlt().solve(target - x_);
+  status_.joint_error = 0.0;
+  status_.joint_speed = 0.0;
+  joint_error_dof_ = joint_speed_dof_ = arm_.front();
+  for (int i = 0; i < static_cast<int>(arm_.size()); ++i) {
+    const int k = arm_[static_cast<size_t>(i)];
+    if (!(std::abs(dq_(i)) <= status_.joint_error)) {
+      status_.joint_error = std::abs(dq_(i));
+      joint_error_dof_ = k;
+    }
+    if (!(std::abs(qda_(i)) <= status_.joint_speed)) {
+      status_.joint_speed = std::abs(qda_(i));
+      joint_speed_dof_ = k;
+    }
+  }
+  status_.hand_error = (target - x_).norm();
+  status_.hand_speed = v_.norm();
+  if (!TripLimit(t)) return;
+  // frozen this cycle: hold where the hand is, in the posture it came in
+  s->p = hold_;
+  s->v.setZero();
+  status_.target = hold_;
+  q_hold_ = q;
+  qr_ = qa_;
+  hold_posture_pending_ = false;
+}
+
+void Controller::HandTorques(const sim::LinkFrames& X_WL, const Suggestion& s) {
+  const Eigen::Vector3d f = Forward();
   kin_.GravityCompensation(X_WL, gravity_, &tau_);
   // integral action on the sideways tracking error: the palm's orientation servo and the
-  // arm's dynamics leave the hand a few millimetres behind a suggestion it leads alone, and
-  // the learner, seeing that hand, would slow down lap after lap
+  // arm's dynamics leave the hand a few millimetres behind a suggestion it leads alone
   if (status_.mode == Mode::kPlaying && params_.integral_gain > 0) {
-    Eigen::Vector3d e = s.p - x;
+    Eigen::Vector3d e = s.p - x_;
     e -= e.dot(f) * f;
     integral_ = (1.0 - dt_ / params_.integral_leak) * integral_ + dt_ * e;
     const double cap = params_.integral_max / (params_.integral_gain);
@@ -399,54 +524,60 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
   } else {
     integral_.setZero();
   }
-  const Eigen::Vector3d F = params_.stiffness * (target - x) + params_.damping * (s.v - v) +
-                            params_.integral_gain * integral_;
-  const Eigen::Vector3d M = params_.palm_stiffness * n_W.cross(f) - params_.palm_damping * w;
+  const Eigen::Vector3d F = params_.stiffness * (status_.target - x_) +
+                            params_.damping * (s.v - v_) +
+                            (1.0 - lead_) * params_.integral_gain * integral_;
   tau_ += J_.topRows<3>().transpose() * F;
+}
 
-  // the secondary torques act in the null space of the hand's position: the palm's orientation, the
-  // pull toward the rest (or frozen) posture, damped, and the soft springs near the joint limits
-  posture_ = params_.posture_stiffness * (qr - qa) - params_.posture_damping * qda;
-  Eigen::VectorXd& secondary = secondary_;
+void Controller::NullSpaceTorques(const sim::LinkFrames& X_WL) {
+  // the palm's orientation, the pull toward the rest (or frozen) posture, damped, and the
+  // soft springs near the joint limits, in the null space of the hand's position
+  const Eigen::Vector3d M =
+      params_.palm_stiffness * n_.cross(Forward()) - params_.palm_damping * w_;
+  const int na = static_cast<int>(arm_.size());
+  posture_ = params_.posture_stiffness * (qr_ - qa_) - params_.posture_damping * qda_;
   for (int i = 0; i < na; ++i) {
     const int k = arm_[static_cast<size_t>(i)];
     double t_k = J_.col(k).tail<3>().dot(M);
     const double lo = lower_(k) + params_.limit_zone, hi = upper_(k) - params_.limit_zone;
-    if (qa(i) < lo) t_k += params_.limit_stiffness * (lo - qa(i));
-    if (qa(i) > hi) t_k -= params_.limit_stiffness * (qa(i) - hi);
-    secondary(i) = t_k;
+    if (qa_(i) < lo) t_k += params_.limit_stiffness * (lo - qa_(i));
+    if (qa_(i) > hi) t_k -= params_.limit_stiffness * (qa_(i) - hi);
+    secondary_(i) = t_k;
   }
   if (params_.decouple) {
     // dynamically consistent (Khatib): N^T = I - J^T Lambda J M^-1, Lambda = (J M^-1 J^T)^-1
-    // the hand's operational mass; a torque N^T tau gives the hand no acceleration. Projected
-    // only kinematically, the posture and the orientation servo pushed the hand 1-2 N off
-    // its suggestion: 25 mm mean error on a 10 cm circle, 1.2 mm decoupled (measured)
-    secondary += posture_;
+    // the hand's operational mass; a torque N^T tau gives the hand no acceleration
+    // (ControllerTest.TheNullSpaceTorquesLeaveTheHandWhereItIs)
+    secondary_ += posture_;
     kin_.MassMatrix(X_WL, arm_, &M_);
     ldlt_.compute(M_);
-    MinvJt_.noalias() = ldlt_.solve(Jv.transpose());
+    MinvJt_.noalias() = ldlt_.solve(Jv_.transpose());
     const Eigen::Matrix3d Lambda =
-        (Jv * MinvJt_ + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity())
+        (Jv_ * MinvJt_ + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity())
             .inverse();
-    const Eigen::Vector3d f_hand = Lambda * (MinvJt_.transpose() * secondary);
-    pull_.noalias() = secondary - Jv.transpose() * f_hand;
+    const Eigen::Vector3d f_hand = Lambda * (MinvJt_.transpose() * secondary_);
+    pull_.noalias() = secondary_ - Jv_.transpose() * f_hand;
   } else {
     // kinematic: the posture through I - J+ J, the orientation and the limits unprojected
     Jpinv_.noalias() =
-        Jv.transpose() *
-        (JJt + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity()).inverse();
-    JpinvJ_.noalias() = Jpinv_ * Jv;
+        Jv_.transpose() *
+        (JJt_ + kProjectorDamping * kProjectorDamping * Eigen::Matrix3d::Identity()).inverse();
+    JpinvJ_.noalias() = Jpinv_ * Jv_;
     Nt_ = Eigen::MatrixXd::Identity(na, na) - JpinvJ_.transpose();
     pull_.noalias() = Nt_ * posture_;
-    pull_ += secondary;
+    pull_ += secondary_;
   }
   for (int i = 0; i < na; ++i) tau_(arm_[static_cast<size_t>(i)]) += pull_(i);
+}
 
-  // gaze: the hand, or the partner's face during a saccade and while the partner is lost
-  if (!frozen) {
-    const bool face = t < saccade_until_ || status_.mode == Mode::kLost;
+void Controller::GazeTorques(const sim::LinkFrames& X_WL, const Eigen::VectorXd& q,
+                             const Eigen::VectorXd& qd, const Eigen::Vector3d& face_W) {
+  // the hand, or the partner's face during a saccade and while the partner is lost
+  if (status_.mode != Mode::kFrozen) {
+    const bool face = status_.t < saccade_until_ || status_.mode == Mode::kLost;
     status_.gaze = face ? GazeTarget::kFace : GazeTarget::kHand;
-    status_.gaze_point = face ? face_W : x;
+    status_.gaze_point = face ? face_W : x_;
     gaze_.Targets(X_WL, status_.gaze_point, params_.gaze_head_share, &gaze_q_);
   }
   auto pd = [&](int k, double kp, double kd) { tau_(k) += kp * (gaze_q_(k) - q(k)) - kd * qd(k); };
@@ -456,8 +587,6 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
     pd(e.pan_dof, params_.eye_kp, params_.eye_kd);
     pd(e.tilt_dof, params_.eye_kp, params_.eye_kd);
   }
-  if (!tau_.allFinite()) tau_.setZero();  // never hand Bullet a NaN (the state was bad)
-  return tau_;
 }
 
 }  // namespace sticky::control

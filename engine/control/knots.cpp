@@ -26,6 +26,11 @@ void KnotPath::SetKnots(const std::vector<double>& t, const std::vector<Eigen::V
   m_ = before - Spline(now);
 }
 
+void KnotPath::Translate(const Eigen::Vector3d& d) {
+  for (auto& k : p_) k += d;
+  m_ -= d;
+}
+
 int KnotPath::Segment(double t) const {
   // the few knots make a linear scan the fastest
   int i = 0;
@@ -47,10 +52,14 @@ Eigen::Vector3d KnotPath::SplineVelocity(double t) const {
   return (p_[i + 1] - p_[i]) / (t_[i + 1] - t_[i]);
 }
 
-Suggestion KnotPath::Update(double t, const Eigen::Vector3d& hand, bool allow_shift) {
+Suggestion KnotPath::Update(double t, const Eigen::Vector3d& hand, bool allow_shift,
+                            double normal_share) {
   Suggestion s;
   Eigen::Vector3d d = hand - Spline(t);
-  if (!chase_outward_) d -= std::max(0.0, d.dot(forward_)) * forward_;
+  // outward only for the paper's scheme; of the rest along the normal, normal_share counts
+  const double out = chase_outward_ ? 0.0 : std::max(0.0, d.dot(forward_));
+  d -= out * forward_;
+  d -= (1.0 - normal_share) * d.dot(forward_) * forward_;
   if (allow_shift && d.norm() > threshold_) {
     for (auto& k : p_) k += d;
     m_ -= d;

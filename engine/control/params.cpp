@@ -48,11 +48,27 @@ const std::vector<Field>& Fields() {
        "displacement from the suggested point that translates the knots, m", &P::shift_threshold},
       {"shift_decay", "real", 0, 1, false, "smoothing vector decay per control cycle",
        &P::shift_decay},
-      {"depth_tau", "real", 0, 60, false,
-       "s, the low-pass of the hand's depth before its suggestion kept from the learner (0: off)",
-       &P::depth_tau},
-      {"depth_max", "real", 0, 0.2, false, "m, the most depth the depth filter takes out",
-       &P::depth_max},
+      {"press_tau", "real", 0, 60, false,
+       "s, low-pass of the press the target is set for (0: the paper's fixed offset)",
+       &P::press_tau},
+      {"press_min", "real", 0, 30, false, "N, the lightest press adopted while the robot leads",
+       &P::press_min},
+      {"press_max", "real", 0, 30, false, "N, the firmest press adopted while the robot leads",
+       &P::press_max},
+      {"depth_max", "real", 0, 0.2, false,
+       "m, while the partner leads the press stays within K x this of K x offset", &P::depth_max},
+      {"lead_error", "real", 0.0005, 0.1, false,
+       "m, sideways tracking error beyond which the partner moves the hand", &P::lead_error},
+      {"lead_rise", "real", 0.01, 60, false, "s, how fast the partner's lead is taken up",
+       &P::lead_rise},
+      {"lead_fall", "real", 0.01, 600, false, "s, how fast it fades once the hand follows",
+       &P::lead_fall},
+      {"press_step", "real", 0, 30, false,
+       "N, a change of the press that says an agreeing partner stopped leading", &P::press_step},
+      {"own_share", "real", 0, 1, false,
+       "while the robot leads, the share of its suggestion in what the learner sees sideways",
+       &P::own_share},
+
       {"chase_outward", "bool", 0, 1, false,
        "outward displacements translate the knots too (the paper; chases a lost partner)", nullptr,
        nullptr, &P::chase_outward},
@@ -116,6 +132,9 @@ std::string ControlParams::Get(std::string_view name) const {
 
 void ControlParams::Validate() const {
   pf::Validate(Fields(), *this);
+  if (press_min > press_max)
+    throw ParamError("parameter press_min = " + Get("press_min") +
+                     " must not exceed press_max = " + Get("press_max"));
   if (resume_push <= lost_push)
     throw ParamError("parameter resume_push = " + Get("resume_push") +
                      " must exceed lost_push = " + Get("lost_push"));

@@ -72,8 +72,7 @@ Learner::Candidates Learner::Propose(const TrajectoryState& s) {
   return c;
 }
 
-Learner::Candidates Learner::Proposed(const TrajectoryState& s, bool* searched,
-                                      bool* cut) const {
+Learner::Candidates Learner::Proposed(const TrajectoryState& s, bool* searched, bool* cut) const {
   Candidates c;
   c.extrapolated = Extrapolate(s);
   if (s.points < 2) return c;
@@ -144,8 +143,7 @@ void Learner::RollForward(int horizon, StepFn step, std::vector<Prediction>* out
 std::vector<Prediction> Learner::Predict(int horizon) {
   std::vector<Prediction> out;
   RollForward(
-      horizon,
-      [this](const TrajectoryState& s, int h) { return h == 1 ? PredictNext() : Step(s); },
+      horizon, [this](const TrajectoryState& s, int h) { return h == 1 ? PredictNext() : Step(s); },
       &out);
   return out;
 }
@@ -174,6 +172,17 @@ void Learner::Restart() {
   x_ = v_ = v_prev_ = Vec3::Zero();
   tracked_ = 0;
   smoothing_.clear();
+  next_.reset();
+}
+
+void Learner::Shift(const Vec3& d) {
+  if (!d.allFinite()) return;
+  raw_.p0 += d;
+  raw_.p1 += d;
+  raw_.p2 += d;
+  x_ += d;
+  for (Prototype& p : smoothing_) p.p += d;
+  for (Prototype& p : delay_) p.p += d;
   next_.reset();
 }
 

@@ -212,7 +212,7 @@ TEST_F(ControllerTest, AHandNobodyPushesIsNotChased) {
     ControlParams p;
     p.lost_detection = detect;
     p.chase_outward = !detect;     // the paper's scheme, without detection
-    if (!detect) p.depth_tau = 0;  // nor the depth filter: its learner sees the hand
+    if (!detect) p.press_tau = 0;  // nor the press estimate: its learner sees the hand
     p.safety = false;              // see where the paper's scheme goes
     Controller c(model_, p, lp_, rest_, kDt);
     sim::LinkFrames X;
@@ -296,7 +296,7 @@ namespace {
 // should stay where it is: decoupled through the mass matrix it stays within millimetres;
 // projected only kinematically the same torques push the hand off by centimetres.
 TEST_F(ControllerTest, TheNullSpaceTorquesLeaveTheHandWhereItIs) {
-  double moved[2] = {0, 0}, turned[2] = {0, 0};
+  double moved[2] = {0, 0}, pushed[2] = {0, 0}, turned[2] = {0, 0};
   for (const bool decouple : {true, false}) {
     ControlParams p;
     p.decouple = decouple;
@@ -327,27 +327,31 @@ TEST_F(ControllerTest, TheNullSpaceTorquesLeaveTheHandWhereItIs) {
     world.Frames(&X);
     const Eigen::Vector3d start =
         X[static_cast<size_t>(model_.LinkIndex("l_palm_center"))].translation();
-    double far = 0;
+    double far = 0, early = 0;
     for (int i = 0; i < 1500; ++i) {  // 3 s
       world.Frames(&X);
       world.SetJointTorques(
           c.Update(world.Time(), world.JointPositions(), world.JointVelocities(), X, face_));
       world.Step();
       far = std::max(far, (c.Status().hand - start).norm());
+      // the first half second, while the posture pull is strongest and before the learner
+      // has moved the suggestion after the hand
+      if (i < 250) early = far;
     }
     const Eigen::VectorXd q = world.JointPositions();
     double back = 0;  // how far the arm has turned back toward the rest posture
     for (const int k : arm) back += std::abs(q0(k) - rest_(k)) - std::abs(q(k) - rest_(k));
     moved[decouple ? 0 : 1] = far;
+    pushed[decouple ? 0 : 1] = early;
     turned[decouple ? 0 : 1] = back;
     EXPECT_EQ(c.Status().mode, Mode::kPlaying) << c.Status().freeze.Describe();
   }
   std::printf(
-      "null-space torques: the hand moved %.2f mm decoupled, %.2f mm kinematic; the arm "
-      "turned back %.3f and %.3f rad\n",
-      1e3 * moved[0], 1e3 * moved[1], turned[0], turned[1]);
-  EXPECT_LT(moved[0], 0.01);  // measured 6 mm: the arm's velocity terms are not compensated
-  EXPECT_GT(moved[1], 5 * moved[0]);
+      "null-space torques: the hand moved %.2f mm decoupled, %.2f mm kinematic (%.2f and %.2f "
+      "in the first 0.5 s); the arm turned back %.3f and %.3f rad\n",
+      1e3 * moved[0], 1e3 * moved[1], 1e3 * pushed[0], 1e3 * pushed[1], turned[0], turned[1]);
+  EXPECT_LT(moved[0], 0.01);  // the arm's velocity terms are not compensated
+  EXPECT_GT(pushed[1], 5 * pushed[0]);
   EXPECT_GT(turned[0], 0.2);  // the null space does its job: the posture comes back
 }
 

@@ -119,5 +119,37 @@ TEST(KnotPath, OutwardDisplacementsAreNotChasedUnlessAskedTo) {
   }
 }
 
+// a depth that is the partner's press is no move: with normal_share 0 only the sideways part
+// of a displacement counts, with 1 all of it (inward)
+TEST(KnotPath, TheNormalShareOfADisplacementCountsAsGiven) {
+  const Eigen::Vector3d f = Eigen::Vector3d::UnitZ();
+  for (const double share : {0.0, 0.5, 1.0}) {
+    KnotPath k = Moving();
+    k.SetOutward(f, false);
+    const double t = 0.3;
+    const Suggestion s = k.Update(t, k.Spline(t) + Eigen::Vector3d(0, 0.015, -0.04), true, share);
+    // 1.5 cm sideways and 4 cm inward: past the threshold unless the depth is left out
+    EXPECT_EQ(s.shifted, share > 0.3) << share;
+    if (s.shifted) {
+      EXPECT_LT((s.displacement - Eigen::Vector3d(0, 0.015, -0.04 * share)).norm(), 1e-15);
+    }
+  }
+}
+
+TEST(KnotPath, TranslateMovesTheKnotsAndTheSuggestionGlidesAfter) {
+  KnotPath k = Moving();
+  const double t = 0.3;
+  const Eigen::Vector3d before = k.Update(t, k.Spline(t)).p;
+  const Eigen::Vector3d d(0, 0, -0.02);
+  const Eigen::Vector3d spline = k.Spline(t);
+  k.Translate(d);
+  EXPECT_LT((k.Spline(t) - (spline + d)).norm(), 1e-15);
+  // no jump: the smoothing vector takes the translation up, then decays
+  EXPECT_LT((k.Spline(t) + k.Smoothing() - before).norm(), 1e-15);
+  Suggestion s;
+  for (int i = 0; i < 2000; ++i) s = k.Update(t, k.Spline(t), false);
+  EXPECT_LT((s.p - k.Spline(t)).norm(), 1e-6);
+}
+
 }  // namespace
 }  // namespace sticky::control

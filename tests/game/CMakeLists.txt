@@ -3,3 +3,5 @@ sticky_add_test(session_test SOURCES session_test.cpp LIBS sticky_game LABELS ga
 # the partner's hand taken over by a user (the window's mouse)
 sticky_add_test(user_partner_test SOURCES user_partner_test.cpp LIBS sticky_game LABELS game)
 sticky_add_test(controller_data_test SOURCES controller_data_test.cpp LIBS sticky_game LABELS game)
+# the partner zoo: loops x presses x stances x delays x handovers, the robot carrying them on
+sticky_add_test(partner_zoo_test SOURCES partner_zoo_test.cpp LIBS sticky_game LABELS game)

@@ -3,7 +3,8 @@
 // robot within 10 ms with every value finite; a partner that lets go is not chased and the
 // game resumes when it comes back; a sideways jerk of the partner translates the knots
 // without the suggested point jumping; the same seed gives the same game. lead-then-follow:
-// once the partner follows, the robot carries the loop on within the issue's 3 cm.
+// once the partner follows, the robot carries the loop on within 2 cm; paper-session follows
+// the partner's drift.
 #include "sticky/game/session.h"
 
 #include <algorithm>
@@ -168,8 +169,8 @@ center = [0.18, 0.22, 0.30]
   EXPECT_EQ(s.GetSummary().freezes, 0);
 }
 
-// The partner leads the torsion loop for 60 s, then follows: the issue asks for the hand
-// within 3 cm (median) of the taught loop at about the taught speed. The follower presses
+// The partner leads the torsion loop for 60 s, then follows: the hand within 2 cm (median) of
+// the taught loop at about the taught speed. The follower presses
 // steadily, at the scenario's 4 N and at 5.5 N: both differ from the robot's own 5 N (K x
 // offset), which without the depth filter would move the pair until an arm runs out.
 TEST_F(SessionTest, WhenThePartnerFollowsTheRobotCarriesTheLoopOn) {
@@ -210,13 +211,34 @@ TEST_F(SessionTest, WhenThePartnerFollowsTheRobotCarriesTheLoopOn) {
         push, 100 * median, 100 * p90, v_follow, v_taught, 100 * v_follow / v_taught,
         sum.contact_fraction);
     SCOPED_TRACE(push);
-    EXPECT_LT(median, 0.03);
+    EXPECT_LT(median, 0.02);
     EXPECT_GT(v_follow, 0.85 * v_taught);
     EXPECT_LT(v_follow, 1.15 * v_taught);
     EXPECT_GE(sum.contact_fraction, 0.98);
     EXPECT_EQ(sum.freezes, 0);
     EXPECT_EQ(sum.losses, 0);
   }
+}
+
+// The paper's session: the partner leads the circle and drifts it toward the left shoulder,
+// then toward the right, always pressing the same: the robot follows the drift in and out
+// along the normal (the partner never stops leading, so the robot never keeps the depth
+// against it) with a light contact and few knot translations.
+TEST_F(SessionTest, ThePaperSessionFollowsTheDriftWithFewTranslations) {
+  Session s(model_, Config("paper-session"));
+  while (s.Time() < 300.0 - 1e-9) s.Step();
+  const Summary sum = s.GetSummary();
+  std::printf(
+      "paper-session, 300 s: contact %.4f, force mean %.2f N, max %.2f N, %d knot "
+      "translations, %d losses, %d freezes\n",
+      sum.contact_fraction, sum.force_mean_n, sum.force_max_n, sum.knot_shifts, sum.losses,
+      sum.freezes);
+  EXPECT_GE(sum.contact_fraction, 0.98);
+  EXPECT_GE(sum.force_mean_n, 1.0);
+  EXPECT_LE(sum.force_mean_n, 8.0);
+  EXPECT_LE(sum.knot_shifts, 10);
+  EXPECT_EQ(sum.losses, 0);
+  EXPECT_EQ(sum.freezes, 0);
 }
 
 TEST_F(SessionTest, TheSameSeedGivesTheSameGame) {
@@ -234,6 +256,26 @@ TEST_F(SessionTest, TheSameSeedGivesTheSameGame) {
   EXPECT_TRUE(a == b);
   EXPECT_FALSE(a == c);  // the partner's tremor comes from the seed
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 80);
+}
+
+// a scenario's partner may have a tremor of its own: none, and the seed changes nothing
+TEST_F(SessionTest, TheScenariosTremorIsThePartners) {
+  auto log = [&](uint64_t seed, const char* tremor) {
+    SessionConfig cfg = Config("figure-eight");
+    cfg.scenario = scenarios::ParseScenario(
+        std::string("[partner]\ntremor = ") + tremor +
+            "\n[[segment]]\nat = 0\nmode = \"lead\"\npath = \"figure-eight\"\n",
+        "t.toml");
+    cfg.seed = seed;
+    Session s(model_, cfg);
+    EXPECT_EQ(s.Config().tremor, std::stod(tremor));
+    std::string text;
+    while (s.Time() < 4.0 - 1e-9)
+      if (s.Step()) text += Session::CsvRow(s.LastRow());
+    return text;
+  };
+  EXPECT_TRUE(log(7, "0") == log(8, "0"));
+  EXPECT_FALSE(log(7, "0.002") == log(8, "0.002"));
 }
 
 }  // namespace

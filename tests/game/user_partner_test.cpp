@@ -3,7 +3,9 @@
 // leaves a partner that follows and keeps the contact; the scenario takes the hand back where
 // its script has got to; the scenario's clock and the push can be changed; and none of it
 // changes a run that does not use it, to the byte.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -113,59 +115,83 @@ double LapsUntil(Session& s, double t_end, const Eigen::Vector3d& centre) {
 // The user leads the lead-then-follow scenario's torsion loop (the pointer's plane moved in
 // and out along it, as Ctrl + wheel does) from 3 s to 60 s, then lets go: the partner follows and
 // the robot carries the loop on, as it does when the script itself turns to following.
-TEST_F(UserPartnerTest, ALoopTheUserTaughtIsCarriedOnWhenTheUserLetsGo) {
-  const SessionConfig cfg = Config("lead-then-follow");
-  const double switch_at = cfg.scenario.segments.at(1).at;
+// the user drags the hand round a scenario's first loop until switch_at, then lets go: the
+// robot carries the loop on, at its speed and near where it was taught
+void ExpectTheUserTaughtLoopCarriedOn(const sim::RobotModel& model, const std::string& scenario,
+                                      double switch_at, double period) {
+  SessionConfig cfg;
+  cfg.scenario = scenarios::LoadScenario(kAssets + "/scenarios/" + scenario + ".toml");
   const scenarios::PartnerScript path(cfg.scenario, cfg.partner.radius, cfg.partner.stiffness);
-  Session s(model_, cfg);
+  Session s(model, cfg);
   // the script brings the hand onto the loop (it starts at the loop's centre), then the user
   // takes it there
-  RunUntil(s, 3.0);
-  Run lead;
+  while (s.Time() < 3.0 - 1e-9) s.Step();
+  int steps = 0, contact = 0;
+  bool frozen = false;
+  std::vector<Eigen::Vector3d> taught, followed;
   while (s.Time() < switch_at - 1e-9) {
     // the sphere's centre on the loop: the contact point a radius out along the robot's forward
     s.UserLead(path.PathPoint(0, s.Time()) + cfg.partner.radius * cfg.control.Forward());
     s.Step();
-    ++lead.steps;
-    lead.contact += s.Contact().in_contact ? 1 : 0;
-    lead.frozen = lead.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+    ++steps;
+    contact += s.Contact().in_contact ? 1 : 0;
+    frozen = frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+    if (s.Controller().Status().learned && s.Time() >= switch_at - 2 * period)
+      taught.push_back(s.Controller().Status().hand);
   }
-  EXPECT_GE(lead.Contact(), 0.98);
-  EXPECT_FALSE(lead.frozen);
+  EXPECT_GE(static_cast<double>(contact) / steps, 0.98);
+  EXPECT_FALSE(frozen);
   s.UserFollow();
   EXPECT_EQ(s.Driver(), PartnerDriver::kUser);
   EXPECT_FALSE(s.UserLeading());
   const int losses0 = s.GetSummary().losses;
   const Eigen::Vector3d centre = cfg.scenario.segments[0].path.center;
-  Run follow;
-  double laps = 0, last = std::nan("");
-  while (s.Time() < switch_at + 12.0 - 1e-9) {
+  steps = contact = 0;
+  double force = 0, laps = 0, last = std::nan("");
+  while (s.Time() < switch_at + 3.0 + 2 * period - 1e-9) {
     s.Step();
-    ++follow.steps;
+    ++steps;
     if (s.Contact().in_contact) {
-      ++follow.contact;
-      follow.force += s.Contact().normal_force;
+      ++contact;
+      force += s.Contact().normal_force;
     }
-    follow.frozen = follow.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+    frozen = frozen || s.Controller().Status().mode == control::Mode::kFrozen;
     const Eigen::Vector3d d = s.Controller().Status().hand - centre;
     const double a = std::atan2(d.y(), d.x());
     if (!std::isnan(last)) laps += std::remainder(a - last, 2 * M_PI) / (2 * M_PI);
     last = a;
+    if (s.Controller().Status().learned && s.Time() >= switch_at + 3.0)
+      followed.push_back(s.Controller().Status().hand);
   }
-  std::printf("12 s after the user let go: %.2f laps led by the robot, contact %.3f, %.2f N\n",
-              laps, follow.Contact(), follow.Force());
+  std::vector<double> d;
+  for (const Eigen::Vector3d& h : followed) {
+    double best = 1e9;
+    for (const Eigen::Vector3d& q : taught) best = std::min(best, (h - q).norm());
+    d.push_back(best);
+  }
+  std::sort(d.begin(), d.end());
+  const double median = d.empty() ? 1e9 : d[d.size() / 2];
+  const double seconds = 3.0 + 2 * period;
+  std::printf(
+      "%s, %.0f s after the user let go: %.2f laps led by the robot (%.2f expected), "
+      "%.2f cm from the taught loop, contact %.3f, %.2f N\n",
+      scenario.c_str(), seconds, laps, seconds / period, 100 * median,
+      static_cast<double>(contact) / steps, contact > 0 ? force / contact : 0.0);
   EXPECT_EQ(s.Partner().mode, scenarios::PartnerMode::kFollow);
-  EXPECT_GE(follow.Contact(), 0.98);
-  EXPECT_GT(follow.Force(), 1.0);
-  EXPECT_LT(follow.Force(), 10.0);
-  EXPECT_FALSE(follow.frozen) << s.Controller().Status().freeze.Describe();
+  EXPECT_GE(static_cast<double>(contact) / steps, 0.98);
+  EXPECT_FALSE(frozen) << s.Controller().Status().freeze.Describe();
   EXPECT_EQ(s.GetSummary().losses, losses0);
-  // the loop's 6 s laps go on, led by the robot: about 2 in 12 s
-  EXPECT_GT(std::abs(laps), 1.5);
-  EXPECT_LT(std::abs(laps), 2.5);
-  // Not asserted here: a flat loop (the pointer's plane never moved) is not carried on, whoever
-  // taught it; the scripted circle turned to following leads a quarter of a lap, then its
-  // knots run out of reach (a loss). README, "Not met".
+  // the loop goes on at its speed, led by the robot, near where the user taught it
+  EXPECT_GT(std::abs(laps), 0.85 * seconds / period);
+  EXPECT_LT(std::abs(laps), 1.15 * seconds / period);
+  EXPECT_LT(median, 0.02);
+}
+
+TEST_F(UserPartnerTest, ALoopTheUserTaughtIsCarriedOnWhenTheUserLetsGo) {
+  // the torsion loop (in and out along the normal) and the flat circle of a plane the
+  // pointer never moved
+  ExpectTheUserTaughtLoopCarriedOn(model_, "lead-then-follow", 60.0, 6.0);
+  ExpectTheUserTaughtLoopCarriedOn(model_, "circle", 40.0, 6.0);
 }
 
 TEST_F(UserPartnerTest, TheScenarioTakesTheHandBackWhereItsScriptHasGot) {

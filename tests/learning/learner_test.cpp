@@ -104,6 +104,29 @@ INSTANTIATE_TEST_SUITE_P(Buffers, DelayBuffer,
                            return std::string(info.param.name);
                          });
 
+TEST(Learner, ShiftMovesTheTrajectoryNotTheMemory) {
+  // with no memory yet (the delay buffer holds it all), the rollout extrapolates: shifted,
+  // it is the same rollout moved
+  LearnerParams params;
+  Learner a(params), b(params);
+  const auto samples = Loop(10.0, 0.0, 1);
+  for (size_t k = 0; k < 20; ++k) {
+    a.Observe(samples[k]);
+    b.Observe(samples[k]);
+  }
+  ASSERT_EQ(a.memory().Size(), 0u);
+  const Vec3 d(0.01, -0.02, 0.03);
+  b.Shift(d);
+  const std::vector<Prediction> ra = a.Rollout(5), rb = b.Rollout(5);
+  ASSERT_EQ(ra.size(), rb.size());
+  for (size_t h = 0; h < ra.size(); ++h) EXPECT_LT((rb[h].p - (ra[h].p + d)).norm(), 1e-12) << h;
+  EXPECT_LT((b.Start().p0 - (a.Start().p0 + d)).norm(), 1e-12);
+  // the samples after it go on from there; a non-finite shift changes nothing
+  const Learner before = b;
+  b.Shift(Vec3(std::nan(""), 0, 0));
+  EXPECT_TRUE(b == before);
+}
+
 TEST(Learner, GapRestartsTheBuffers) {
   // with no delay, each sample after the smoothing buffer fills stores one prototype
   LearnerParams params;

@@ -2,21 +2,26 @@
 //
 //  - the learner runs at learn_rate Hz on the hand positions averaged over each period; its
 //    predictions are the knots of a piecewise-linear spline, the suggested point;
-//  - the hand aims `offset` forward of the suggested point: the partner's push holds it back
-//    there; displaced more than shift_threshold, the knots are translated (KnotPath);
+//  - the hand aims forward of the suggested point by the partner's press over its stiffness
+//    (at first `offset`): the press holds it back there; displaced sideways more than
+//    shift_threshold, the knots are translated (KnotPath);
+//  - along the palm's normal the controller tells a press from a move (docs/game.md): while
+//    the partner moves the hand, the learner sees the hand; while the robot leads, it sees the
+//    suggestion's depth, the press is taken as force and the hand holds the taught depth;
 //  - the hand is a Cartesian impedance (K, D) on that target, the palm normal is turned
 //    forward, a weak null-space pull keeps the arm near its rest posture, soft springs keep
 //    the joints off their limits, gravity is compensated (the inverse-dynamics hold torque);
 //  - the neck and eyes point at the hand, with a saccade to the partner's face when the
 //    knots are translated;
 //  - the four safety limits freeze the robot (it holds its posture) until Resume();
-//  - a hand that nobody pushes back (the push estimated from the offset stays below
-//    lost_push) is not chased: the hand holds where the game was until the push returns.
+//  - a hand that nobody pushes back (the push estimated from the offset falls well below the
+//    press) is not chased: the hand holds where the game was until the push returns.
 //
 // The controller sees only the robot's own state (joint angles, rates, link frames) and
 // where the partner's face is; the partner's force is estimated from the position offset.
 #pragma once
 
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -64,7 +69,15 @@ struct ControlStatus {
   Eigen::Vector3d hand_v = Eigen::Vector3d::Zero();     ///< its velocity
   Eigen::Vector3d suggested = Eigen::Vector3d::Zero();  ///< the suggested point
   Eigen::Vector3d target = Eigen::Vector3d::Zero();     ///< suggested + offset (clamped)
-  double push = 0.0;      ///< the partner's push estimated from the offset (N)
+  double push = 0.0;   ///< the partner's push estimated from the offset (N)
+  double press = 0.0;  ///< the steady press the hand's target is set for (N)
+  /// Who moves the pair, 0..1: 1 the partner (the learner sees the hand's depth), 0 the robot
+  /// (the press is force, the hand keeps the taught depth).
+  double partner_leads = 1.0;
+  /// The depth is kept: a partner that agreed with the robot's loop pressed otherwise (the
+  /// press is force, not a move).
+  bool depth_held = false;
+  int taken_back = 0;     ///< times the robot took the lead and undid what the new press moved
   bool shifted = false;   ///< the knots were translated this cycle
   int shifts = 0;         ///< translations so far
   bool learned = false;   ///< the learner ran this cycle
@@ -124,10 +137,29 @@ class Controller {
   Eigen::Vector3d Forward() const { return params_.Forward(); }
 
  private:
+  // the stages of Update, in order
+  void Sense(double t, const Eigen::VectorXd& qd, const sim::LinkFrames& X_WL);
+  void Accumulate(double t);
+  Suggestion Suggest(double t);
+  void EstimateContact(double t, const Suggestion& s);
+  void AimHand(const Suggestion& s, const sim::LinkFrames& X_WL);
+  void WatchPartner(double t, const Suggestion& s);
+  void ArmColumns(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  void CheckLimits(double t, const Eigen::VectorXd& q, Suggestion* s);
+  void HandTorques(const sim::LinkFrames& X_WL, const Suggestion& s);
+  void NullSpaceTorques(const sim::LinkFrames& X_WL);
+  void GazeTorques(const sim::LinkFrames& X_WL, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                   const Eigen::Vector3d& face_W);
+  // helpers
   void Start(double t, const Eigen::Vector3d& hand);
   void Learn(double t);
-  bool CheckSafety(double t);
+  void LoseTrack(double t, const Suggestion& s);
+  void TakeUpAgain(double t);
+  bool TripLimit(double t);
   void EnterFreeze(double t, const FreezeEvent& e);
+  double Ramp(double t) const;
+  double PressScale() const;
+  void TakeBack();
 
   const sim::RobotModel& model_;
   sim::Kinematics kin_;
@@ -154,12 +186,28 @@ class Controller {
   double unpushed_ = 0.0, pushed_ = 0.0;  // lost detection timers
   bool has_settled_ = false;  // lost: the hand has come to rest where it holds, at settled_at_
   Eigen::Vector3d settled_at_ = Eigen::Vector3d::Zero();
-  bool weak_ = false;  // the push has been below weak_push since the suggestion was weak_from_
+  bool weak_ = false;  // the push has been weak since the suggestion was weak_from_
   Eigen::Vector3d weak_from_ = Eigen::Vector3d::Zero();
   double saccade_until_ = -1.0;
-  double depth_ = 0.0;          // m, the low-passed depth of the hand forward of its suggestion
-  double settle_until_ = -1.0;  // the depth filter follows at once until then (a (re)start)
+  // the contact along the normal: the press the target is set for, who leads, the sideways
+  // tracking error that tells, and how much of the hand's depth the learner must not see
+  double press_ = 0.0;
+  double lead_ = 1.0;
+  double side_error_ = 0.0;
+  double push_fast_ = 0.0, push_slow_ = 0.0;  // the push, low-passed fast and slow (N)
+  bool depth_held_ = false;  // a partner agreeing with the robot's loop pressed otherwise
+  // the normal motion the learner took in over the last learner steps (a ring), for TakeBack
+  std::array<double, 15> taken_{};
+  size_t taken_next_ = 0;
+  double own_normal_ = 0.0, own_side_ = 0.0;
+  double settle_until_ = -1.0;  // the press is held and the depth kept from the learner until then
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
+  // this cycle: the palm centre's position, velocity, angular velocity, normal; the shoulder;
+  // the target is beyond reach
+  Eigen::Vector3d x_ = Eigen::Vector3d::Zero(), v_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_ = Eigen::Vector3d::Zero(), n_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d shoulder_ = Eigen::Vector3d::Zero();
+  bool beyond_ = false;
   int joint_error_dof_ = -1, joint_speed_dof_ = -1;  // where this cycle's largest values are
   ControlStatus status_;
 
@@ -167,6 +215,7 @@ class Controller {
   sim::Jacobian J_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jv_;
   Eigen::VectorXd qa_, qda_, qr_, dq_, posture_, pull_, secondary_;
+  Eigen::Matrix3d JJt_;
   Eigen::MatrixXd Jpinv_, JpinvJ_, Nt_, M_, MinvJt_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
 };

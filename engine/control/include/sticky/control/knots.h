@@ -50,9 +50,13 @@ class KnotPath {
   void SetKnots(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p, double now);
   /// One control cycle at time t with the hand at `hand`: translates the knots when the hand
   /// is more than the threshold from spline(t) (unless allow_shift is false), returns the
-  /// suggested point, then decays m.
-  Suggestion Update(double t, const Eigen::Vector3d& hand, bool allow_shift = true);
+  /// suggested point, then decays m. Of the displacement along `forward` that counts (see
+  /// SetOutward), normal_share does: 0 while the depth is the partner's press, not a move.
+  Suggestion Update(double t, const Eigen::Vector3d& hand, bool allow_shift = true,
+                    double normal_share = 1.0);
 
+  /// Moves every knot by d, the suggested point gliding after them (the smoothing vector).
+  void Translate(const Eigen::Vector3d& d);
   /// The spline alone (held constant before the first and after the last knot).
   Eigen::Vector3d Spline(double t) const;
   Eigen::Vector3d SplineVelocity(double t) const;

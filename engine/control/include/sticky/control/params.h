@@ -55,16 +55,29 @@ struct ControlParams {
   double offset_ramp = 0.5;       ///< s, the offset grows in over this after a (re)start
   double shift_threshold = 0.02;  ///< m, displacement that translates the knots
   double shift_decay = 0.99;      ///< per control cycle, the smoothing vector's decay
-  /// s: the time constant of the depth filter, a low-pass of how far the hand sits forward of
-  /// its suggestion, taken out of what the learner sees. The partner's steady push sets that
-  /// depth; fed to the learner, the learner would carry it into its knots step after step and
-  /// the loop would creep in or out with the push level. 0: off (the learner sees the hand).
-  double depth_tau = 1.5;
-  /// m: the most depth the filter takes out (a press that differs from K x offset by up to
-  /// K x depth_max). Beyond it the hand's depth is the partner leading the loop in or out,
-  /// which the learner must see: uncapped, a loop drifted slowly along the normal went
-  /// unlearnt and the knots were translated every 2 s instead.
+  // the contact along the palm's normal (docs/game.md: the press and the lead)
+  /// s: the low-pass of the push that sets the press the hand's target is set for (the
+  /// target sits press / K forward of the suggestion, so the hand rides on it); 0: the paper's
+  /// scheme (the target `offset` forward, the learner sees the hand, no lead estimate).
+  double press_tau = 1.5;
+  double press_min = 1.5;   ///< N, the lightest press adopted while the robot leads
+  double press_max = 12.0;  ///< N, the firmest press adopted while the robot leads
+  /// m: while the partner leads, the press stays within K x depth_max of K x offset; a press
+  /// beyond moves the pair along the normal, which the learner sees.
   double depth_max = 0.015;
+  /// m: the sideways tracking error beyond which the partner moves the hand (the robot's own
+  /// is about a third of it); twice it is certain.
+  double lead_error = 0.004;
+  double lead_rise = 0.3;  ///< s, how fast the partner's lead is taken up
+  double lead_fall = 4.0;  ///< s, how fast it fades once the hand follows the suggestion
+  /// N: a change of the press (fast against slow) that says a partner agreeing with the
+  /// robot's loop has stopped leading it: the depth is kept from then
+  double press_step = 0.4;
+  /// While the robot leads, the share of its suggestion (against its hand) in what the
+  /// learner sees sideways: the hand's lag behind a loop it leads is not the partner's
+  /// intention (1: the suggestion alone, the paper's Fig. 5).
+  double own_share = 0.3;
+
   /// Outward displacements (the hand moving away from the robot, as it does when nobody
   /// pushes it back) translate the knots too: the paper's scheme, which chases a partner that
   /// let go until the arm runs out. Off: only sideways and inward displacements count.
@@ -83,11 +96,12 @@ struct ControlParams {
   bool safety = true;
   double max_joint_error =
       0.5;  ///< rad, arm joint target (one DLS step to the hand target) to actual
-  double max_hand_error = 0.10;  ///< m, hand target to actual
+  double max_hand_error = 0.15;  ///< m, hand target to actual (press / K of it expected)
   double max_joint_speed = 2.5;  ///< rad/s, any arm joint
   double max_hand_speed = 0.6;   ///< m/s, the palm centre
   // losing the partner: the hand near its full forward offset (the push estimated from the
-  // offset below lost_push) for lost_seconds
+  // offset below lost_push) for lost_seconds. lost_push and weak_push are for the press
+  // K x offset; they scale with the press the target is set for.
   bool lost_detection = true;
   double lost_push = 1.0;  ///< N
   /// N: where the push last fell below this is where the game was: a lost partner's hand is

@@ -71,6 +71,11 @@ class Learner {
   /// prototype spans the gap. Memory, the delay buffer, the arbiter and the clock are kept.
   void Restart();
 
+  /// Moves the trajectory so far by d (its samples, the tracker, the smoothing and delay
+  /// buffers), as if it had been observed there: a run the controller takes back. Memory and
+  /// the velocities are kept; a non-finite d changes nothing.
+  void Shift(const Vec3& d);
+
   /// True while the arbiter prefers extrapolation because memory has predicted worse.
   bool MemoryVetoed() const { return veto_; }
   /// Where the rollout starts: the tracker's filtered state, or the last raw samples.

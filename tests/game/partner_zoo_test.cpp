@@ -1,0 +1,248 @@
+// The partner zoo: a partner leads a loop for a few laps, then only follows; the robot must
+// carry that loop on, at its size and speed, however the follower presses (2 to 10 N), with
+// a stance (up to 60 N/m), a tremor or a late answer. Each follow phase is scored from 3 s
+// after the switch over whole laps: the hand's median distance to its own path over the last
+// two laps led at most 2 cm, its path speed 85-115% of that path's, contact at least 98%, no
+// loss, no freeze. Every loop is one the arm reaches comfortably (each joint keeps a margin
+// from its limits while the partner leads it). Seeds 1-3.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sticky/game/session.h"
+
+namespace sticky::game {
+namespace {
+
+const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
+
+// one loop the partner leads: a path of the scenario format
+struct Loop {
+  std::string path = "circle";
+  double radius = 0.10;
+  double period = 6.0;  // s a lap
+  int direction = 1;
+  Eigen::Vector3d centre{0.18, 0.28, 0.30};
+  double height = 0;    // torsion loop: its z amplitude
+  double radius_y = 0;  // ellipse: its half-height
+  double tilt = 0;      // rad, the plane turned about x
+  double lead = 36;     // s led before the partner follows
+};
+
+// how the partner follows
+struct Follower {
+  double press = 4.0;   // N
+  double stance = 0.0;  // N/m
+  double delay = 0.0;   // s
+  double tremor = -1;   // m, < 0: the session's own
+};
+
+struct Case {
+  const char* name;
+  std::vector<Loop> loops;  // each led, then followed
+  Follower follower;
+  double follow = 30;  // s of each follow phase
+};
+
+Loop Circle(double radius, double period, int direction = 1) {
+  Loop l;
+  l.radius = radius;
+  l.period = period;
+  l.direction = direction;
+  l.lead = 6 * period;
+  return l;
+}
+
+Loop At(Loop l, double x, double y, double z) {
+  l.centre = {x, y, z};
+  return l;
+}
+
+Loop Shaped(std::string path, double radius, double period, int direction, double extra = 0) {
+  Loop l = Circle(radius, period, direction);
+  l.path = std::move(path);
+  if (l.path == "torsion-loop") l.height = extra;
+  if (l.path == "ellipse") l.radius_y = extra;
+  return l;
+}
+
+Loop Tilted(Loop l, double tilt) {
+  l.tilt = tilt;
+  return l;
+}
+
+Follower Press(double press, double stance = 0, double delay = 0, double tremor = -1) {
+  return {press, stance, delay, tremor};
+}
+
+const std::vector<Case>& Zoo() {
+  static const std::vector<Case> zoo = {
+      // the flat circle the paper taught, any press
+      {"circle_4N", {Circle(0.10, 6)}, Press(4)},
+      {"circle_2N", {Circle(0.10, 6)}, Press(2)},
+      {"circle_10N", {Circle(0.10, 6)}, Press(10)},
+      // stances and late answers
+      {"circle_back_7N_stance40", {Circle(0.10, 6, -1)}, Press(7, 40)},
+      {"circle_3N_stance60", {Circle(0.10, 6)}, Press(3, 60)},
+      {"circle_6N_late200ms", {Circle(0.10, 6)}, Press(6, 0, 0.2)},
+      {"circle_tremor2mm_stance20", {Circle(0.10, 6)}, Press(4, 20, 0, 0.002)},
+      // other shapes, sizes, speeds, places
+      {"ellipse", {At(Shaped("ellipse", 0.12, 7, 1, 0.07), 0.20, 0.29, 0.30)}, Press(4)},
+      {"ellipse_back_9N", {At(Shaped("ellipse", 0.12, 7, -1, 0.07), 0.20, 0.29, 0.30)}, Press(9)},
+      {"figure_eight", {Shaped("figure-eight", 0.10, 8, 1)}, Press(4)},
+      {"figure_eight_wide_back",
+       {At(Shaped("figure-eight", 0.15, 10, -1), 0.22, 0.29, 0.30)},
+       Press(5)},
+      {"small_fast", {Circle(0.05, 4)}, Press(4)},
+      {"big_back", {At(Circle(0.15, 9, -1), 0.25, 0.30, 0.32)}, Press(4)},
+      {"off_centre", {At(Circle(0.08, 7), 0.24, 0.33, 0.28)}, Press(4)},
+      // loops with depth
+      {"torsion", {Shaped("torsion-loop", 0.10, 6, 1, 0.04)}, Press(4)},
+      {"torsion_back_2N_stance60", {Shaped("torsion-loop", 0.10, 6, -1, 0.04)}, Press(2, 60)},
+      {"tilted", {Tilted(At(Circle(0.09, 7), 0.20, 0.30, 0.30), 0.5)}, Press(4)},
+      {"tilted_back_late150ms",
+       {Tilted(At(Circle(0.09, 7, -1), 0.20, 0.30, 0.30), -0.5)},
+       Press(4, 0, 0.15)},
+      // a handover: the circle led and carried on, then a new loop led and carried on
+      {"handover",
+       {Circle(0.10, 6), At(Shaped("figure-eight", 0.12, 7, 1), 0.22, 0.29, 0.30)},
+       Press(4),
+       25},
+  };
+  return zoo;
+}
+
+std::string Toml(const Case& c, uint64_t seed, std::vector<double>* switches) {
+  std::ostringstream t;
+  t << "seconds = 86400\nseed = " << seed << "\n[partner]\npush = 4.0\n";
+  t << "stance_stiffness = " << c.follower.stance << "\ndelay = " << c.follower.delay << "\n";
+  if (c.follower.tremor >= 0) t << "tremor = " << c.follower.tremor << "\n";
+  double at = 0;
+  for (const Loop& l : c.loops) {
+    t << "[[segment]]\nat = " << at << "\nmode = \"lead\"\npath = \"" << l.path << "\"\n";
+    t << "radius = " << l.radius << "\nperiod = " << l.period << "\ndirection = " << l.direction;
+    t << "\ncenter = [" << l.centre.x() << ", " << l.centre.y() << ", " << l.centre.z() << "]\n";
+    if (l.path == "torsion-loop") t << "height = " << l.height << "\n";
+    if (l.path == "ellipse") t << "radius_y = " << l.radius_y << "\n";
+    if (l.tilt != 0) t << "tilt = " << l.tilt << "\n";
+    // a new loop after following grows in over a lap, as a person changes the game
+    if (at > 0) t << "blend = " << l.period << "\n";
+    at += l.lead;
+    switches->push_back(at);
+    t << "[[segment]]\nat = " << at << "\nmode = \"follow\"\npush = " << c.follower.press << "\n";
+    at += c.follow;
+  }
+  return t.str();
+}
+
+double PathSpeed(const std::vector<Eigen::Vector3d>& p) {
+  double len = 0;
+  for (size_t i = 1; i < p.size(); ++i) len += (p[i] - p[i - 1]).norm();
+  return len / (0.1 * static_cast<double>(p.size() - 1));
+}
+
+// a follow phase and the lead before it
+struct Phase {
+  double at = 0, end = 0, lap = 0;  // the switch, the phase's end, the loop's lap (s)
+  std::vector<Eigen::Vector3d> taught, followed;
+  int steps = 0, contact = 0, losses = 0, freezes = 0;
+  double margin = 1e9;  // rad: the arm joints' nearest approach to a limit while led
+};
+
+class PartnerZooTest : public ::testing::TestWithParam<std::tuple<int, int>> {
+ protected:
+  PartnerZooTest() : model_(sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  sim::RobotModel model_;
+};
+
+TEST_P(PartnerZooTest, TheRobotCarriesTheLoopLedBeforeOn) {
+  const Case& c = Zoo()[static_cast<size_t>(std::get<0>(GetParam()))];
+  const auto seed = static_cast<uint64_t>(std::get<1>(GetParam()));
+  std::vector<double> switches;
+  SessionConfig cfg;
+  cfg.scenario = scenarios::ParseScenario(Toml(c, seed, &switches), std::string(c.name) + ".toml");
+  cfg.seed = seed;
+  Session s(model_, cfg);
+  std::vector<Phase> phases;
+  for (size_t i = 0; i < c.loops.size(); ++i) {
+    Phase p;
+    p.at = switches[i];
+    p.lap = c.loops[i].period;
+    // whole laps from 3 s after the switch
+    p.end = p.at + 3 + std::floor((c.follow - 3) / p.lap) * p.lap;
+    phases.push_back(p);
+  }
+  const std::vector<int>& arm = s.Controller().ArmDofs();
+  const Eigen::VectorXd lo = model_.LowerLimits(), hi = model_.UpperLimits();
+  int losses = 0, freezes = 0;
+  const double end = switches.back() + c.follow;
+  while (s.Time() < end - 1e-9) {
+    s.Step();
+    const double t = s.Time();
+    const control::ControlStatus& st = s.Controller().Status();
+    for (size_t i = 0; i < phases.size(); ++i) {
+      Phase& p = phases[i];
+      const double lead_start = i == 0 ? 0.0 : phases[i - 1].at + c.follow;
+      if (t > lead_start + 2 * p.lap && t < p.at) {
+        const Eigen::VectorXd& q = s.World().JointPositions();
+        for (const int k : arm) p.margin = std::min({p.margin, q(k) - lo(k), hi(k) - q(k)});
+      }
+      if (t >= p.at && t < p.at + c.follow) {
+        p.losses += st.losses - losses;
+        p.freezes += st.freezes - freezes;
+      }
+      if (t >= p.at + 3 && t < p.end) {
+        ++p.steps;
+        p.contact += s.Contact().in_contact ? 1 : 0;
+        if (st.learned) p.followed.push_back(st.hand);
+      }
+      if (st.learned && t >= p.at - 2 * p.lap && t < p.at) p.taught.push_back(st.hand);
+    }
+    losses = st.losses;
+    freezes = st.freezes;
+  }
+  for (size_t i = 0; i < phases.size(); ++i) {
+    const Phase& p = phases[i];
+    SCOPED_TRACE(std::string(c.name) + ", follow phase " + std::to_string(i + 1));
+    ASSERT_GT(p.taught.size(), 10u);
+    ASSERT_GT(p.followed.size(), 10u) << "the robot stopped leading (lost or frozen)";
+    std::vector<double> d;
+    for (const Eigen::Vector3d& h : p.followed) {
+      double best = 1e9;
+      for (const Eigen::Vector3d& q : p.taught) best = std::min(best, (h - q).norm());
+      d.push_back(best);
+    }
+    std::sort(d.begin(), d.end());
+    const double median = d[d.size() / 2];
+    const double speed = PathSpeed(p.followed) / PathSpeed(p.taught);
+    const double contact = static_cast<double>(p.contact) / p.steps;
+    std::printf(
+        "%s seed %d phase %zu: median %.2f cm, speed %.0f%%, contact %.4f, margin %.2f rad\n",
+        c.name, static_cast<int>(seed), i + 1, 100 * median, 100 * speed, contact, p.margin);
+    EXPECT_GT(p.margin, 0.05) << "a loop the arm does not reach comfortably";
+    EXPECT_LE(median, 0.02);
+    EXPECT_GE(speed, 0.85);
+    EXPECT_LE(speed, 1.15);
+    EXPECT_GE(contact, 0.98);
+    EXPECT_EQ(p.losses, 0);
+    EXPECT_EQ(p.freezes, 0);
+  }
+}
+
+std::string Name(const ::testing::TestParamInfo<std::tuple<int, int>>& info) {
+  return std::string(Zoo()[static_cast<size_t>(std::get<0>(info.param))].name) + "_seed" +
+         std::to_string(std::get<1>(info.param));
+}
+
+INSTANTIATE_TEST_SUITE_P(Zoo, PartnerZooTest,
+                         ::testing::Combine(::testing::Range(0, static_cast<int>(Zoo().size())),
+                                            ::testing::Values(1, 2, 3)),
+                         Name);
+
+}  // namespace
+}  // namespace sticky::game
