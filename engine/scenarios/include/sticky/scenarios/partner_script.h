@@ -10,10 +10,15 @@
 //         sideways its own velocity; a hand farther off is brought to the palm); push' = push +
 //         stance_stiffness * (how far the palm has come toward the partner, along n, from the
 //         palm's mean over the last 6 s of leading, low-passed over 3 s so that a drift is
-//         answered, not the loop's own motion), within [0, 3 push + 5 N].
+//         answered, not the loop's own motion), within [0, 3 push + 5 N]. What it feels of
+//         the palm (place, normal, velocity) is Scenario::delay seconds old; its own hand, now.
 // away    p_T = palm0 + n0 (r + away_distance), v_T = 0 (palm0, n0: at the segment's start).
 // shove   p_T = palm0 - n0 (shove_distance - r) for shove_seconds (about k shove_distance N),
 //         then following, the release smoothed over 0.2 s.
+//
+// A lead segment after another mode starts its path at the point nearest the palm (a phase
+// shift kept by the lead segments after it), as a person taking the lead starts from where the
+// hands are.
 //
 // The phase (laps) is one closed-form function of time, the integral of a rate that each lead
 // segment ramps (smoothstep, over its blend) from the rate before to direction * speed /

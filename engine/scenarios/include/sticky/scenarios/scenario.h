@@ -137,10 +137,7 @@ struct Scenario {
   double recenter_gain = 0.5;  ///< how strongly the hand keeps to the palm's middle (0..1)
   /// N/m: following, the partner pushes harder by this much per metre the robot's palm comes
   /// nearer than where the game was (the palm's mean over the last lap led): a person keeping
-  /// its arm at a comfortable reach. 0 (the default): a steady light press. The robot's depth
-  /// filter keeps the pair in place whatever the press (measured at 4 and 6 N); against a
-  /// stance of 20 N/m or more the loop the robot leads grows until a safety limit trips
-  /// (measured: README, "Not met").
+  /// its arm at a comfortable reach. 0 (the default): a steady light press.
   double stance_stiffness = 0.0;
   /// s: following, the partner answers what it feels of the palm (where it is, which way it
   /// faces, how it moves) this late: a person's reaction time. Its own hand it knows at once.
