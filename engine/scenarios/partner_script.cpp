@@ -251,22 +251,26 @@ Eigen::Vector3d PartnerScript::PathAt(int segment, double t, double u) const {
 // where it is. A target fixed to the palm would pull the hand toward the palm's centre; with
 // the friction sticking, that pull drags the palm along, the target with it: a runaway
 // (measured). v_T: sideways the hand's own velocity, along the normal the palm's. A hand
-// farther than kBeside off (coming back from away) is brought to the palm.
+// felt farther than kBeside off (coming back from away) is brought to the palm. The touch is
+// felt late as a whole (the palm against the hand as they were): the late palm against the
+// hand now would read a steady lag as an offset and drag the palm back
+// (PartnerScript.ALateFollowerYieldsSidewaysAndPressesLate).
 PartnerScript::Target PartnerScript::Follow(int k, const PartnerSense& now) const {
-  // the palm as felt (late by the delay), the partner's own hand as it is
-  PartnerSense s = felt_;
-  s.hand_W = now.hand_W;
-  s.hand_v_W = now.hand_v_W;
-  const Eigen::Vector3d n = s.normal_W.normalized();
+  const PartnerSense& felt = felt_;
+  const Eigen::Vector3d n = felt.normal_W.normalized();
   const double push = Push(k);
   const double push_f =
       std::clamp(push + scenario_.stance_stiffness * nearer_, 0.0, 3.0 * push + 5.0);
-  const Eigen::Vector3d off = s.hand_W - s.palm_W;
-  const Eigen::Vector3d side = ClampSideways(off, n, kBeside);
-  const bool beside = (off - n * n.dot(off)).norm() <= kBeside;
-  const Eigen::Vector3d& v = beside ? s.hand_v_W : s.palm_v_W;
-  return {s.palm_W + side + n * (radius_ - push_f / stiffness_),
-          v - n * n.dot(v) + n * n.dot(s.palm_v_W), s.palm_W};
+  const Eigen::Vector3d off = felt.hand_W - felt.palm_W;
+  const Eigen::Vector3d off_side = off - n * n.dot(off);
+  const Eigen::Vector3d back = off_side - ClampSideways(off, n, kBeside);
+  const bool beside = off_side.norm() <= kBeside;
+  // sideways the hand where it is now less what it is felt off by; along the normal the palm
+  const Eigen::Vector3d hand_side = now.hand_W - n * n.dot(now.hand_W);
+  const Eigen::Vector3d p =
+      hand_side - back + n * (n.dot(felt.palm_W) + radius_ - push_f / stiffness_);
+  const Eigen::Vector3d& v = beside ? now.hand_v_W : felt.palm_v_W;
+  return {p, v - n * n.dot(v) + n * n.dot(felt.palm_v_W), felt.palm_W};
 }
 
 PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eigen::Vector3d& n,

@@ -135,15 +135,18 @@ TEST(PartnerScript, EllipseAndTilt) {
   for (double t = 10; t < 14; t += 0.1) EXPECT_NEAR((ps.PathPoint(1, t) - c).norm(), 0.1, 1e-12);
 }
 
-// a follower's reaction delay: it answers where the palm was `delay` seconds ago, while it
-// knows its own hand at once
-TEST(PartnerScript, ALateFollowerAnswersThePalmLate) {
-  for (const double delay : {0.0, 0.2}) {
+// a follower's reaction delay: along the normal it answers where the palm was `delay` seconds
+// ago; sideways it leaves its hand where it is, the touch being felt late as a whole (the
+// palm's lag behind the late touch, 3.1 cm at 0.5 s, more than the 2 cm a hand is left
+// beside, is no offset)
+TEST(PartnerScript, ALateFollowerYieldsSidewaysAndPressesLate) {
+  for (const double delay : {0.0, 0.2, 0.5}) {
     std::ostringstream text;
     text << "[partner]\ndelay = " << delay
          << "\n[[segment]]\nat = 0\nmode = \"follow\"\npush = 3\nblend = 0\n";
     PartnerScript ps(ParseScenario(text.str(), "late.toml"), kR, kK);
     std::vector<PartnerSense> senses;
+    double lag = 0;
     for (int i = 0; i < 2000; ++i) {
       PartnerSense sense = Wandering(i * kDt);
       senses.push_back(sense);
@@ -153,7 +156,11 @@ TEST(PartnerScript, ALateFollowerAnswersThePalmLate) {
       const PartnerSense& felt = senses[static_cast<size_t>(i - std::lround(delay / kDt))];
       const Eigen::Vector3d n = felt.normal_W.normalized();
       ASSERT_LE(std::abs((cmd.p_WT - felt.palm_W).dot(n) - (kR - 3.0 / kK)), 1e-12) << i;
+      const Eigen::Vector3d side = (cmd.p_WT - sense.hand_W) - n * n.dot(cmd.p_WT - sense.hand_W);
+      ASSERT_LE(side.norm(), 1e-12) << "delay " << delay << " step " << i;
+      lag = std::max(lag, (sense.palm_W - felt.palm_W).norm());
     }
+    EXPECT_NEAR(lag, 0.05 * 2 * kPi / 5.0 * delay, 0.002) << delay;
   }
 }
 
