@@ -26,6 +26,9 @@ constexpr double kSettledSpeed = 0.03;
 constexpr double kResumeSettle = 1.0;
 // s, the low-pass of the sideways tracking error that tells who leads
 constexpr double kLeadWindow = 0.5;
+// m/s: the robot's loop draws the palm back this fast (now, or within kLateWindow s, a late
+// follower's delay); s: the push is left unread so long
+constexpr double kDrawnBack = 0.01, kLateWindow = 0.3, kDrawnBackMax = 2.0;
 // s, the fast and the slow low-pass of the push: a press that changes shows between them
 constexpr double kPushFast = 0.2, kPushSlow = 3.0;
 
@@ -128,7 +131,8 @@ void Controller::Start(double t, const Eigen::Vector3d& hand) {
   has_next_ = false;
   cycle_ = 0;
   sum_.setZero();
-  unpushed_ = pushed_ = 0.0;
+  unpushed_ = pushed_ = unread_ = vn_late_ = 0.0;
+  drawn_back_ = false;
   // a new game: the press the offset sets, the partner leading
   press_ = params_.stiffness * params_.offset;
   lead_ = 1.0;
@@ -173,6 +177,14 @@ void Controller::EnterFreeze(double t, const FreezeEvent& e) {
 double Controller::Ramp(double t) const {
   if (status_.mode == Mode::kFrozen) return 0.0;
   return params_.offset_ramp > 0 ? Smoothstep((t - t_start_) / params_.offset_ramp) : 1.0;
+}
+
+// a late follower drags on the pair's motion along the normal like a damper: a stiffer spring
+// halves the hand's lag behind the loop at about the same force
+// (PartnerZooTest.TheRobotCarriesTheLoopLedBeforeOn/circle_late300ms_seed1)
+double Controller::NormalStiffness() const {
+  const double keep = depth_held_ ? 1.0 - lead_ : 0.0;
+  return params_.stiffness + keep * (params_.lead_stiffness - params_.stiffness);
 }
 
 double Controller::PressScale() const {
@@ -329,6 +341,10 @@ void Controller::EstimateContact(double t, const Suggestion& s) {
   const double side = (e - e.dot(f) * f).norm();
   side_error_ += std::min(dt_ / kLeadWindow, 1.0) * (side - side_error_);
   const double evidence = std::clamp(side_error_ / params_.lead_error - 1.0, 0.0, 1.0);
+  // the loop drawing the palm back, now or within a late follower's delay: its press lapses
+  const double vn = s.v.dot(f);
+  vn_late_ += std::min(dt_ / kLateWindow, 1.0) * (vn - vn_late_);
+  drawn_back_ = std::min(vn, vn_late_) < -kDrawnBack;
   const double tau = evidence > lead_ ? params_.lead_rise : params_.lead_fall;
   lead_ += std::min(dt_ / tau, 1.0) * (evidence - lead_);
   if (s.shifted) lead_ = 1.0;
@@ -382,12 +398,12 @@ void Controller::TakeBack() {
 void Controller::AimHand(const Suggestion& s, const sim::LinkFrames& X_WL) {
   (void)X_WL;
   const Eigen::Vector3d f = Forward();
-  Eigen::Vector3d target = s.p + Ramp(status_.t) * (press_ / params_.stiffness) * f;
+  Eigen::Vector3d target = s.p + Ramp(status_.t) * (press_ / NormalStiffness()) * f;
   const Eigen::Vector3d reach = target - shoulder_;
   beyond_ = reach.norm() > params_.max_reach;
   if (beyond_) target = shoulder_ + reach * (params_.max_reach / reach.norm());
   status_.target = target;
-  status_.push = params_.stiffness * (target - x_).dot(f);
+  status_.push = NormalStiffness() * (target - x_).dot(f);
 }
 
 void Controller::WatchPartner(double t, const Suggestion& s) {
@@ -404,7 +420,13 @@ void Controller::WatchPartner(double t, const Suggestion& s) {
     // nobody pushes back: the hand near its full offset for lost_seconds; or the knots have
     // run out of reach (the push estimated there is the arm's shortfall, not a partner's)
     const bool unpushed = status_.push < params_.lost_push * PressScale() || beyond_;
-    unpushed_ = unpushed ? unpushed_ + dt_ : 0.0;
+    // a late follower's press lapses while the robot's loop draws the palm back: the push is
+    // not read there, for at most kDrawnBackMax
+    // (PartnerZooTest.AFollowerWhoLetsGoWhileTheRobotLeadsIsNotChased)
+    const bool drawn_back = depth_held_ && lead_ < 0.5 && drawn_back_;
+    unread_ = unpushed && drawn_back ? unread_ + dt_ : 0.0;
+    const bool read = !drawn_back || unread_ > kDrawnBackMax;
+    unpushed_ = unpushed ? unpushed_ + (read ? dt_ : 0.0) : 0.0;
     if (unpushed_ >= params_.lost_seconds) LoseTrack(t, s);
   } else if (status_.mode == Mode::kLost) {
     // the push must come back once the hand has settled where it holds (while it glides
@@ -430,9 +452,11 @@ void Controller::LoseTrack(double t, const Suggestion& s) {
   const Eigen::Vector3d f = Forward();
   status_.mode = Mode::kLost;
   ++status_.losses;
-  // where the game was, kept within reach with the offset
+  // where the game was, kept within reach with the offset: where the push weakened (the hand
+  // has run forward since); where the loop has got while the robot led it with the depth
+  // kept (the hand ran nowhere, and a loss told late is far along the loop)
   const double offset = press_ / params_.stiffness;
-  hold_ = weak_ ? weak_from_ : s.p;
+  hold_ = weak_ && !depth_held_ ? weak_from_ : s.p;
   const Eigen::Vector3d r = hold_ + offset * f - shoulder_;
   if (r.norm() > params_.max_reach)
     hold_ = shoulder_ + r * (params_.max_reach / r.norm()) - offset * f;
@@ -524,7 +548,10 @@ void Controller::HandTorques(const sim::LinkFrames& X_WL, const Suggestion& s) {
   } else {
     integral_.setZero();
   }
-  const Eigen::Vector3d F = params_.stiffness * (status_.target - x_) +
+  // the spring, stiffer along the normal while the robot leads with the depth kept
+  const Eigen::Vector3d e = status_.target - x_;
+  const double k_n = NormalStiffness() - params_.stiffness;
+  const Eigen::Vector3d F = params_.stiffness * e + k_n * e.dot(f) * f +
                             params_.damping * (s.v - v_) +
                             (1.0 - lead_) * params_.integral_gain * integral_;
   tau_ += J_.topRows<3>().transpose() * F;

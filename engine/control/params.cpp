@@ -68,6 +68,8 @@ const std::vector<Field>& Fields() {
       {"own_share", "real", 0, 1, false,
        "while the robot leads, the share of its suggestion in what the learner sees sideways",
        &P::own_share},
+      {"lead_stiffness", "real", 1, 2000, false,
+       "N/m along the normal while the robot leads with the depth kept", &P::lead_stiffness},
 
       {"chase_outward", "bool", 0, 1, false,
        "outward displacements translate the knots too (the paper; chases a lost partner)", nullptr,

@@ -90,6 +90,7 @@ const std::vector<Case>& Zoo() {
       {"circle_back_7N_stance40", {Circle(0.10, 6, -1)}, Press(7, 40)},
       {"circle_3N_stance60", {Circle(0.10, 6)}, Press(3, 60)},
       {"circle_6N_late200ms", {Circle(0.10, 6)}, Press(6, 0, 0.2)},
+      {"circle_late300ms", {Circle(0.10, 6)}, Press(4, 0, 0.3)},
       {"circle_tremor2mm_stance20", {Circle(0.10, 6)}, Press(4, 20, 0, 0.002)},
       // other shapes, sizes, speeds, places
       {"ellipse", {At(Shaped("ellipse", 0.12, 7, 1, 0.07), 0.20, 0.29, 0.30)}, Press(4)},
@@ -100,6 +101,7 @@ const std::vector<Case>& Zoo() {
        Press(5)},
       {"small_fast", {Circle(0.05, 4)}, Press(4)},
       {"big_back", {At(Circle(0.15, 9, -1), 0.25, 0.30, 0.32)}, Press(4)},
+      {"big_slow", {At(Circle(0.15, 10), 0.25, 0.30, 0.32)}, Press(4)},
       {"off_centre", {At(Circle(0.08, 7), 0.24, 0.33, 0.28)}, Press(4)},
       // loops with depth
       {"torsion", {Shaped("torsion-loop", 0.10, 6, 1, 0.04)}, Press(4)},
@@ -231,6 +233,58 @@ TEST_P(PartnerZooTest, TheRobotCarriesTheLoopLedBeforeOn) {
     EXPECT_GE(contact, 0.98);
     EXPECT_EQ(p.losses, 0);
     EXPECT_EQ(p.freezes, 0);
+  }
+}
+
+// a follower who lets go while the robot leads is not chased: the robot stops within the
+// rest of the half lap its loop draws the palm back in (a late follower's press lapses
+// there, so the push is not read) and a quarter second, its hand no farther forward of the
+// suggestion than the press it was set for over the stiffness along the normal, and 1 cm
+TEST_F(PartnerZooTest, AFollowerWhoLetsGoWhileTheRobotLeadsIsNotChased) {
+  for (const double delay : {0.0, 0.3}) {
+    std::ostringstream t;
+    t << "seconds = 60\nseed = 1\n[partner]\npush = 4.0\ndelay = " << delay << "\n";
+    t << "[[segment]]\nat = 0\nmode = \"lead\"\npath = \"circle\"\nradius = 0.10\nperiod = 6\n";
+    t << "center = [0.18, 0.28, 0.30]\n";
+    t << "[[segment]]\nat = 36\nmode = \"follow\"\npush = 4\n";
+    t << "[[segment]]\nat = 50\nmode = \"away\"\naway_distance = 0.25\n";
+    SessionConfig cfg;
+    cfg.scenario = scenarios::ParseScenario(t.str(), "let_go_led.toml");
+    cfg.seed = 1;
+    Session s(model_, cfg);
+    double lost_at = -1, forward = 0, allowed = 0;
+    Eigen::Vector3d at_loss = Eigen::Vector3d::Zero();
+    while (s.Time() < 56.0 - 1e-9) {
+      s.Step();
+      const control::ControlStatus& st = s.Controller().Status();
+      if (s.Time() < 50.0) {
+        ASSERT_EQ(st.losses, 0) << "delay " << delay << ": lost before letting go";
+        // the press over the normal stiffness the hand is set for, once the robot leads
+        allowed = (st.target - st.suggested).dot(s.Controller().Forward());
+        continue;
+      }
+      if (st.mode == control::Mode::kLost) {
+        lost_at = s.Time();
+        at_loss = st.hand;
+        break;
+      }
+      forward = std::max(forward, (st.hand - st.suggested).dot(s.Controller().Forward()));
+    }
+    std::printf("delay %.1f s: lost %.2f s after letting go, hand %.1f cm forward (set %.1f)\n",
+                delay, lost_at - 50.0, 100 * forward, 100 * allowed);
+    ASSERT_GT(lost_at, 50.0) << "delay " << delay;
+    EXPECT_LT(lost_at, 50.0 + 3.0 + 0.25 + 0.1) << "delay " << delay;
+    EXPECT_LT(forward, allowed + 0.01) << "delay " << delay;
+    // a loss told late holds where the loop has got, not where the push weakened far back
+    // along it: no yank back there, no freeze
+    double moved = 0;
+    while (s.Time() < lost_at + 2.0) {
+      s.Step();
+      moved = std::max(moved, (s.Controller().Status().hand - at_loss).norm());
+    }
+    std::printf("  then held within %.1f cm of the hand at the loss\n", 100 * moved);
+    EXPECT_EQ(s.Controller().Status().freezes, 0) << "delay " << delay;
+    EXPECT_LT(moved, allowed + 0.02) << "delay " << delay;
   }
 }
 

@@ -21,7 +21,6 @@
 // where the partner's face is; the partner's force is estimated from the position offset.
 #pragma once
 
-#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -159,6 +158,7 @@ class Controller {
   void EnterFreeze(double t, const FreezeEvent& e);
   double Ramp(double t) const;
   double PressScale() const;
+  double NormalStiffness() const;
   void TakeBack();
 
   const sim::RobotModel& model_;
@@ -182,8 +182,10 @@ class Controller {
   bool has_next_ = false;  // next_: the learner's one-step prediction of its next sample
   Eigen::Vector3d next_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();  // where a lost or frozen hand holds
-  bool hold_posture_pending_ = false;     // frozen: take the posture of the next cycle as q_hold_
-  double unpushed_ = 0.0, pushed_ = 0.0;  // lost detection timers
+  bool hold_posture_pending_ = false;  // frozen: take the posture of the next cycle as q_hold_
+  double unpushed_ = 0.0, pushed_ = 0.0, unread_ = 0.0;  // lost detection timers
+  double vn_late_ = 0.0;      // the suggestion's speed along the normal, low-passed (m/s)
+  bool drawn_back_ = false;   // the loop draws the palm back (a late follower's press lapses)
   bool has_settled_ = false;  // lost: the hand has come to rest where it holds, at settled_at_
   Eigen::Vector3d settled_at_ = Eigen::Vector3d::Zero();
   bool weak_ = false;  // the push has been weak since the suggestion was weak_from_

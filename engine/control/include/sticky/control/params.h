@@ -77,6 +77,10 @@ struct ControlParams {
   /// learner sees sideways: the hand's lag behind a loop it leads is not the partner's
   /// intention (1: the suggestion alone, the paper's Fig. 5).
   double own_share = 0.3;
+  /// N/m along the palm's normal while the robot leads with the depth kept: a follower who
+  /// answers late drags on the pair's motion along the normal like a damper, which a soft
+  /// spring yields to
+  double lead_stiffness = 200.0;
 
   /// Outward displacements (the hand moving away from the robot, as it does when nobody
   /// pushes it back) translate the knots too: the paper's scheme, which chases a partner that
