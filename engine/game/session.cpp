@@ -196,10 +196,11 @@ scenarios::PartnerCommand Session::UserCommand(const scenarios::PartnerSense& se
   if (!user_started_) {
     // from the centre the last command held the hand at
     user_filtered_ = command_.p_WT + n * (push / k);
+    user_v_.setZero();
     user_started_ = true;
   }
   const Eigen::Vector3d before = user_filtered_;
-  user_filtered_ += std::min(dt / kUserTau, 1.0) * (user_point_ - user_filtered_);
+  TrackUserPoint(dt);
   // a person keeps its hand on the middle of the palm: the scripted lead's recentring, its
   // gain and its slow integral, so that the user's partner presses as the script's does
   const Eigen::Vector3d d = sense.palm_W - sense.hand_W;
@@ -213,6 +214,25 @@ scenarios::PartnerCommand Session::UserCommand(const scenarios::PartnerSense& se
   c.segment = -1;
   c.path_point = user_filtered_ - n * config_.partner.radius;
   return c;
+}
+
+void Session::TrackUserPoint(double dt) {
+  if (!(dt > 0)) return;
+  // toward the user's point over kUserTau, no faster than kUserMaxSpeed, and slowing in time
+  // to stop there at kUserMaxAccel; the velocity changes by kUserMaxAccel at most
+  const Eigen::Vector3d gap = user_point_ - user_filtered_;
+  const double dist = gap.norm();
+  Eigen::Vector3d want = Eigen::Vector3d::Zero();
+  if (dist > 0) {
+    const double speed = std::min(
+        {dist / std::max(kUserTau, dt), kUserMaxSpeed, std::sqrt(2.0 * kUserMaxAccel * dist)});
+    want = gap * (speed / dist);
+  }
+  Eigen::Vector3d dv = want - user_v_;
+  const double max_dv = kUserMaxAccel * dt;
+  if (dv.norm() > max_dv) dv *= max_dv / dv.norm();
+  user_v_ += dv;
+  user_filtered_ += user_v_ * dt;
 }
 
 void Session::UserLead(const Eigen::Vector3d& centre_W) {

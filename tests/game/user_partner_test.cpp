@@ -99,6 +99,50 @@ TEST_F(UserPartnerTest, AUserWhoLeadsMovesTheRobotsHandThroughTheContact) {
   EXPECT_LT((s.UserFiltered() - (centre0 + move)).norm(), 1e-3);
 }
 
+// a jerk of the mouse is a fast lead, not a teleport: the point the hand's target follows goes
+// no faster than kUserMaxSpeed, changes its velocity by kUserMaxAccel at most, and stops where
+// the pointer is without overshooting it; the robot goes along without freezing
+TEST_F(UserPartnerTest, AYankOfTheMouseIsAFastLeadNotATeleport) {
+  Session s(model_, Config("circle"));
+  RunUntil(s, 3.0);
+  const Eigen::Vector3d centre0 = s.Hand().Position();
+  // 12 cm in one frame, held there
+  const Eigen::Vector3d goal = centre0 + Eigen::Vector3d(-0.10, -0.06, 0.02);
+  constexpr double kDt = 0.002;
+  Eigen::Vector3d last = centre0, last_v = Eigen::Vector3d::Zero();
+  double vmax = 0, amax = 0, beyond = 0;
+  int steps = 0;
+  bool frozen = false;
+  const double t0 = s.Time();
+  while (s.Time() < t0 + 2.0 - 1e-9) {
+    s.UserLead(goal);
+    s.Step();
+    const Eigen::Vector3d p = s.UserFiltered();
+    // the first step starts at the centre the script's command held, at rest
+    if (++steps == 1) {
+      EXPECT_LT((p - centre0).norm(), 0.01);
+    }
+    if (steps >= 2) {
+      const Eigen::Vector3d v = (p - last) / kDt;
+      vmax = std::max(vmax, v.norm());
+      if (steps >= 3) amax = std::max(amax, (v - last_v).norm() / kDt);
+      last_v = v;
+    }
+    last = p;
+    beyond = std::max(beyond,
+                      (p - centre0).dot((goal - centre0).normalized()) - (goal - centre0).norm());
+    frozen = frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+  }
+  std::printf("a 12 cm yank: the hand's point at most %.2f m/s, %.2f m/s^2, %.1f mm beyond\n", vmax,
+              amax, 1e3 * beyond);
+  EXPECT_LE(vmax, Session::kUserMaxSpeed + 1e-6);
+  EXPECT_GE(vmax, 0.9 * Session::kUserMaxSpeed);  // it does lead fast
+  EXPECT_LE(amax, Session::kUserMaxAccel + 1e-3);
+  EXPECT_LT(beyond, 0.001);
+  EXPECT_LT((s.UserFiltered() - goal).norm(), 1e-3);
+  EXPECT_FALSE(frozen);
+}
+
 // the angle the palm has gone round a centre (laps, unwrapped) until t_end
 double LapsUntil(Session& s, double t_end, const Eigen::Vector3d& centre) {
   double laps = 0, last = std::nan("");

@@ -118,10 +118,11 @@ class Session {
   /// The user leads: the partner's hand is pulled toward `centre_W` (where the user wants the
   /// sphere's centre), pressing with the partner's push along the palm normal and keeping to
   /// the palm's middle as a scripted lead does: p_T = centre - n push / k + recentring. The pointer
-  /// moves once a frame, the steps every 2 ms: the point the target follows is `centre_W`
-  /// low-passed over kUserTau (its velocity that point's). From the script or from following, the
-  /// low-pass starts at the centre the command held, so the hand does not jump. A non-finite point
-  /// is ignored.
+  /// moves once a frame, the steps every 2 ms: the point the target follows tracks `centre_W`
+  /// over kUserTau, at most kUserMaxSpeed fast and kUserMaxAccel quick, as a person's hand
+  /// does (a jerk of the mouse is a fast lead, not a teleport; its velocity is that point's).
+  /// From the script or from following, it starts at the centre the command held, at rest, so
+  /// the hand does not jump. A non-finite point is ignored.
   void UserLead(const Eigen::Vector3d& centre_W);
   /// The user lets go: the partner follows the robot (pressing lightly along the normal,
   /// yielding sideways) exactly as a scripted follow segment does, blended in over
@@ -152,8 +153,10 @@ class Session {
   /// The scenario's own time (s): the game's time when its speed was always 1.
   double ScenarioTime() const;
 
-  static constexpr double kUserTau = 0.05;   ///< s, the user point's low-pass
-  static constexpr double kUserBlend = 0.5;  ///< s, the handover to following or to the script
+  static constexpr double kUserTau = 0.05;      ///< s, the user point's tracking
+  static constexpr double kUserMaxSpeed = 0.4;  ///< m/s, the user's hand at most
+  static constexpr double kUserMaxAccel = 2.0;  ///< m/s^2, the user's hand at most
+  static constexpr double kUserBlend = 0.5;     ///< s, the handover to following or to the script
   static constexpr double kMaxScenarioSpeed = 4.0;
   /// m/s: the handover to the script crosses the gap to where its path has got no faster
   /// (about a taught circle's own speed)
@@ -166,6 +169,7 @@ class Session {
 
  private:
   scenarios::PartnerCommand UserCommand(const scenarios::PartnerSense& sense, double dt);
+  void TrackUserPoint(double dt);
 
   const sim::RobotModel& model_;
   SessionConfig config_;
@@ -173,12 +177,13 @@ class Session {
   std::unique_ptr<sim::PartnerHand> hand_;
   std::unique_ptr<scenarios::PartnerScript> script_;
   // the user's partner: following through a one-segment follow script of its own, started at
-  // follow_t0_; leading toward the low-passed point; the handover back to the script
+  // follow_t0_; leading toward the tracked point; the handover back to the script
   std::unique_ptr<scenarios::PartnerScript> user_follow_;
   PartnerDriver driver_ = PartnerDriver::kScript;
   bool user_lead_ = false, user_started_ = false;
   double follow_t0_ = 0;
   Eigen::Vector3d user_point_ = Eigen::Vector3d::Zero(), user_filtered_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d user_v_ = Eigen::Vector3d::Zero();  // the tracked point's velocity
   Eigen::Vector3d user_recentre_ = Eigen::Vector3d::Zero();
   double handover_t0_ = -1;  // < 0: none
   double handover_seconds_ = kUserBlend;
