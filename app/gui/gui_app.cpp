@@ -127,8 +127,8 @@ void AddUserMarks(const game::Session& session, const HandGrab& grab, scene::Sce
   pull.on_top = true;
   frame->lines.push_back(pull);
   if (!grab.Active()) return;
-  // the plane faces the robot (its forward): a 6 cm square on it
-  const Eigen::Vector3f n = session.Config().control.Forward().cast<float>().normalized();
+  // the plane faces the eye: a 6 cm square on it
+  const Eigen::Vector3f n = grab.Normal().cast<float>().normalized();
   Eigen::Vector3f u = n.cross(Eigen::Vector3f::UnitY());
   if (u.norm() < 1e-3f) u = n.cross(Eigen::Vector3f::UnitX());
   u.normalize();
@@ -377,7 +377,8 @@ int RunGui(const GuiOptions& opt) {
           ray && !io.WantCaptureMouse &&
           HandGrab::Hit(o, d, session->Hand().Position(), session->Hand().Params().radius) >= 0;
       if (over_hand && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !io.KeyShift &&
-          grab.Begin(o, d, session->Hand().Position(), session->Config().control.Forward()))
+          grab.Begin(o, d, session->Hand().Position(),
+                     camera.Camera().Eye() - session->Hand().Position()))
         session->UserLead(session->Hand().Position());
       if (grab.Active()) {
         if (!io.MouseDown[0]) {

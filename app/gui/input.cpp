@@ -74,8 +74,8 @@ std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_
 
 std::string BindingsHelp() {
   return "left drag on the partner's hand   take it: the hand follows the pointer on a\n"
-         "             plane facing the robot; release: the partner follows\n"
-         "Ctrl + wheel (holding the hand)  the plane nearer the robot / farther\n"
+         "             plane facing you; release: the partner follows\n"
+         "Ctrl + wheel (holding the hand)  the plane into the scene / back\n"
          "L            the mouse's partner leads (held still) / follows\n"
          "P            the scenario plays the partner again\n"
          "Space        pause / resume\n"
@@ -149,9 +149,9 @@ bool OnPlane(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Ve
 }  // namespace
 
 bool HandGrab::Begin(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                     const Eigen::Vector3d& centre, const Eigen::Vector3d& toward_partner) {
-  if (!centre.allFinite() || !(toward_partner.norm() > 0)) return false;
-  const Eigen::Vector3d n = toward_partner.normalized();
+                     const Eigen::Vector3d& centre, const Eigen::Vector3d& facing) {
+  if (!centre.allFinite() || !facing.allFinite() || !(facing.norm() > 0)) return false;
+  const Eigen::Vector3d n = facing.normalized();
   Eigen::Vector3d hit;
   if (!OnPlane(o, d, centre, n, &hit)) return false;
   active_ = true;

@@ -41,9 +41,9 @@ std::string BindingsHelp();
 const std::vector<int>& BoundKeys();
 
 /// The partner's hand taken with the mouse: a press on the hand grabs it; while held, the hand's
-/// centre goes where the pointer's ray meets a plane through the hand facing the robot (the
+/// centre goes where the pointer's ray meets a plane through the hand facing the camera (the
 /// grab's offset kept, so the hand does not jump to the pointer); Ctrl + wheel moves that
-/// plane nearer the robot or farther. No window, no GL: rays in, points out.
+/// plane into the scene or back. No window, no GL: rays in, points out.
 class HandGrab {
  public:
   /// m: the hand is picked within this much of its sphere
@@ -58,19 +58,24 @@ class HandGrab {
   /// a negative number when it misses.
   static double Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                     const Eigen::Vector3d& centre, double radius);
-  /// Takes the hand: the plane through `centre` with the unit normal `toward_partner` (the
-  /// robot's forward). False (and nothing taken) when the ray runs along the plane.
+  /// Takes the hand: the plane through `centre` with the normal `facing`, toward the camera's
+  /// eye in the window, so the plane is the screen's in every view (the palm's plane is seen
+  /// edge-on from the side and threw the hand 0.36 m for 41 px, measured). False (and nothing
+  /// taken) when the ray runs along the plane.
   bool Begin(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& centre,
-             const Eigen::Vector3d& toward_partner);
+             const Eigen::Vector3d& facing);
   /// Where the hand's centre goes for the pointer's ray now; false (keep the last) when the
   /// ray runs along the plane or away from it, or nothing is held.
   bool Target(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Eigen::Vector3d* centre) const;
-  /// Wheel clicks with the modifier: + pushes the plane toward the robot, - draws it back.
+  /// Wheel clicks with the modifier: + moves the plane away from the eye (into the scene),
+  /// - toward it.
   void Nudge(double clicks);
   void End() { active_ = false; }
   bool Active() const { return active_; }
-  /// m: how far the plane has been moved toward the robot since the grab.
+  /// m: how far the plane has been moved into the scene since the grab.
   double Depth() const { return depth_; }
+  /// The plane's unit normal (toward the eye when it was taken).
+  const Eigen::Vector3d& Normal() const { return normal_; }
 
  private:
   bool active_ = false;

@@ -150,8 +150,8 @@ void PartnerPanel(game::Session& session, const HandGrab& grab, PanelState& stat
   else
     ImGui::Text("the mouse's partner %s", session.UserLeading() ? "leads" : "follows the robot");
   if (grab.Active())
-    ImGui::TextColored(ImVec4(0.4f, 0.8f, 1.0f, 1), "holding the hand: plane %+.0f mm to the robot",
-                       1000.0 * grab.Depth());
+    ImGui::TextColored(ImVec4(0.4f, 0.8f, 1.0f, 1),
+                       "holding the hand: plane %+.0f mm into the scene", 1000.0 * grab.Depth());
   else
     ImGui::TextDisabled("drag the partner's hand to lead (L: lead/follow)");
 

@@ -112,7 +112,7 @@ TEST(HandGrab, PicksTheHandWithinItsMargin) {
   EXPECT_LT(HandGrab::Hit(o, -d, c, 0.04), 0.0);
 }
 
-TEST(HandGrab, TheHandFollowsThePointerOnAPlaneFacingTheRobot) {
+TEST(HandGrab, TheHandFollowsThePointerOnItsPlane) {
   const Eigen::Vector3d c(0.2, 0.3, 0.35), eye(0.6, 0.5, 1.4), forward = Eigen::Vector3d::UnitZ();
   HandGrab g;
   EXPECT_FALSE(g.Active());
@@ -128,7 +128,7 @@ TEST(HandGrab, TheHandFollowsThePointerOnAPlaneFacingTheRobot) {
   RayTo(eye, c + Eigen::Vector3d(0.12, 0.01, 0), &o, &d);
   ASSERT_TRUE(g.Target(o, d, &out));
   EXPECT_LT((out - (c + Eigen::Vector3d(0.10, 0, 0))).norm(), 1e-9);
-  // two clicks nearer the robot: the plane (and the hand) 2 cm back along -forward
+  // two clicks into the scene: the plane (and the hand) 2 cm back along -normal
   g.Nudge(2);
   EXPECT_NEAR(g.Depth(), 0.02, 1e-12);
   ASSERT_TRUE(g.Target(o, d, &out));
@@ -152,6 +152,42 @@ TEST(HandGrab, TheHandFollowsThePointerOnAPlaneFacingTheRobot) {
   // a ray along the plane takes nothing
   EXPECT_FALSE(g.Begin(Eigen::Vector3d(0, 0, 0.35), Eigen::Vector3d(1, 0, 0), c, forward));
   EXPECT_FALSE(g.Active());
+}
+
+// in every preset and an orbit, the plane faces the eye: the hand stays under the pointer
+// (its grab offset kept) and a 41 px drag moves it what 41 px span at its depth (about 7 cm
+// at the presets' 1.6 m), not 0.36 m as the palm's plane seen edge-on did
+TEST(HandGrab, InEveryViewTheHandStaysUnderThePointer) {
+  using sticky::scene::Camera;
+  const Eigen::Vector3d c(0.18, 0.28, 0.34);
+  const int w = 1280, h = 720;
+  std::vector<Camera> views;
+  for (const ViewPreset v :
+       {ViewPreset::kFront, ViewPreset::kSide, ViewPreset::kTop, ViewPreset::kThreeQuarter})
+    views.push_back(Camera::Preset(v));
+  views.push_back(Camera::Preset(ViewPreset::kThreeQuarter));
+  views.back().Orbit(0.9, 0.4);
+  for (const Camera& cam : views) {
+    Eigen::Vector3d px;
+    ASSERT_TRUE(cam.Project(c, w, h, &px));
+    Eigen::Vector3d o, d, out;
+    // taken 6 px off its centre
+    ASSERT_TRUE(cam.Ray(px.x() + 6, px.y() - 4, w, h, &o, &d));
+    HandGrab g;
+    ASSERT_TRUE(g.Begin(o, d, c, cam.Eye() - c));
+    double most = 0;
+    for (const auto& [dx, dy] : {std::pair{41.0, 0.0}, {0.0, 41.0}, {-29.0, 29.0}}) {
+      ASSERT_TRUE(cam.Ray(px.x() + 6 + dx, px.y() - 4 + dy, w, h, &o, &d));
+      ASSERT_TRUE(g.Target(o, d, &out));
+      Eigen::Vector3d q;
+      ASSERT_TRUE(cam.Project(out, w, h, &q));
+      EXPECT_NEAR(q.x(), px.x() + dx, 0.5);
+      EXPECT_NEAR(q.y(), px.y() + dy, 0.5);
+      most = std::max(most, (out - c).norm());
+    }
+    const double per_px = 2.0 * (cam.Eye() - c).norm() * std::tan(cam.fov_y / 2) / h;
+    EXPECT_LT(most, 1.05 * 41.0 * per_px) << "yaw " << cam.yaw << " pitch " << cam.pitch;
+  }
 }
 
 TEST(Input, ViewKeysPickTheirPresets) {
