@@ -200,7 +200,14 @@ scenarios::PartnerCommand Session::UserCommand(const scenarios::PartnerSense& se
     user_started_ = true;
   }
   const Eigen::Vector3d before = user_filtered_;
-  TrackUserPoint(dt);
+  // the user's hand sticks: drawn back from the palm (a screen plane seen from the side runs
+  // along the normal) it eases its press by kUserEase, never leaves the palm
+  // (UserPartnerTest.AUserWhoDrawsBackEasesOffButKeepsTheContact)
+  Eigen::Vector3d goal = user_point_;
+  const double off = n.dot(goal - sense.palm_W) - config_.partner.radius;
+  const double ease = kUserEase * push / k;
+  if (off > ease) goal -= n * (off - ease);
+  TrackUserPoint(goal, dt);
   // a person keeps its hand on the middle of the palm: the scripted lead's recentring, its
   // gain and its slow integral, so that the user's partner presses as the script's does
   const Eigen::Vector3d d = sense.palm_W - sense.hand_W;
@@ -216,11 +223,11 @@ scenarios::PartnerCommand Session::UserCommand(const scenarios::PartnerSense& se
   return c;
 }
 
-void Session::TrackUserPoint(double dt) {
+void Session::TrackUserPoint(const Eigen::Vector3d& goal, double dt) {
   if (!(dt > 0)) return;
   // toward the user's point over kUserTau, no faster than kUserMaxSpeed, and slowing in time
   // to stop there at kUserMaxAccel; the velocity changes by kUserMaxAccel at most
-  const Eigen::Vector3d gap = user_point_ - user_filtered_;
+  const Eigen::Vector3d gap = goal - user_filtered_;
   const double dist = gap.norm();
   Eigen::Vector3d want = Eigen::Vector3d::Zero();
   if (dist > 0) {

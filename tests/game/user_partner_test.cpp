@@ -143,6 +143,40 @@ TEST_F(UserPartnerTest, AYankOfTheMouseIsAFastLeadNotATeleport) {
   EXPECT_FALSE(frozen);
 }
 
+// a user who draws the hand back off the palm (a drag on the screen's plane in the side view
+// runs along the normal) eases off to half the push but keeps the contact; the robot comes
+// along without losing or freezing
+TEST_F(UserPartnerTest, AUserWhoDrawsBackEasesOffButKeepsTheContact) {
+  Session s(model_, Config("circle"));
+  RunUntil(s, 3.0);
+  const Eigen::Vector3d centre0 = s.Hand().Position();
+  const Eigen::Vector3d n = s.Controller().Forward();
+  const double push = s.PartnerPush();
+  Run r;
+  double least = 1e9;
+  const double t0 = s.Time();
+  // 10 cm away from the robot over 1 s, held 2 s
+  while (s.Time() < t0 + 3.0 - 1e-9) {
+    const double x = std::min((s.Time() - t0) / 1.0, 1.0);
+    s.UserLead(centre0 + 0.10 * x * n);
+    s.Step();
+    ++r.steps;
+    r.contact += s.Contact().in_contact ? 1 : 0;
+    if (s.Time() > t0 + 0.5) least = std::min(least, s.Contact().normal_force);
+    r.frozen = r.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+  }
+  std::printf("drawn back 10 cm: contact %.3f, force at least %.2f N (push %.1f N), losses %d\n",
+              r.Contact(), least, push, s.Controller().Status().losses);
+  EXPECT_GE(r.Contact(), 0.98);
+  EXPECT_GT(least, 0.2 * push);
+  EXPECT_EQ(s.Controller().Status().losses, 0);
+  EXPECT_FALSE(r.frozen);
+  // the point stopped where the push eased by half, not 10 cm out
+  const double off =
+      n.dot(s.UserFiltered() - s.Controller().Status().hand) - s.Hand().Params().radius;
+  EXPECT_LT(off, Session::kUserEase * push / s.Config().partner.stiffness + 0.005);
+}
+
 // the angle the palm has gone round a centre (laps, unwrapped) until t_end
 double LapsUntil(Session& s, double t_end, const Eigen::Vector3d& centre) {
   double laps = 0, last = std::nan("");

@@ -122,7 +122,8 @@ class Session {
   /// over kUserTau, at most kUserMaxSpeed fast and kUserMaxAccel quick, as a person's hand
   /// does (a jerk of the mouse is a fast lead, not a teleport; its velocity is that point's).
   /// From the script or from following, it starts at the centre the command held, at rest, so
-  /// the hand does not jump. A non-finite point is ignored.
+  /// the hand does not jump. Drawn back off the palm, the point stops where the push has eased
+  /// by kUserEase: the user's hand keeps the contact. A non-finite point is ignored.
   void UserLead(const Eigen::Vector3d& centre_W);
   /// The user lets go: the partner follows the robot (pressing lightly along the normal,
   /// yielding sideways) exactly as a scripted follow segment does, blended in over
@@ -156,7 +157,9 @@ class Session {
   static constexpr double kUserTau = 0.05;      ///< s, the user point's tracking
   static constexpr double kUserMaxSpeed = 0.4;  ///< m/s, the user's hand at most
   static constexpr double kUserMaxAccel = 2.0;  ///< m/s^2, the user's hand at most
-  static constexpr double kUserBlend = 0.5;     ///< s, the handover to following or to the script
+  /// drawn back, the user's hand eases its push by this share of it, and no further
+  static constexpr double kUserEase = 0.5;
+  static constexpr double kUserBlend = 0.5;  ///< s, the handover to following or to the script
   static constexpr double kMaxScenarioSpeed = 4.0;
   /// m/s: the handover to the script crosses the gap to where its path has got no faster
   /// (about a taught circle's own speed)
@@ -169,7 +172,7 @@ class Session {
 
  private:
   scenarios::PartnerCommand UserCommand(const scenarios::PartnerSense& sense, double dt);
-  void TrackUserPoint(double dt);
+  void TrackUserPoint(const Eigen::Vector3d& goal, double dt);
 
   const sim::RobotModel& model_;
   SessionConfig config_;
