@@ -207,6 +207,14 @@ scenarios::PartnerCommand Session::UserCommand(const scenarios::PartnerSense& se
   const double off = n.dot(goal - sense.palm_W) - config_.partner.radius;
   const double ease = kUserEase * push / k;
   if (off > ease) goal -= n * (off - ease);
+  // nor draws the robot's palm beyond its arm's reach, where it is lost, not led
+  // (UserPartnerTest.AUserCannotDrawThePalmBeyondTheArmsReach)
+  const control::ControlParams& cp = config_.control;
+  const double reach = cp.max_reach - cp.offset - kUserReachMargin;
+  const Eigen::Vector3d palm = goal - n * config_.partner.radius;
+  const Eigen::Vector3d arm = palm - controller_->Shoulder();
+  if (reach > 0 && arm.norm() > reach)
+    goal = controller_->Shoulder() + arm * (reach / arm.norm()) + n * config_.partner.radius;
   TrackUserPoint(goal, dt);
   // a person keeps its hand on the middle of the palm: the scripted lead's recentring, its
   // gain and its slow integral, so that the user's partner presses as the script's does

@@ -177,6 +177,40 @@ TEST_F(UserPartnerTest, AUserWhoDrawsBackEasesOffButKeepsTheContact) {
   EXPECT_LT(off, Session::kUserEase * push / s.Config().partner.stiffness + 0.005);
 }
 
+// drawn out toward the partner (a circle on the side view's screen plane), the robot's palm
+// comes along as far as its arm reaches, less the offset and a margin, and no farther: a
+// palm led beyond its reach is lost, not led
+TEST_F(UserPartnerTest, AUserCannotDrawThePalmBeyondTheArmsReach) {
+  Session s(model_, Config("circle"));
+  RunUntil(s, 3.0);
+  const Eigen::Vector3d centre0 = s.Hand().Position();
+  const Eigen::Vector3d n = s.Controller().Forward();
+  const control::ControlParams& cp = s.Config().control;
+  double farthest = 0;
+  Run r;
+  const double t0 = s.Time();
+  // 30 cm out, then held: the robot follows a palm drawn back as far as it can
+  while (s.Time() < t0 + 4.0 - 1e-9) {
+    const double x = std::min((s.Time() - t0) / 1.5, 1.0);
+    // the user draws back while keeping the contact: the point moves with the palm
+    s.UserLead(centre0 + 0.30 * x * n);
+    s.Step();
+    ++r.steps;
+    r.contact += s.Contact().in_contact ? 1 : 0;
+    r.frozen = r.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+    farthest =
+        std::max(farthest, (s.Controller().Status().hand - s.Controller().Shoulder()).norm());
+  }
+  std::printf(
+      "drawn 30 cm out: the palm at most %.3f m from the shoulder (reach %.2f), "
+      "contact %.3f, losses %d\n",
+      farthest, cp.max_reach, r.Contact(), s.Controller().Status().losses);
+  EXPECT_LT(farthest, cp.max_reach - cp.offset);
+  EXPECT_EQ(s.Controller().Status().losses, 0);
+  EXPECT_FALSE(r.frozen);
+  EXPECT_GE(r.Contact(), 0.98);
+}
+
 // the angle the palm has gone round a centre (laps, unwrapped) until t_end
 double LapsUntil(Session& s, double t_end, const Eigen::Vector3d& centre) {
   double laps = 0, last = std::nan("");

@@ -134,6 +134,8 @@ class Controller {
   const std::vector<int>& ArmDofs() const { return arm_; }
   /// The forward direction (toward the partner) in W: ControlParams::Forward().
   Eigen::Vector3d Forward() const { return params_.Forward(); }
+  /// The arm's shoulder this cycle (W): targets are kept within max_reach of it.
+  const Eigen::Vector3d& Shoulder() const { return shoulder_; }
 
  private:
   // the stages of Update, in order

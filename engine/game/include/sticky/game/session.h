@@ -123,7 +123,9 @@ class Session {
   /// does (a jerk of the mouse is a fast lead, not a teleport; its velocity is that point's).
   /// From the script or from following, it starts at the centre the command held, at rest, so
   /// the hand does not jump. Drawn back off the palm, the point stops where the push has eased
-  /// by kUserEase: the user's hand keeps the contact. A non-finite point is ignored.
+  /// by kUserEase: the user's hand keeps the contact; nor does it draw the robot's palm
+  /// beyond the arm's reach (less the offset and kUserReachMargin). A non-finite point is
+  /// ignored.
   void UserLead(const Eigen::Vector3d& centre_W);
   /// The user lets go: the partner follows the robot (pressing lightly along the normal,
   /// yielding sideways) exactly as a scripted follow segment does, blended in over
@@ -159,6 +161,8 @@ class Session {
   static constexpr double kUserMaxAccel = 2.0;  ///< m/s^2, the user's hand at most
   /// drawn back, the user's hand eases its push by this share of it, and no further
   static constexpr double kUserEase = 0.5;
+  /// m: the user's hand keeps the robot's palm this well within the arm's reach
+  static constexpr double kUserReachMargin = 0.02;
   static constexpr double kUserBlend = 0.5;  ///< s, the handover to following or to the script
   static constexpr double kMaxScenarioSpeed = 4.0;
   /// m/s: the handover to the script crosses the gap to where its path has got no faster
