@@ -308,7 +308,8 @@ int RunGui(const GuiOptions& opt) {
     std::vector<int> pressed;
     for (int k : BoundKeys())
       if (ImGui::IsKeyPressed(k, false)) pressed.push_back(k);
-    for (Action a : KeyActions(pressed, io.WantCaptureKeyboard)) {
+    const bool over_scene = ImGui::IsMousePosValid() && !io.WantCaptureMouse;
+    for (Action a : KeyActions(pressed, io.WantCaptureKeyboard, over_scene)) {
       switch (a) {
         case Action::kTogglePause:
           clock.TogglePause();

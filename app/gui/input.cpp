@@ -64,9 +64,10 @@ const std::vector<int>& BoundKeys() {
   return keys;
 }
 
-std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_wants_keyboard) {
+std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_wants_keyboard,
+                               bool pointer_over_scene) {
   std::vector<Action> out;
-  if (imgui_wants_keyboard) return out;
+  if (imgui_wants_keyboard || !pointer_over_scene) return out;
   for (int k : pressed_keys)
     if (const Action a = KeyAction(k); a != Action::kNone) out.push_back(a);
   return out;
@@ -87,7 +88,8 @@ std::string BindingsHelp() {
          "left drag    orbit, off the hand (right drag too)\n"
          "middle drag  pan (or Shift + drag)\n"
          "wheel        zoom\n"
-         "Keys do nothing while a panel's text field has the keyboard.\n";
+         "Keys act while the pointer is over the scene, not over a panel,\n"
+         "and never while a panel's text field has the keyboard.\n";
 }
 
 Drag DragFor(const PointerInput& in) {

@@ -33,8 +33,10 @@ Action KeyAction(int glfw_key);
 /// The camera preset a view action picks (1-4); nullopt for the other actions.
 std::optional<scene::ViewPreset> ViewOf(Action a);
 /// The keys' actions in order, none of them while ImGui wants the keyboard (a text field
-/// has the focus).
-std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_wants_keyboard);
+/// has the focus) or while the pointer is not over the scene (over a panel, or out of the
+/// window): typing meant for a field that did not take the focus fired a reset (issue 13).
+std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_wants_keyboard,
+                               bool pointer_over_scene);
 /// The keys and mouse bindings, one per line (the Help panel).
 std::string BindingsHelp();
 /// The GLFW key codes KeyAction binds (the app asks ImGui which of them were pressed).

@@ -25,10 +25,13 @@ TEST(Input, KeysMapToActions) {
   for (int k : BoundKeys()) EXPECT_NE(KeyAction(k), Action::kNone) << k;
 }
 
-TEST(Input, KeysDoNothingWhileImGuiHasTheKeyboard) {
+TEST(Input, KeysActOnlyOverTheSceneAndNotWhileImGuiHasTheKeyboard) {
   const std::vector<int> keys = {GLFW_KEY_SPACE, GLFW_KEY_Q, GLFW_KEY_R};
-  EXPECT_EQ(KeyActions(keys, false), (std::vector<Action>{Action::kTogglePause, Action::kReset}));
-  EXPECT_TRUE(KeyActions(keys, true).empty());
+  EXPECT_EQ(KeyActions(keys, false, true),
+            (std::vector<Action>{Action::kTogglePause, Action::kReset}));
+  EXPECT_TRUE(KeyActions(keys, true, true).empty());
+  // the pointer over a panel or out of the window: stray typing does nothing
+  EXPECT_TRUE(KeyActions(keys, false, false).empty());
 }
 
 TEST(Input, DragsOrbitOrPan) {
