@@ -316,7 +316,7 @@ int RunGui(const GuiOptions& opt) {
           break;
         case Action::kStep:
           clock.SetPaused(true);
-          clock.RequestStep();
+          clock.RequestStep(io.KeyShift ? 1 : LearnerPeriodSteps(*session, clock));
           break;
         case Action::kReset:
           req.reset = true;

@@ -80,7 +80,7 @@ std::string BindingsHelp() {
          "L            the mouse's partner leads (held still) / follows\n"
          "P            the scenario plays the partner again\n"
          "Space        pause / resume\n"
-         "N            one step (paused)\n"
+         "N            one learner period, 0.1 s (paused); Shift+N one 2 ms step\n"
          "R            reset the game\n"
          "+ / -        speed x2 / half\n"
          "1 2 3 4      front, side, top, three-quarter view\n"

@@ -21,6 +21,15 @@ double SliderFromSpeed(double speed) {
          std::log(SimClock::kMaxSpeed / SimClock::kMinSpeed);
 }
 
+// s: a lag of the game behind the wall clock shown in the Simulation panel
+constexpr double kLagShown = 0.005;
+
+int LearnerPeriodSteps(const game::Session& session, const SimClock& clock) {
+  const double rate = session.Config().control.learn_rate;
+  if (!(rate > 0)) return 1;
+  return std::max(1, static_cast<int>(std::lround(1.0 / (rate * clock.Dt()))));
+}
+
 void SimulationPanel(const game::Session& session, SimClock& clock, const FrameStats& stats,
                      PanelState& state, PanelRequests& req) {
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
@@ -29,18 +38,25 @@ void SimulationPanel(const game::Session& session, SimClock& clock, const FrameS
     return;
   }
   ImGui::Text("%s", session.Config().scenario.name.c_str());
-  ImGui::Text("t = %.2f s   %.0f fps (%.1f ms)", session.Time(), stats.fps, stats.frame_ms);
+  // paused, a step of 2 ms shows
+  if (clock.Paused())
+    ImGui::Text("t = %.3f s   %.0f fps (%.1f ms)", session.Time(), stats.fps, stats.frame_ms);
+  else
+    ImGui::Text("t = %.2f s   %.0f fps (%.1f ms)", session.Time(), stats.fps, stats.frame_ms);
   ImGui::Text("%.2fx real time%s", stats.sim_ratio, clock.Paused() ? "   PAUSED" : "");
-  if (clock.DroppedSteps() > 0)
-    ImGui::TextColored(ImVec4(0.85f, 0.45f, 0.1f, 1), "behind the wall clock by %.2f s",
-                       static_cast<double>(clock.DroppedSteps()) * clock.Dt());
+  if (clock.RecentLag() > kLagShown)
+    ImGui::TextColored(ImVec4(0.85f, 0.45f, 0.1f, 1), "fell behind the wall clock by %.2f s lately",
+                       clock.RecentLag());
 
   if (ImGui::Button(clock.Paused() ? "Resume (Space)" : "Pause (Space)")) clock.TogglePause();
   ImGui::SameLine();
   if (ImGui::Button("Step (N)")) {
     clock.SetPaused(true);
-    clock.RequestStep();
+    clock.RequestStep(ImGui::GetIO().KeyShift ? 1 : LearnerPeriodSteps(session, clock));
   }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("one learner period (0.1 s); with Shift one physics step (%.0f ms)",
+                      1e3 * clock.Dt());
   ImGui::SameLine();
   if (ImGui::Button("Reset (R)")) req.reset = true;
 

@@ -47,6 +47,9 @@ struct PanelState {
 };
 
 /// The simulation panel: time, speed, pause, single step, reset with the seed field.
+/// The steps of one learner period (what Step takes; Shift+Step takes one).
+int LearnerPeriodSteps(const game::Session& session, const SimClock& clock);
+
 void SimulationPanel(const game::Session& session, SimClock& clock, const FrameStats& stats,
                      PanelState& state, PanelRequests& req);
 /// The camera's presets and reset, and the View switches (SceneOptions).

@@ -15,6 +15,7 @@ SimClock::SimClock(double dt, int max_steps_per_frame) : dt_(dt), max_steps_(max
 int SimClock::Advance(double wall_dt) {
   if (!std::isfinite(wall_dt) || wall_dt < 0) wall_dt = 0;
   if (!paused_) due_steps_ += wall_dt * speed_ / dt_;
+  recent_ *= std::exp(-wall_dt / kLagSeconds);
   // the steps that bring the count up to the time due (a hair under a whole step counts: the
   // rounding of wall_dt / dt must not lose a step now and then)
   const double whole = std::floor(due_steps_ + 1e-7);
@@ -24,16 +25,17 @@ int SimClock::Advance(double wall_dt) {
   if (n > max_steps_) {
     // drop the backlog: the time due is what the cap allows
     dropped_ += static_cast<uint64_t>(n - max_steps_);
+    recent_ += static_cast<double>(n - max_steps_);
     n = max_steps_;
     due_steps_ = static_cast<double>(steps_ + static_cast<uint64_t>(n)) + (due_steps_ - whole);
   }
-  if (step_requested_) {
-    step_requested_ = false;
-    // a single step moves the time due with it (else the running clock would skip one)
-    if (n < max_steps_ || paused_) {
-      ++n;
-      due_steps_ += 1.0;
-    }
+  if (requested_ > 0) {
+    // requested steps move the time due with them (else the running clock would skip them)
+    const int room = paused_ ? max_steps_ : max_steps_ - n;
+    const int k = std::clamp(requested_, 0, std::max(room, 0));
+    requested_ -= k;
+    n += k;
+    due_steps_ += k;
   }
   steps_ += static_cast<uint64_t>(n);
   return n;
@@ -47,7 +49,8 @@ void SimClock::SetSpeed(double speed) {
 void SimClock::Reset() {
   steps_ = 0;
   due_steps_ = 0;
-  step_requested_ = false;
+  requested_ = 0;
+  recent_ = 0;
 }
 
 }  // namespace sticky::gui

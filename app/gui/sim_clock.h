@@ -9,6 +9,7 @@
 // beyond that is dropped (the simulation falls behind the wall clock instead of spiralling).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 namespace sticky::gui {
@@ -30,8 +31,9 @@ class SimClock {
   void SetPaused(bool paused) { paused_ = paused; }
   void TogglePause() { paused_ = !paused_; }
   bool Paused() const { return paused_; }
-  /// One step at the next Advance, paused or not (in addition to the running steps).
-  void RequestStep() { step_requested_ = true; }
+  /// `steps` steps from the next Advance on, paused or not (in addition to the running
+  /// steps), at most max_steps_per_frame a frame; a request replaces one not yet taken.
+  void RequestStep(int steps = 1) { requested_ = std::max(steps, 0); }
   /// Back to time 0 (the session was rebuilt); speed and pause are kept.
   void Reset();
 
@@ -41,13 +43,19 @@ class SimClock {
   double SimTime() const { return static_cast<double>(steps_) * dt_; }
   /// Steps the cap dropped so far (how far the simulation fell behind the wall clock).
   uint64_t DroppedSteps() const { return dropped_; }
+  /// s the simulation fell behind lately: the dropped time, fading over kLagSeconds of wall
+  /// time, so a warning of it clears once the game keeps up (and on Reset).
+  double RecentLag() const { return recent_ * dt_; }
+  static constexpr double kLagSeconds = 3.0;
 
  private:
   double dt_;
   int max_steps_;
   double speed_ = 1.0;
-  bool paused_ = false, step_requested_ = false;
+  bool paused_ = false;
+  int requested_ = 0;
   uint64_t steps_ = 0, dropped_ = 0;
+  double recent_ = 0;  // dropped steps, fading
   // the simulated time the wall clock asks for, in steps (a fraction of one pending)
   double due_steps_ = 0;
 };

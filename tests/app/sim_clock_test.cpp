@@ -64,6 +64,35 @@ TEST(SimClock, PauseStopsTheStepsAndSingleStepTakesOne) {
   EXPECT_EQ(c.Steps(), 11u);
 }
 
+// Step (N) advances a learner period, 50 steps, at most the cap a frame
+TEST(SimClock, AStepRequestCanSpanFrames) {
+  SimClock c(kDt, 20);
+  c.SetPaused(true);
+  c.RequestStep(50);
+  EXPECT_EQ(c.Advance(0.016), 20);
+  EXPECT_EQ(c.Advance(0.016), 20);
+  EXPECT_EQ(c.Advance(0.016), 10);
+  EXPECT_EQ(c.Advance(0.016), 0);
+  EXPECT_EQ(c.Steps(), 50u);
+  c.RequestStep(0);
+  EXPECT_EQ(c.Advance(0.016), 0);
+}
+
+// "behind the wall clock" is about now: it fades once the game keeps up, and Reset clears it
+TEST(SimClock, TheLagFadesOnceCaughtUpAndResetClearsIt) {
+  SimClock c(kDt, 100);
+  c.Advance(1.0);  // 500 steps due, 100 taken
+  EXPECT_EQ(c.DroppedSteps(), 400u);
+  EXPECT_NEAR(c.RecentLag(), 0.8, 1e-9);
+  for (int i = 0; i < 60 * 20; ++i) c.Advance(1.0 / 60);  // 20 s keeping up
+  EXPECT_LT(c.RecentLag(), 0.005);  // under what the panel shows
+  EXPECT_EQ(c.DroppedSteps(), 400u) << "the run's total is kept";
+  c.Advance(1.0);
+  EXPECT_GT(c.RecentLag(), 0.5);
+  c.Reset();
+  EXPECT_EQ(c.RecentLag(), 0.0);
+}
+
 TEST(SimClock, ASlowFrameIsCappedAndTheBacklogDropped) {
   SimClock c(kDt, 100);
   EXPECT_EQ(c.Advance(1.0), 100) << "a 1 s frame asks for 500 steps";
