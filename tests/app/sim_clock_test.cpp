@@ -85,7 +85,7 @@ TEST(SimClock, TheLagFadesOnceCaughtUpAndResetClearsIt) {
   EXPECT_EQ(c.DroppedSteps(), 400u);
   EXPECT_NEAR(c.RecentLag(), 0.8, 1e-9);
   for (int i = 0; i < 60 * 20; ++i) c.Advance(1.0 / 60);  // 20 s keeping up
-  EXPECT_LT(c.RecentLag(), 0.005);  // under what the panel shows
+  EXPECT_LT(c.RecentLag(), 0.005);                        // under what the panel shows
   EXPECT_EQ(c.DroppedSteps(), 400u) << "the run's total is kept";
   c.Advance(1.0);
   EXPECT_GT(c.RecentLag(), 0.5);
