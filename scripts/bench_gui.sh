@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The window's frame rate and its real-time keeping (README "The window", RESULTS.md section
+# The window's frame rate and its real-time keeping (docs/program.md "`gui`", RESULTS.md section
 # 8), under Xvfb with llvmpipe at 1280x720, the default panels open: the circle with an empty
 # memory, then with 20,000 prototypes shown (a memory bench_render fills and saves), then
 # about 60 s of frames to compare the simulated time with the wall clock's.
