@@ -182,9 +182,12 @@ double Controller::Ramp(double t) const {
 // a late follower drags on the pair's motion along the normal like a damper: a stiffer spring
 // halves the hand's lag behind the loop at about the same force
 // (PartnerZooTest.TheRobotCarriesTheLoopLedBeforeOn/circle_late300ms_seed1)
+double Controller::Kept() const {
+  return depth_held_ ? 1.0 - lead_ : 0.0;
+}
+
 double Controller::NormalStiffness() const {
-  const double keep = depth_held_ ? 1.0 - lead_ : 0.0;
-  return params_.stiffness + keep * (params_.lead_stiffness - params_.stiffness);
+  return params_.stiffness + Kept() * (params_.lead_stiffness - params_.stiffness);
 }
 
 double Controller::PressScale() const {
@@ -363,7 +366,7 @@ void Controller::EstimateContact(double t, const Suggestion& s) {
   // the press the target is set for: the push low-passed, within a band about K x offset
   // while the pair follows the hand's depth (a firmer or lighter press then moves the pair,
   // which the learner sees), widening to the partner's own press as the depth is kept
-  const double keep = depth_held_ ? 1.0 - lead_ : 0.0;
+  const double keep = Kept();
   const double nominal = params_.stiffness * params_.offset;
   const double band = params_.stiffness * params_.depth_max;
   const double lo = nominal - band + keep * (params_.press_min - nominal + band);
@@ -398,12 +401,13 @@ void Controller::TakeBack() {
 void Controller::AimHand(const Suggestion& s, const sim::LinkFrames& X_WL) {
   (void)X_WL;
   const Eigen::Vector3d f = Forward();
-  Eigen::Vector3d target = s.p + Ramp(status_.t) * (press_ / NormalStiffness()) * f;
+  normal_stiffness_ = NormalStiffness();
+  Eigen::Vector3d target = s.p + Ramp(status_.t) * (press_ / normal_stiffness_) * f;
   const Eigen::Vector3d reach = target - shoulder_;
   beyond_ = reach.norm() > params_.max_reach;
   if (beyond_) target = shoulder_ + reach * (params_.max_reach / reach.norm());
   status_.target = target;
-  status_.push = NormalStiffness() * (target - x_).dot(f);
+  status_.push = normal_stiffness_ * (target - x_).dot(f);
 }
 
 void Controller::WatchPartner(double t, const Suggestion& s) {
@@ -550,7 +554,7 @@ void Controller::HandTorques(const sim::LinkFrames& X_WL, const Suggestion& s) {
   }
   // the spring, stiffer along the normal while the robot leads with the depth kept
   const Eigen::Vector3d e = status_.target - x_;
-  const double k_n = NormalStiffness() - params_.stiffness;
+  const double k_n = normal_stiffness_ - params_.stiffness;
   const Eigen::Vector3d F = params_.stiffness * e + k_n * e.dot(f) * f +
                             params_.damping * (s.v - v_) +
                             (1.0 - lead_) * params_.integral_gain * integral_;

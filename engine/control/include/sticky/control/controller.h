@@ -160,6 +160,8 @@ class Controller {
   void EnterFreeze(double t, const FreezeEvent& e);
   double Ramp(double t) const;
   double PressScale() const;
+  // how much of the depth is kept as press (0-1), and the spring along the normal for it
+  double Kept() const;
   double NormalStiffness() const;
   void TakeBack();
 
@@ -186,9 +188,10 @@ class Controller {
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();  // where a lost or frozen hand holds
   bool hold_posture_pending_ = false;  // frozen: take the posture of the next cycle as q_hold_
   double unpushed_ = 0.0, pushed_ = 0.0, unread_ = 0.0;  // lost detection timers
-  double vn_late_ = 0.0;      // the suggestion's speed along the normal, low-passed (m/s)
-  bool drawn_back_ = false;   // the loop draws the palm back (a late follower's press lapses)
-  bool has_settled_ = false;  // lost: the hand has come to rest where it holds, at settled_at_
+  double normal_stiffness_ = 0.0;  // N/m, NormalStiffness() of this cycle (set by AimHand)
+  double vn_late_ = 0.0;           // the suggestion's speed along the normal, low-passed (m/s)
+  bool drawn_back_ = false;        // the loop draws the palm back (a late follower's press lapses)
+  bool has_settled_ = false;       // lost: the hand has come to rest where it holds, at settled_at_
   Eigen::Vector3d settled_at_ = Eigen::Vector3d::Zero();
   bool weak_ = false;  // the push has been weak since the suggestion was weak_from_
   Eigen::Vector3d weak_from_ = Eigen::Vector3d::Zero();
