@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "sticky/game/session.h"
+#include "test_support.h"
 
 namespace sticky::game {
 namespace {
@@ -142,12 +143,6 @@ std::string Toml(const Case& c, uint64_t seed, std::vector<double>* switches) {
   return t.str();
 }
 
-double PathSpeed(const std::vector<Eigen::Vector3d>& p) {
-  double len = 0;
-  for (size_t i = 1; i < p.size(); ++i) len += (p[i] - p[i - 1]).norm();
-  return len / (0.1 * static_cast<double>(p.size() - 1));
-}
-
 // a follow phase and the lead before it
 struct Phase {
   double at = 0, end = 0, lap = 0;  // the switch, the phase's end, the loop's lap (s)
@@ -213,15 +208,8 @@ TEST_P(PartnerZooTest, TheRobotCarriesTheLoopLedBeforeOn) {
     SCOPED_TRACE(std::string(c.name) + ", follow phase " + std::to_string(i + 1));
     ASSERT_GT(p.taught.size(), 10u);
     ASSERT_GT(p.followed.size(), 10u) << "the robot stopped leading (lost or frozen)";
-    std::vector<double> d;
-    for (const Eigen::Vector3d& h : p.followed) {
-      double best = 1e9;
-      for (const Eigen::Vector3d& q : p.taught) best = std::min(best, (h - q).norm());
-      d.push_back(best);
-    }
-    std::sort(d.begin(), d.end());
-    const double median = d[d.size() / 2];
-    const double speed = PathSpeed(p.followed) / PathSpeed(p.taught);
+    const double median = testing::Quantile(testing::SortedDistances(p.followed, p.taught), 0.5);
+    const double speed = testing::PathSpeed(p.followed, 0.1) / testing::PathSpeed(p.taught, 0.1);
     const double contact = static_cast<double>(p.contact) / p.steps;
     std::printf(
         "%s seed %d phase %zu: median %.2f cm, speed %.0f%%, contact %.4f, margin %.2f rad\n",

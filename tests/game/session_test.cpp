@@ -6,6 +6,7 @@
 // once the partner follows, the robot carries the loop on within 2 cm; paper-session follows
 // the partner's drift.
 #include "sticky/game/session.h"
+#include "test_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -190,20 +191,10 @@ TEST_F(SessionTest, WhenThePartnerFollowsTheRobotCarriesTheLoopOn) {
     }
     ASSERT_GT(taught.size(), 150u);
     ASSERT_GT(followed.size(), 500u);
-    auto path_speed = [](const std::vector<Eigen::Vector3d>& p) {
-      double len = 0.0;
-      for (size_t i = 1; i < p.size(); ++i) len += (p[i] - p[i - 1]).norm();
-      return len / (0.1 * static_cast<double>(p.size() - 1));
-    };
-    std::vector<double> d;
-    for (const Eigen::Vector3d& p : followed) {
-      double best = 1e9;
-      for (const Eigen::Vector3d& q : taught) best = std::min(best, (p - q).norm());
-      d.push_back(best);
-    }
-    std::sort(d.begin(), d.end());
-    const double median = d[d.size() / 2], p90 = d[d.size() * 9 / 10];
-    const double v_taught = path_speed(taught), v_follow = path_speed(followed);
+    const std::vector<double> d = testing::SortedDistances(followed, taught);
+    const double median = testing::Quantile(d, 0.5), p90 = testing::Quantile(d, 0.9);
+    const double v_taught = testing::PathSpeed(taught, 0.1);
+    const double v_follow = testing::PathSpeed(followed, 0.1);
     const Summary sum = s.GetSummary();
     std::printf(
         "lead-then-follow, a %.1f N press: from the taught loop median %.1f cm, p90 %.1f cm; "

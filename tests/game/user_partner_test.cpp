@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "sticky/game/session.h"
+#include "test_support.h"
 
 namespace sticky::game {
 namespace {
@@ -35,17 +36,19 @@ class UserPartnerTest : public ::testing::Test {
     double Contact() const { return steps > 0 ? static_cast<double>(contact) / steps : 0; }
     double Force() const { return contact > 0 ? force / contact : 0; }
   };
+  // one step, counted into *r
+  static void StepCounted(Session& s, Run* r) {
+    s.Step();
+    ++r->steps;
+    if (s.Contact().in_contact) {
+      ++r->contact;
+      r->force += s.Contact().normal_force;
+    }
+    r->frozen = r->frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+  }
   static Run RunUntil(Session& s, double t) {
     Run r;
-    while (s.Time() < t - 1e-9) {
-      s.Step();
-      ++r.steps;
-      if (s.Contact().in_contact) {
-        ++r.contact;
-        r.force += s.Contact().normal_force;
-      }
-      r.frozen = r.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
-    }
+    while (s.Time() < t - 1e-9) StepCounted(s, &r);
     return r;
   }
   sim::RobotModel model_;
@@ -80,10 +83,7 @@ TEST_F(UserPartnerTest, AUserWhoLeadsMovesTheRobotsHandThroughTheContact) {
   while (s.Time() < t0 + 5.0 - 1e-9) {
     const double x = std::min((s.Time() - t0) / 3.0, 1.0);
     s.UserLead(centre0 + x * move);
-    s.Step();
-    ++r.steps;
-    r.contact += s.Contact().in_contact ? 1 : 0;
-    r.frozen = r.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+    StepCounted(s, &r);
   }
   EXPECT_TRUE(s.UserLeading());
   EXPECT_EQ(s.Partner().mode, scenarios::PartnerMode::kLead);
@@ -159,11 +159,8 @@ TEST_F(UserPartnerTest, AUserWhoDrawsBackEasesOffButKeepsTheContact) {
   while (s.Time() < t0 + 3.0 - 1e-9) {
     const double x = std::min((s.Time() - t0) / 1.0, 1.0);
     s.UserLead(centre0 + 0.10 * x * n);
-    s.Step();
-    ++r.steps;
-    r.contact += s.Contact().in_contact ? 1 : 0;
+    StepCounted(s, &r);
     if (s.Time() > t0 + 0.5) least = std::min(least, s.Contact().normal_force);
-    r.frozen = r.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
   }
   std::printf("drawn back 10 cm: contact %.3f, force at least %.2f N (push %.1f N), losses %d\n",
               r.Contact(), least, push, s.Controller().Status().losses);
@@ -194,10 +191,7 @@ TEST_F(UserPartnerTest, AUserCannotDrawThePalmBeyondTheArmsReach) {
     const double x = std::min((s.Time() - t0) / 1.5, 1.0);
     // the user draws back while keeping the contact: the point moves with the palm
     s.UserLead(centre0 + 0.30 * x * n);
-    s.Step();
-    ++r.steps;
-    r.contact += s.Contact().in_contact ? 1 : 0;
-    r.frozen = r.frozen || s.Controller().Status().mode == control::Mode::kFrozen;
+    StepCounted(s, &r);
     farthest =
         std::max(farthest, (s.Controller().Status().hand - s.Controller().Shoulder()).norm());
   }
@@ -275,14 +269,7 @@ void ExpectTheUserTaughtLoopCarriedOn(const sim::RobotModel& model, const std::s
     if (s.Controller().Status().learned && s.Time() >= switch_at + 3.0)
       followed.push_back(s.Controller().Status().hand);
   }
-  std::vector<double> d;
-  for (const Eigen::Vector3d& h : followed) {
-    double best = 1e9;
-    for (const Eigen::Vector3d& q : taught) best = std::min(best, (h - q).norm());
-    d.push_back(best);
-  }
-  std::sort(d.begin(), d.end());
-  const double median = d.empty() ? 1e9 : d[d.size() / 2];
+  const double median = testing::Quantile(testing::SortedDistances(followed, taught), 0.5);
   const double seconds = 3.0 + 2 * period;
   std::printf(
       "%s, %.0f s after the user let go: %.2f laps led by the robot (%.2f expected), "
