@@ -191,374 +191,477 @@ double Smooth(double mean, double x, double n) {
   return mean == 0 ? x : mean + (x - mean) / n;
 }
 
-}  // namespace
+// The window's game: built once from the options (the game checked before any window), then a
+// frame at a time, each frame a few small steps in order, as MuJoCo's `simulate` splits its
+// loop: the panels, the keys, the mouse, the panels' requests, the simulation's steps, the
+// tour, the settings, the picture, the frame's end.
+class GuiApp {
+ public:
+  explicit GuiApp(const GuiOptions& opt);
+  int Run();
 
-int RunGui(const GuiOptions& opt) {
-  // the game first: bad input fails before any window
-  app::GameOptions game_opt = opt.game;
-  if (game_opt.scenario.empty()) game_opt.scenario = "circle";
+ private:
+  struct Prepared {
+    app::GameOptions game;
+    app::GameSetup setup;
+    std::unique_ptr<DemoTour> demo;
+  };
+  static Prepared Prepare(const GuiOptions& opt);
+  static GLFWwindow* OpenWindow(const GuiOptions& opt, const std::string& title);
+
+  // a frame's steps, in order
+  double FrameTime();
+  void DrawPanels(PanelRequests& req);
+  void ApplyKeys(PanelRequests& req);
+  PointerInput ReadPointer() const;
+  void ApplyMouse(PointerInput& pointer);
+  void CarryOut(const PanelRequests& req);
+  int StepGame(double wall_dt);
+  void UpdateDemo(const PanelRequests& req, bool hand_held);
+  void KeepSettings();
+  void DrawFrame(const PanelRequests& req);
+  bool EndFrame(double wall_dt, int steps);
+  void PrintSmokeLine() const;
+
+  void Adopt(std::unique_ptr<game::Session> next);
+
+  const GuiOptions opt_;
+  Prepared prep_;
+  std::unique_ptr<game::Session> session_;
+  GlfwScope glfw_;
+  std::unique_ptr<GLFWwindow, WindowDeleter> window_;
+  AppSettings settings_;  // before the context: its ini handler writes from it
+  ImGuiScope imgui_;
+  std::optional<IniFile> ini_;
+  std::unique_ptr<render::Renderer> renderer_;
+  scene::SceneBuilder builder_;
+  scene::SceneFrame frame_;
+
+  SimClock clock_;
+  CameraControl camera_{scene::ViewPreset::kThreeQuarter};
+  PanelState panels_;
+  FrameStats stats_;
+  HandGrab grab_;
+  ParamPanelState params_;
+  // the data panels: the plots' last 30 s, the memory's file, the log and the frames
+  History history_;
+  MemoryPanelState memory_;
+  RecordPanelState record_;
+  CsvRecorder csv_log_;
+  FrameRecorder frame_rec_;
+  double sim_at_start_ = 0;
+
+  // the frame loop's times
+  std::chrono::steady_clock::time_point t0_, last_, sim_end_;
+  int frames_ = 0, fb_w_ = 0, fb_h_ = 0;
+  double sim_seconds_spent_ = 0, draw_seconds_spent_ = 0;  // wall time in steps, in drawing
+};
+
+GuiApp::Prepared GuiApp::Prepare(const GuiOptions& opt) {
+  Prepared p;
+  p.game = opt.game;
+  if (p.game.scenario.empty()) p.game.scenario = "circle";
   // the demo: its stages' scenarios (each checked here), starting at the stage asked for
-  std::unique_ptr<DemoTour> demo;
   if (opt.demo) {
-    demo = std::make_unique<DemoTour>();
-    for (const DemoStage& stage : demo->Stages()) {
-      app::GameOptions o = game_opt;
+    p.demo = std::make_unique<DemoTour>();
+    for (const DemoStage& stage : p.demo->Stages()) {
+      app::GameOptions o = p.game;
       o.scenario = stage.scenario;
       app::PrepareGame(o);
     }
-    demo->GoTo(static_cast<size_t>(std::max(opt.demo_stage, 1) - 1));
-    game_opt.scenario = demo->Current().scenario;
+    p.demo->GoTo(static_cast<size_t>(std::max(opt.demo_stage, 1) - 1));
+    p.game.scenario = p.demo->Current().scenario;
   }
-  app::GameSetup setup = app::PrepareGame(game_opt);
-  std::unique_ptr<game::Session> session =
-      app::StartSession(*setup.model, setup.config, opt.load_memory);
+  p.setup = app::PrepareGame(p.game);
   if (!opt.screenshot.empty()) {
     if (opt.smoke_frames <= 0) throw UsageError("--screenshot: needs --smoke-frames N");
     app::CheckOutputFile(opt.screenshot);
   }
+  return p;
+}
 
-  // the window: GL 3.3 core, multisampled as asked
-  GlfwScope glfw;
+// the window: GL 3.3 core, multisampled as asked, its context current
+GLFWwindow* GuiApp::OpenWindow(const GuiOptions& opt, const std::string& title) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
   glfwWindowHint(GLFW_SAMPLES, opt.samples);
-  const std::string title = "sticky-hands: " + setup.scenario.name;
-  std::unique_ptr<GLFWwindow, WindowDeleter> window(
-      glfwCreateWindow(opt.width, opt.height, title.c_str(), nullptr, nullptr));
-  if (!window) NoDisplay(glfw_error.empty() ? "no window could be created" : glfw_error);
-  glfwMakeContextCurrent(window.get());
+  GLFWwindow* w = glfwCreateWindow(opt.width, opt.height, title.c_str(), nullptr, nullptr);
+  if (!w) NoDisplay(glfw_error.empty() ? "no window could be created" : glfw_error);
+  glfwMakeContextCurrent(w);
   glfwSwapInterval(opt.smoke_frames > 0 ? 0 : 1);
+  return w;
+}
 
-  AppSettings settings;  // before the context: its ini handler writes from it
-  ImGuiScope imgui(window.get());
-  std::optional<IniFile> ini = OpenSettings(opt, &settings);
-  auto renderer = std::make_unique<render::Renderer>();
-  scene::SceneBuilder builder(*setup.model);
-  scene::SceneFrame frame;
-
-  SimClock clock(session->World().Params().dt);
-  CameraControl camera(scene::ViewPreset::kThreeQuarter);
-  PanelState panels;
-  panels.seed = static_cast<int64_t>(setup.config.seed);
-  FrameStats stats;
-  HandGrab grab;
-  ParamPanelState params;
-  params.learner = setup.config.learner;
-  params.control = setup.config.control;
-  // the data panels: the plots' last 30 s, the memory's file, the log and the frames
-  History history;  // 30 s of log rows
-  MemoryPanelState memory;
-  RecordPanelState record;
-  record.ffmpeg_available = !app::FindFfmpeg().empty();
-  CsvRecorder csv_log;
-  FrameRecorder frame_rec;
-  double sim_at_start = session->Time();
-  // a new game in the window (a Reset, a demo stage): the Partner panel's settings, no grab,
-  // the clock from 0, no pending learner note, new plots; a CSV log ends here (its time
-  // would start again)
-  const auto adopt = [&](std::unique_ptr<game::Session> next) {
-    session = std::move(next);
-    ApplyPartnerSettings(panels, *session);
-    grab.End();
-    clock.Reset();
-    sim_at_start = session->Time();
-    params.learner_needs_reset = false;
-    params.learner_message.clear();
-    history.Clear();
-    if (csv_log.Recording()) record.status = StopLog(csv_log);
-  };
+GuiApp::GuiApp(const GuiOptions& opt)
+    : opt_(opt),
+      prep_(Prepare(opt)),
+      session_(app::StartSession(*prep_.setup.model, prep_.setup.config, opt.load_memory)),
+      window_(OpenWindow(opt, "sticky-hands: " + prep_.setup.scenario.name)),
+      imgui_(window_.get()),
+      ini_(OpenSettings(opt, &settings_)),
+      renderer_(std::make_unique<render::Renderer>()),
+      builder_(*prep_.setup.model),
+      clock_(session_->World().Params().dt) {
+  panels_.seed = static_cast<int64_t>(prep_.setup.config.seed);
+  params_.learner = prep_.setup.config.learner;
+  params_.control = prep_.setup.config.control;
+  record_.ffmpeg_available = !app::FindFfmpeg().empty();
+  sim_at_start_ = session_->Time();
   // the settings the ini had (the defaults without one)
-  panels.view = settings.view;
-  panels.show_help = settings.show_help;
-  camera.SetView(settings.camera);
-  clock.SetSpeed(settings.speed);
+  panels_.view = settings_.view;
+  panels_.show_help = settings_.show_help;
+  camera_.SetView(settings_.camera);
+  clock_.SetSpeed(settings_.speed);
+}
 
-  const auto t0 = std::chrono::steady_clock::now();
-  auto last = t0;
-  int frames = 0;
-  double sim_seconds_spent = 0, draw_seconds_spent = 0;  // wall time in steps, in drawing
-  while (!glfwWindowShouldClose(window.get())) {
-    glfwPollEvents();
-    const auto now = std::chrono::steady_clock::now();
-    // the first frame's time is the start-up's (shaders, fonts): not owed to the simulation
-    const double wall_dt = frames == 0 ? 0.0 : std::chrono::duration<double>(now - last).count();
-    last = now;
+// a new game in the window (a Reset, a demo stage): the Partner panel's settings, no grab,
+// the clock from 0, no pending learner note, new plots; a CSV log ends here (its time would
+// start again)
+void GuiApp::Adopt(std::unique_ptr<game::Session> next) {
+  session_ = std::move(next);
+  ApplyPartnerSettings(panels_, *session_);
+  grab_.End();
+  clock_.Reset();
+  sim_at_start_ = session_->Time();
+  params_.learner_needs_reset = false;
+  params_.learner_message.clear();
+  history_.Clear();
+  if (csv_log_.Recording()) record_.status = StopLog(csv_log_);
+}
 
+int GuiApp::Run() {
+  t0_ = last_ = std::chrono::steady_clock::now();
+  while (!glfwWindowShouldClose(window_.get())) {
+    const double wall_dt = FrameTime();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     PanelRequests req;
-    SimulationPanel(*session, clock, stats, panels, req);
-    ViewPanel(camera, panels, req);
-    LearnerPanel(*session, params, req);
-    ControllerPanel(*session, params, req);
-    PartnerPanel(*session, grab, panels);
-    HelpPanel(panels);
-    // a tour's caption takes the bottom of the window: the plots start folded there
-    if (demo) ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
-    PlotsPanel(history);
-    MemoryPanel(*session, memory);
-    RecordPanel(csv_log, frame_rec.Info(), record, req);
-    if (demo) CaptionPanel(*demo, session->Time(), req);
+    DrawPanels(req);
+    ApplyKeys(req);
+    PointerInput pointer = ReadPointer();
+    ApplyMouse(pointer);
+    camera_.Apply(pointer);
+    CarryOut(req);
+    const int steps = StepGame(wall_dt);
+    UpdateDemo(req, pointer.left_taken);
+    KeepSettings();
+    DrawFrame(req);
+    if (EndFrame(wall_dt, steps)) break;
+  }
+  // the log and the frames still running go into place (the window closes)
+  for (const Outcome& o : {StopLog(csv_log_), frame_rec_.Stop()})
+    if (!o.ok) std::cerr << "sticky-hands: " << o.message << "\n";
+  if (opt_.smoke_frames > 0) PrintSmokeLine();
+  // the layout and settings as they are at the end
+  SaveSettings(ini_);
+  return 0;
+}
 
-    // keys and mouse over the scene (none while ImGui wants them)
-    ImGuiIO& io = ImGui::GetIO();
-    std::vector<int> pressed;
-    for (int k : BoundKeys())
-      if (ImGui::IsKeyPressed(k, false)) pressed.push_back(k);
-    const bool over_scene = ImGui::IsMousePosValid() && !io.WantCaptureMouse;
-    for (Action a : KeyActions(pressed, io.WantCaptureKeyboard, over_scene)) {
-      switch (a) {
-        case Action::kTogglePause:
-          clock.TogglePause();
-          break;
-        case Action::kStep:
-          clock.SetPaused(true);
-          clock.RequestStep(io.KeyShift ? 1 : LearnerPeriodSteps(*session, clock));
-          break;
-        case Action::kReset:
-          req.reset = true;
-          break;
-        case Action::kFaster:
-          clock.SetSpeed(clock.Speed() * 2);
-          break;
-        case Action::kSlower:
-          clock.SetSpeed(clock.Speed() / 2);
-          break;
-        case Action::kResetCamera:
-          req.reset_camera = true;
-          break;
-        case Action::kViewFront:
-        case Action::kViewSide:
-        case Action::kViewTop:
-        case Action::kViewThreeQuarter:
-          req.view_changed = true;
-          req.view = *ViewOf(a);
-          break;
-        case Action::kTogglePartnerLead:
-          if (session->UserLeading())
-            session->UserFollow();
-          else
-            session->UserLead(session->Hand().Position());  // held where it is
-          break;
-        case Action::kPartnerToScript:
-          grab.End();
-          session->ReturnToScript();
-          break;
-        case Action::kNone:
-          break;
-      }
-    }
-    int fb_w = 0, fb_h = 0;
-    glfwGetFramebufferSize(window.get(), &fb_w, &fb_h);
-    PointerInput pointer;
-    pointer.imgui_wants_mouse = io.WantCaptureMouse;
-    pointer.left = io.MouseDown[0];
-    pointer.right = io.MouseDown[1];
-    pointer.middle = io.MouseDown[2];
-    pointer.shift = io.KeyShift;
-    pointer.dx = io.MouseDelta.x;
-    pointer.dy = io.MouseDelta.y;
-    // MouseDelta is -FLT_MAX-ish when the pointer was outside: no motion then
-    if (!ImGui::IsMousePosValid()) pointer.dx = pointer.dy = 0;
-    pointer.wheel = io.MouseWheel;
-    pointer.height_px = fb_h;
-    // the partner's hand under the pointer: a press takes it, a drag leads it, Ctrl + wheel
-    // moves its plane, the release lets the partner follow
-    {
-      const double sx = io.DisplaySize.x > 0 ? fb_w / io.DisplaySize.x : 1.0,
-                   sy = io.DisplaySize.y > 0 ? fb_h / io.DisplaySize.y : 1.0;
-      Eigen::Vector3d o, d;
-      const bool ray =
-          ImGui::IsMousePosValid() &&
-          camera.Camera().Ray(io.MousePos.x * sx, io.MousePos.y * sy, fb_w, fb_h, &o, &d);
-      const bool over_hand =
-          ray && !io.WantCaptureMouse &&
-          HandGrab::Hit(o, d, session->Hand().Position(), session->Hand().Params().radius) >= 0;
-      if (over_hand && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !io.KeyShift &&
-          grab.Begin(o, d, session->Hand().Position(),
-                     camera.Camera().Eye() - session->Hand().Position()))
-        session->UserLead(session->Hand().Position());
-      if (grab.Active()) {
-        if (!io.MouseDown[0]) {
-          grab.End();
-          session->UserFollow();
-        } else {
-          if (io.KeyCtrl && io.MouseWheel != 0) {
-            grab.Nudge(io.MouseWheel);
-            pointer.wheel = 0;  // not the camera's zoom
-          }
-          Eigen::Vector3d centre;
-          if (ray && grab.Target(o, d, &centre)) session->UserLead(centre);
-          pointer.left_taken = true;
-        }
-      }
-      if (over_hand || grab.Active()) ImGui::SetMouseCursor(ImGuiMouseCursor_Hand);
-    }
-    camera.Apply(pointer);
+// the events, the framebuffer's size, the wall time since the last frame (the first frame's
+// is the start-up's, shaders and fonts: not owed to the simulation)
+double GuiApp::FrameTime() {
+  glfwPollEvents();
+  glfwGetFramebufferSize(window_.get(), &fb_w_, &fb_h_);
+  const auto now = std::chrono::steady_clock::now();
+  const double wall_dt = frames_ == 0 ? 0.0 : std::chrono::duration<double>(now - last_).count();
+  last_ = now;
+  return wall_dt;
+}
 
-    // the panels' requests
-    if (req.view_changed) camera.SetView(req.view);
-    if (req.reset_camera) camera.Reset();
-    if (req.resume) session->Controller().Resume();
-    if (req.reset) {
-      game::SessionConfig cfg = session->Config();
-      cfg.seed = static_cast<uint64_t>(panels.seed);
-      cfg.learner = params.learner;
-      cfg.control = params.control;
-      // the old session stays when the new one cannot be built (a memory file gone)
-      try {
-        adopt(app::StartSession(*setup.model, cfg, opt.load_memory));
-      } catch (const UsageError& e) {
-        std::cerr << "sticky-hands: reset failed: " << e.what() << "\n";
-      }
-    }
+void GuiApp::DrawPanels(PanelRequests& req) {
+  game::Session& s = *session_;
+  SimulationPanel(s, clock_, stats_, panels_, req);
+  ViewPanel(camera_, panels_, req);
+  LearnerPanel(s, params_, req);
+  ControllerPanel(s, params_, req);
+  PartnerPanel(s, grab_, panels_);
+  HelpPanel(panels_);
+  // a tour's caption takes the bottom of the window: the plots start folded there
+  if (prep_.demo) ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
+  PlotsPanel(history_);
+  MemoryPanel(s, memory_);
+  RecordPanel(csv_log_, frame_rec_.Info(), record_, req);
+  if (prep_.demo) CaptionPanel(*prep_.demo, s.Time(), req);
+}
 
-    // the simulation's steps for this frame, then its picture; a demo stage that starts into
-    // its scenario plays up to there as fast as it can, a frame at least every 150 ms (the
-    // caption says it skips ahead)
-    const bool skipping = demo && session->Time() < demo->Current().start;
-    const int steps = skipping ? 0 : clock.Advance(wall_dt);
-    if (req.frames_stop) record.status = frame_rec.Stop();
-    if (req.frames_start) record.status = frame_rec.Start(record, fb_w, fb_h, clock.Dt());
-    const auto sim0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < steps; ++i) {
-      if (session->Step()) {
-        history.Push(*session);
-        csv_log.Add(session->LastRow());
-      }
-      frame_rec.AfterStep();  // counts the frames due by simulated time
-    }
-    for (int i = 1; skipping && session->Time() < demo->Current().start; ++i) {
-      if (session->Step()) history.Push(*session);
-      if (i % 64 == 0 && std::chrono::steady_clock::now() - sim0 > std::chrono::milliseconds(150))
+// the keys over the scene (none while ImGui wants the keyboard or the pointer is on a panel)
+void GuiApp::ApplyKeys(PanelRequests& req) {
+  ImGuiIO& io = ImGui::GetIO();
+  std::vector<int> pressed;
+  for (int k : BoundKeys())
+    if (ImGui::IsKeyPressed(k, false)) pressed.push_back(k);
+  const bool over_scene = ImGui::IsMousePosValid() && !io.WantCaptureMouse;
+  game::Session& s = *session_;
+  for (Action a : KeyActions(pressed, io.WantCaptureKeyboard, over_scene)) {
+    switch (a) {
+      case Action::kTogglePause:
+        clock_.TogglePause();
+        break;
+      case Action::kStep:
+        clock_.SetPaused(true);
+        clock_.RequestStep(io.KeyShift ? 1 : LearnerPeriodSteps(s, clock_));
+        break;
+      case Action::kReset:
+        req.reset = true;
+        break;
+      case Action::kFaster:
+        clock_.SetSpeed(clock_.Speed() * 2);
+        break;
+      case Action::kSlower:
+        clock_.SetSpeed(clock_.Speed() / 2);
+        break;
+      case Action::kResetCamera:
+        req.reset_camera = true;
+        break;
+      case Action::kViewFront:
+      case Action::kViewSide:
+      case Action::kViewTop:
+      case Action::kViewThreeQuarter:
+        req.view_changed = true;
+        req.view = *ViewOf(a);
+        break;
+      case Action::kTogglePartnerLead:
+        if (s.UserLeading())
+          s.UserFollow();
+        else
+          s.UserLead(s.Hand().Position());  // held where it is
+        break;
+      case Action::kPartnerToScript:
+        grab_.End();
+        s.ReturnToScript();
+        break;
+      case Action::kNone:
         break;
     }
-    const auto sim1 = std::chrono::steady_clock::now();
-
-    // the demo: the stage's buttons, its end (not while the user has the partner's hand, held
-    // or following, until P gives it back to the scenario), a new stage's session from 0
-    if (demo) {
-      demo->SetHold(pointer.left_taken || session->Driver() == game::PartnerDriver::kUser);
-      if (req.demo_next) demo->Next();
-      if (req.demo_previous) demo->Previous();
-      if (req.demo_next || req.demo_previous || demo->Update(session->Time())) {
-        adopt(StageSession(*demo, game_opt, *setup.model));
-        panels.seed = static_cast<int64_t>(session->Config().seed);
-        params.learner = session->Config().learner;
-        params.control = session->Config().control;
-        glfwSetWindowTitle(window.get(),
-                           ("sticky-hands: " + session->Config().scenario.name).c_str());
-      }
-    }
-
-    // the app's settings, marked for ImGui's next save when they changed, and the save
-    const AppSettings now_settings{panels.view, camera.Preset(), clock.Speed(), panels.show_help};
-    if (now_settings != settings) {
-      settings = now_settings;
-      ImGui::MarkIniSettingsDirty();
-    }
-    if (io.WantSaveIniSettings) {
-      SaveSettings(ini);
-      io.WantSaveIniSettings = false;
-    }
-    sim_seconds_spent += std::chrono::duration<double>(sim1 - sim0).count();
-    ImGui::Render();
-    // a minimised window has no pixels: the game goes on, nothing is drawn
-    if (fb_w > 0 && fb_h > 0) {
-      builder.Fill(*session, panels.view, &frame);
-      if (session->Driver() == game::PartnerDriver::kUser) AddUserMarks(*session, grab, &frame);
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      glViewport(0, 0, fb_w, fb_h);
-      renderer->Draw(frame, camera.Camera(), fb_w, fb_h);
-      // the Record panel's frames: the scene, before the panels are drawn over it
-      if (frame_rec.Due()) {
-        // an mp4's frame is the window less an odd row or column; another size is refused
-        const bool fits = fb_w - frame_rec.Width() <= 1 && fb_h - frame_rec.Height() <= 1;
-        frame_rec.Write(fits ? ReadBackBuffer(frame_rec.Width(), frame_rec.Height())
-                             : ReadBackBuffer(fb_w, fb_h));
-        if (Outcome e = frame_rec.TakeError(); !e.message.empty()) record.status = e;
-      }
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      // the Record panel's screenshot: the window as drawn, panels included
-      if (!req.screenshot.empty()) {
-        try {
-          render::WritePng(req.screenshot, ReadBackBuffer(fb_w, fb_h));
-          record.status = {true, "saved " + req.screenshot};
-        } catch (const render::RenderError& e) {
-          record.status = {false, std::string("screenshot failed: ") + e.what()};
-        }
-      }
-    } else if (!req.screenshot.empty()) {
-      record.status = {false, "screenshot: the window has no pixels (minimised)"};
-    }
-    ++frames;
-
-    if (wall_dt > 0) {
-      // the mean frame time (a mean of 1 / dt would weigh the quick frames too much)
-      stats.frame_ms = Smooth(stats.frame_ms, 1000.0 * wall_dt, 30);
-      stats.fps = 1000.0 / stats.frame_ms;
-      stats.sim_ratio = Smooth(stats.sim_ratio, steps * clock.Dt() / wall_dt, 30);
-    }
-    const bool last_frame = opt.smoke_frames > 0 && frames >= opt.smoke_frames;
-    if (last_frame && !opt.screenshot.empty()) {
-      if (fb_w <= 0 || fb_h <= 0)
-        throw UsageError("--screenshot: the window has no pixels (minimised?)");
-      try {
-        render::WritePng(opt.screenshot, ReadBackBuffer(fb_w, fb_h));
-      } catch (const render::RenderError& e) {
-        throw UsageError(std::string("--screenshot: ") + e.what());
-      }
-    }
-    glfwSwapBuffers(window.get());
-    // drawing: the scene, the panels, the swap (it waits for the rasteriser)
-    draw_seconds_spent +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - sim1).count();
-    if (last_frame) break;
   }
+}
 
-  // the log and the frames still running go into place (the window closes)
-  for (const Outcome& o : {StopLog(csv_log), frame_rec.Stop()})
-    if (!o.ok) std::cerr << "sticky-hands: " << o.message << "\n";
+// the mouse over the scene for the camera
+PointerInput GuiApp::ReadPointer() const {
+  const ImGuiIO& io = ImGui::GetIO();
+  PointerInput pointer;
+  pointer.imgui_wants_mouse = io.WantCaptureMouse;
+  pointer.left = io.MouseDown[0];
+  pointer.right = io.MouseDown[1];
+  pointer.middle = io.MouseDown[2];
+  pointer.shift = io.KeyShift;
+  pointer.dx = io.MouseDelta.x;
+  pointer.dy = io.MouseDelta.y;
+  // MouseDelta is -FLT_MAX-ish when the pointer was outside: no motion then
+  if (!ImGui::IsMousePosValid()) pointer.dx = pointer.dy = 0;
+  pointer.wheel = io.MouseWheel;
+  pointer.height_px = fb_h_;
+  return pointer;
+}
 
-  if (opt.smoke_frames > 0) {
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    int fb_w = 0, fb_h = 0;
-    glfwGetFramebufferSize(window.get(), &fb_w, &fb_h);
-    nlohmann::ordered_json j;
-    j["frames"] = frames;
-    j["fps"] = wall > 0 ? frames / wall : 0.0;
-    j["wall_seconds"] = wall;
-    j["sim_seconds"] = session->Time() - sim_at_start;
-    j["steps"] = clock.Steps();
-    j["dropped_steps"] = clock.DroppedSteps();
-    // where a frame's time went (ms, means over the frames)
-    j["step_ms_per_frame"] = frames > 0 ? 1000.0 * sim_seconds_spent / frames : 0.0;
-    j["draw_ms_per_frame"] = frames > 0 ? 1000.0 * draw_seconds_spent / frames : 0.0;
-    j["samples"] = opt.samples;
-    j["width"] = fb_w;
-    j["height"] = fb_h;
-    j["scenario"] = session->Config().scenario.name;
-    // the settings in force (from the ini, when one was read)
-    j["camera"] = std::string(scene::ViewName(camera.Preset()));
-    j["speed"] = clock.Speed();
-    j["settings"] = ini ? ini->Path() : std::string();
-    if (demo) {
-      j["demo_stage"] = demo->StageIndex() + 1;
-      j["caption"] = demo->CaptionAt(session->Time());
+// the partner's hand under the pointer: a press takes it, a drag leads it, Ctrl + wheel moves
+// its plane, the release lets the partner follow
+void GuiApp::ApplyMouse(PointerInput& pointer) {
+  const ImGuiIO& io = ImGui::GetIO();
+  game::Session& s = *session_;
+  const double sx = io.DisplaySize.x > 0 ? fb_w_ / io.DisplaySize.x : 1.0,
+               sy = io.DisplaySize.y > 0 ? fb_h_ / io.DisplaySize.y : 1.0;
+  Eigen::Vector3d o, d;
+  const bool ray =
+      ImGui::IsMousePosValid() &&
+      camera_.Camera().Ray(io.MousePos.x * sx, io.MousePos.y * sy, fb_w_, fb_h_, &o, &d);
+  const Eigen::Vector3d hand = s.Hand().Position();
+  const bool over_hand =
+      ray && !io.WantCaptureMouse && HandGrab::Hit(o, d, hand, s.Hand().Params().radius) >= 0;
+  if (over_hand && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !io.KeyShift &&
+      grab_.Begin(o, d, hand, camera_.Camera().Eye() - hand))
+    s.UserLead(hand);
+  if (grab_.Active()) {
+    if (!io.MouseDown[0]) {
+      grab_.End();
+      s.UserFollow();
+    } else {
+      if (io.KeyCtrl && io.MouseWheel != 0) {
+        grab_.Nudge(io.MouseWheel);
+        pointer.wheel = 0;  // not the camera's zoom
+      }
+      Eigen::Vector3d centre;
+      if (ray && grab_.Target(o, d, &centre)) s.UserLead(centre);
+      pointer.left_taken = true;
     }
-    j["gl"] = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    if (!opt.screenshot.empty()) j["screenshot"] = opt.screenshot;
-    std::cout << j.dump() << "\n";
   }
-  // the layout and settings as they are at the end
-  SaveSettings(ini);
-  // GL objects go while the context is current
-  renderer.reset();
-  return 0;
+  if (over_hand || grab_.Active()) ImGui::SetMouseCursor(ImGuiMouseCursor_Hand);
+}
+
+// the panels' requests that change the game or the camera
+void GuiApp::CarryOut(const PanelRequests& req) {
+  if (req.view_changed) camera_.SetView(req.view);
+  if (req.reset_camera) camera_.Reset();
+  if (req.resume) session_->Controller().Resume();
+  if (req.reset) {
+    game::SessionConfig cfg = session_->Config();
+    cfg.seed = static_cast<uint64_t>(panels_.seed);
+    cfg.learner = params_.learner;
+    cfg.control = params_.control;
+    // the old session stays when the new one cannot be built (a memory file gone)
+    try {
+      Adopt(app::StartSession(*prep_.setup.model, cfg, opt_.load_memory));
+    } catch (const UsageError& e) {
+      std::cerr << "sticky-hands: reset failed: " << e.what() << "\n";
+    }
+  }
+  if (req.frames_stop) record_.status = frame_rec_.Stop();
+  if (req.frames_start) record_.status = frame_rec_.Start(record_, fb_w_, fb_h_, clock_.Dt());
+}
+
+// the simulation's steps for this frame; a demo stage that starts into its scenario plays up
+// to there as fast as it can, a frame at least every 150 ms (the caption says it skips ahead)
+int GuiApp::StepGame(double wall_dt) {
+  game::Session& s = *session_;
+  const bool skipping = prep_.demo && s.Time() < prep_.demo->Current().start;
+  const int steps = skipping ? 0 : clock_.Advance(wall_dt);
+  const auto sim0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < steps; ++i) {
+    if (s.Step()) {
+      history_.Push(s);
+      csv_log_.Add(s.LastRow());
+    }
+    frame_rec_.AfterStep();  // counts the frames due by simulated time
+  }
+  for (int i = 1; skipping && s.Time() < prep_.demo->Current().start; ++i) {
+    if (s.Step()) history_.Push(s);
+    if (i % 64 == 0 && std::chrono::steady_clock::now() - sim0 > std::chrono::milliseconds(150))
+      break;
+  }
+  sim_end_ = std::chrono::steady_clock::now();
+  sim_seconds_spent_ += std::chrono::duration<double>(sim_end_ - sim0).count();
+  return steps;
+}
+
+// the tour: the stage's buttons, its end (not while the user has the partner's hand, held or
+// following, until P gives it back to the scenario), a new stage's session from 0
+void GuiApp::UpdateDemo(const PanelRequests& req, bool hand_held) {
+  DemoTour* demo = prep_.demo.get();
+  if (!demo) return;
+  demo->SetHold(hand_held || session_->Driver() == game::PartnerDriver::kUser);
+  if (req.demo_next) demo->Next();
+  if (req.demo_previous) demo->Previous();
+  if (req.demo_next || req.demo_previous || demo->Update(session_->Time())) {
+    Adopt(StageSession(*demo, prep_.game, *prep_.setup.model));
+    panels_.seed = static_cast<int64_t>(session_->Config().seed);
+    params_.learner = session_->Config().learner;
+    params_.control = session_->Config().control;
+    glfwSetWindowTitle(window_.get(),
+                       ("sticky-hands: " + session_->Config().scenario.name).c_str());
+  }
+}
+
+// the app's settings, marked for ImGui's next save when they changed, and the save
+void GuiApp::KeepSettings() {
+  const AppSettings now{panels_.view, camera_.Preset(), clock_.Speed(), panels_.show_help};
+  if (now != settings_) {
+    settings_ = now;
+    ImGui::MarkIniSettingsDirty();
+  }
+  ImGuiIO& io = ImGui::GetIO();
+  if (io.WantSaveIniSettings) {
+    SaveSettings(ini_);
+    io.WantSaveIniSettings = false;
+  }
+}
+
+// the scene, the recorded frame, the panels over it, the panel's screenshot; a minimised
+// window has no pixels: the game goes on, nothing is drawn
+void GuiApp::DrawFrame(const PanelRequests& req) {
+  ImGui::Render();
+  if (fb_w_ <= 0 || fb_h_ <= 0) {
+    if (!req.screenshot.empty())
+      record_.status = {false, "screenshot: the window has no pixels (minimised)"};
+    return;
+  }
+  builder_.Fill(*session_, panels_.view, &frame_);
+  if (session_->Driver() == game::PartnerDriver::kUser) AddUserMarks(*session_, grab_, &frame_);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, fb_w_, fb_h_);
+  renderer_->Draw(frame_, camera_.Camera(), fb_w_, fb_h_);
+  // the Record panel's frames: the scene, before the panels are drawn over it; an mp4's frame
+  // is the window less an odd row or column, another size is refused
+  if (frame_rec_.Due()) {
+    const bool fits = fb_w_ - frame_rec_.Width() <= 1 && fb_h_ - frame_rec_.Height() <= 1;
+    frame_rec_.Write(fits ? ReadBackBuffer(frame_rec_.Width(), frame_rec_.Height())
+                          : ReadBackBuffer(fb_w_, fb_h_));
+    if (Outcome e = frame_rec_.TakeError(); !e.message.empty()) record_.status = e;
+  }
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  // the Record panel's screenshot: the window as drawn, panels included
+  if (!req.screenshot.empty()) {
+    try {
+      render::WritePng(req.screenshot, ReadBackBuffer(fb_w_, fb_h_));
+      record_.status = {true, "saved " + req.screenshot};
+    } catch (const render::RenderError& e) {
+      record_.status = {false, std::string("screenshot failed: ") + e.what()};
+    }
+  }
+}
+
+// the frame's statistics, a smoke run's screenshot, the swap; true when the run is done
+bool GuiApp::EndFrame(double wall_dt, int steps) {
+  ++frames_;
+  if (wall_dt > 0) {
+    // the mean frame time (a mean of 1 / dt would weigh the quick frames too much)
+    stats_.frame_ms = Smooth(stats_.frame_ms, 1000.0 * wall_dt, 30);
+    stats_.fps = 1000.0 / stats_.frame_ms;
+    stats_.sim_ratio = Smooth(stats_.sim_ratio, steps * clock_.Dt() / wall_dt, 30);
+  }
+  const bool last_frame = opt_.smoke_frames > 0 && frames_ >= opt_.smoke_frames;
+  if (last_frame && !opt_.screenshot.empty()) {
+    if (fb_w_ <= 0 || fb_h_ <= 0)
+      throw UsageError("--screenshot: the window has no pixels (minimised?)");
+    try {
+      render::WritePng(opt_.screenshot, ReadBackBuffer(fb_w_, fb_h_));
+    } catch (const render::RenderError& e) {
+      throw UsageError(std::string("--screenshot: ") + e.what());
+    }
+  }
+  glfwSwapBuffers(window_.get());
+  // drawing: the scene, the panels, the swap (it waits for the rasteriser)
+  draw_seconds_spent_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_end_).count();
+  return last_frame;
+}
+
+void GuiApp::PrintSmokeLine() const {
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  nlohmann::ordered_json j;
+  j["frames"] = frames_;
+  j["fps"] = wall > 0 ? frames_ / wall : 0.0;
+  j["wall_seconds"] = wall;
+  j["sim_seconds"] = session_->Time() - sim_at_start_;
+  j["steps"] = clock_.Steps();
+  j["dropped_steps"] = clock_.DroppedSteps();
+  // where a frame's time went (ms, means over the frames)
+  j["step_ms_per_frame"] = frames_ > 0 ? 1000.0 * sim_seconds_spent_ / frames_ : 0.0;
+  j["draw_ms_per_frame"] = frames_ > 0 ? 1000.0 * draw_seconds_spent_ / frames_ : 0.0;
+  j["samples"] = opt_.samples;
+  j["width"] = fb_w_;
+  j["height"] = fb_h_;
+  j["scenario"] = session_->Config().scenario.name;
+  // the settings in force (from the ini, when one was read)
+  j["camera"] = std::string(scene::ViewName(camera_.Preset()));
+  j["speed"] = clock_.Speed();
+  j["settings"] = ini_ ? ini_->Path() : std::string();
+  if (prep_.demo) {
+    j["demo_stage"] = prep_.demo->StageIndex() + 1;
+    j["caption"] = prep_.demo->CaptionAt(session_->Time());
+  }
+  j["gl"] = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  if (!opt_.screenshot.empty()) j["screenshot"] = opt_.screenshot;
+  std::cout << j.dump() << "\n";
+}
+
+}  // namespace
+
+int RunGui(const GuiOptions& opt) {
+  GuiApp app(opt);
+  return app.Run();
 }
 
 }  // namespace sticky::gui
