@@ -5,6 +5,7 @@
 
 #include "cli_common.h"
 #include "play_command.h"
+#include "sticky/control/controller.h"
 #include "sticky/control/params.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/learning/params.h"
@@ -112,6 +113,46 @@ std::string ScenarioList() {
   std::string names;
   for (const auto& n : scenarios::ScenarioNames(AssetsDir() + "/scenarios")) names += " " + n;
   return names.substr(names.empty() ? 0 : 1);
+}
+
+nlohmann::ordered_json SummaryJson(const game::Session& session, double wall) {
+  const game::Summary s = session.GetSummary();
+  const game::SessionConfig& cfg = session.Config();
+  nlohmann::ordered_json j;
+  j["scenario"] = cfg.scenario.name;
+  j["scenario_file"] = cfg.scenario.source;
+  j["seed"] = cfg.seed;
+  j["seconds"] = s.seconds;
+  j["steps"] = s.steps;
+  j["wall_seconds"] = wall;
+  j["realtime_factor"] = wall > 0 ? s.seconds / wall : 0.0;
+  j["contact_fraction"] = s.contact_fraction;
+  j["force_mean_n"] = s.force_mean_n;
+  j["force_rms_n"] = s.force_rms_n;
+  j["force_max_n"] = s.force_max_n;
+  j["knot_shifts"] = s.knot_shifts;
+  j["freezes"] = s.freezes;
+  nlohmann::ordered_json events = nlohmann::ordered_json::array();
+  for (const auto& e : s.freeze_events) {
+    nlohmann::ordered_json ev;
+    ev["t"] = e.t;
+    ev["limit"] = std::string(control::LimitName(e.limit));
+    ev["value"] = e.value;
+    ev["threshold"] = e.threshold;
+    if (!e.joint.empty()) ev["joint"] = e.joint;
+    events.push_back(ev);
+  }
+  j["freeze_events"] = events;
+  j["peak_joint_error_rad"] = s.peak_joint_error;
+  j["peak_hand_error_m"] = s.peak_hand_error;
+  j["peak_joint_speed_rad_s"] = s.peak_joint_speed;
+  j["peak_hand_speed_m_s"] = s.peak_hand_speed;
+  j["partner_lost"] = s.losses;
+  j["prototypes"] = s.prototypes;
+  j["matched_fraction"] = s.matched_fraction;
+  j["finite"] = s.finite;
+  j["memory_bytes"] = session.Controller().GetLearner().MemoryBytes();
+  return j;
 }
 
 }  // namespace sticky::app

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "sticky/game/session.h"
 #include "sticky/scenarios/scenario.h"
 #include "sticky/sim/robot_model.h"
@@ -38,6 +40,11 @@ GameSetup PrepareGame(const GameOptions& opt);
 std::unique_ptr<game::Session> StartSession(const sim::RobotModel& model,
                                             const game::SessionConfig& config,
                                             const std::string& load_memory);
+
+/// What a run of the session came to, as `play` prints it (summary.json): the scenario, the
+/// seed, the simulated and wall time, the contact and force, freezes with their events,
+/// peaks, losses, the memory; `wall_seconds` is the run's wall time.
+nlohmann::ordered_json SummaryJson(const game::Session& session, double wall_seconds);
 
 /// The scenario names of assets/scenarios, separated by spaces (for --help).
 std::string ScenarioList();
