@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <utility>
 
@@ -67,6 +68,48 @@ std::string FreezeEvent::Describe() const {
   os << "t=" << t << " s: " << LimitName(limit) << " " << value << " > " << threshold;
   if (!joint.empty()) os << " (" << joint << ")";
   return os.str();
+}
+
+namespace {
+// "l_wrist_dev" -> "left wrist"; the URDF's joint names are side_part_motion
+std::string BodyPart(const std::string& joint) {
+  std::string side, rest = joint;
+  if (rest.rfind("l_", 0) == 0) side = "left ";
+  if (rest.rfind("r_", 0) == 0) side = "right ";
+  if (!side.empty()) rest = rest.substr(2);
+  const std::string part = rest.substr(0, rest.find('_'));
+  if (part == "humeral") return side + "upper arm";
+  if (part.empty()) return "arm";
+  return side + part;
+}
+
+// 3 significant digits: 0.604 against 0.6 stays told apart
+std::string Num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+}  // namespace
+
+std::string FreezeEvent::Plain() const {
+  const std::string part = joint.empty() ? "arm" : BodyPart(joint);
+  const std::string of = " (" + Num(value);
+  const std::string bound = "; the limit is " + Num(threshold) + ").";
+  switch (limit) {
+    case SafetyLimit::kNone:
+      return "The robot was stopped by hand.";
+    case SafetyLimit::kJointError:
+      return "The robot stopped: its " + part + " was held too far from where it aimed" + of +
+             " rad" + bound;
+    case SafetyLimit::kHandError:
+      return "The robot stopped: its hand was pushed too far from where it aimed (" +
+             Num(100 * value) + " cm; the limit is " + Num(100 * threshold) + ").";
+    case SafetyLimit::kJointSpeed:
+      return "The robot stopped: its " + part + " turned too fast" + of + " rad/s" + bound;
+    case SafetyLimit::kHandSpeed:
+      return "The robot stopped: its hand moved too fast" + of + " m/s" + bound;
+  }
+  return "The robot stopped.";
 }
 
 Controller::Controller(const sim::RobotModel& model, const ControlParams& params,

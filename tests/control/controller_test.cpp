@@ -59,6 +59,8 @@ TEST_F(ControllerTest, JointSpeedTripsAFreezeNamingTheJoint) {
   EXPECT_DOUBLE_EQ(s.freeze.value, 2.6);
   EXPECT_DOUBLE_EQ(s.freeze.threshold, 2.5);
   EXPECT_EQ(s.freezes, 1);
+  EXPECT_EQ(s.freeze.Plain(),
+            "The robot stopped: its left elbow turned too fast (2.6 rad/s; the limit is 2.5).");
   // just under the limit: no freeze (the hand's speed limit raised out of the way)
   ControlParams fast;
   fast.max_hand_speed = 10;
@@ -356,4 +358,37 @@ TEST_F(ControllerTest, TheNullSpaceTorquesLeaveTheHandWhereItIs) {
 }
 
 }  // namespace
+// the window's banner and the tour say a freeze in plain words (issue 13: the banner read
+// "joint_speed 8.50148 > 2.5")
+TEST(FreezeWords, EachLimitInPlainWordsWithItsNumbers) {
+  FreezeEvent e;
+  EXPECT_EQ(e.Plain(), "The robot was stopped by hand.");
+  e.limit = SafetyLimit::kJointSpeed;
+  e.value = 8.50148;
+  e.threshold = 2.5;
+  e.joint = "l_wrist_dev";
+  EXPECT_EQ(e.Plain(),
+            "The robot stopped: its left wrist turned too fast (8.5 rad/s; the limit is 2.5).");
+  e.joint = "l_humeral_rot";
+  EXPECT_NE(e.Plain().find("its left upper arm"), std::string::npos) << e.Plain();
+  e = {};
+  e.limit = SafetyLimit::kHandSpeed;
+  e.value = 0.604;
+  e.threshold = 0.6;
+  EXPECT_EQ(e.Plain(), "The robot stopped: its hand moved too fast (0.604 m/s; the limit is 0.6).");
+  e.limit = SafetyLimit::kHandError;
+  e.value = 0.1234;
+  e.threshold = 0.1;
+  EXPECT_EQ(e.Plain(),
+            "The robot stopped: its hand was pushed too far from where it aimed (12.3 cm; the "
+            "limit is 10).");
+  e.limit = SafetyLimit::kJointError;
+  e.joint = "neck_pan";
+  e.value = 0.5;
+  e.threshold = 0.4;
+  EXPECT_EQ(e.Plain(),
+            "The robot stopped: its neck was held too far from where it aimed (0.5 rad; the "
+            "limit is 0.4).");
+}
+
 }  // namespace sticky::control

@@ -56,6 +56,9 @@ struct FreezeEvent {
   int dof = -1;            ///< the joint, for the joint limits
   std::string joint;       ///< its name
   std::string Describe() const;
+  /// In plain words for a window or a class: "The robot stopped: its left wrist turned too
+  /// fast (8.5 rad/s; the limit is 2.5)."; a freeze by hand says so.
+  std::string Plain() const;
 };
 
 enum class GazeTarget { kHand, kFace };
