@@ -38,7 +38,7 @@
 
   <material name="body"><color rgba="0.75 0.75 0.78 1"/></material>
   <material name="joint"><color rgba="0.35 0.35 0.40 1"/></material>
-  <material name="palm"><color rgba="0.90 0.70 0.55 1"/></material>
+  <material name="palm"><color rgba="0.22 0.50 0.82 1"/></material>
   <material name="eye"><color rgba="0.95 0.95 0.95 1"/></material>
 
   <!-- ============================ trunk ============================ -->
