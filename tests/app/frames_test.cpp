@@ -110,9 +110,9 @@ TEST_F(Frames, BadSizeViewAndFramesAreOneLineErrorsAndWriteNothing) {
     ExpectOneLineError(r, {"--size"});
     EXPECT_FALSE(fs::exists(P("out/log.csv"))) << size;
   }
-  ExpectOneLineError(Run("play", {"--scenario", "circle", "--frames", "5", "--view", "back",
-                                  "--out", P("out")}),
-                     {"--view", "back"});
+  ExpectOneLineError(
+      Run("play", {"--scenario", "circle", "--frames", "5", "--view", "back", "--out", P("out")}),
+      {"--view", "back"});
   ExpectOneLineError(Run("play", {"--scenario", "circle", "--frames", "0", "--out", P("out")}),
                      {"--frames"});
   ExpectOneLineError(Run("play", {"--scenario", "circle", "--frames", "nan", "--out", P("out")}),
@@ -121,11 +121,11 @@ TEST_F(Frames, BadSizeViewAndFramesAreOneLineErrorsAndWriteNothing) {
 
 TEST_F(Frames, VideoWithoutFfmpegSaysSoBeforeTheRun) {
   // no ffmpeg on the PATH the program sees
-  const RunResult r = sticky_test::RunProgram(
-      io_,
-      {"play", "--scenario", "circle", "--seconds", "86400", "--video", P("game.mp4"), "--out",
-       P("out"), "--quiet"},
-      {"PATH=" + P("empty-path")});
+  const RunResult r =
+      sticky_test::RunProgram(io_,
+                              {"play", "--scenario", "circle", "--seconds", "86400", "--video",
+                               P("game.mp4"), "--out", P("out"), "--quiet"},
+                              {"PATH=" + P("empty-path")});
   ExpectOneLineError(r, {"--video", "ffmpeg"});
   EXPECT_FALSE(fs::exists(P("game.mp4")));
   EXPECT_FALSE(fs::exists(P("out/log.csv")));
@@ -156,8 +156,8 @@ TEST_F(Frames, AFailedRunLeavesThePreviousFramesAsTheyWere) {
   fs::create_directories(P("out/frames"));
   WriteFile(P("out/frames/00000.png"), "the previous run's frame");
   // a bad parameter fails before the run
-  const RunResult r = Run("play", {"--scenario", "circle", "--frames", "5", "--set",
-                                   "offset=-1", "--out", P("out")});
+  const RunResult r = Run(
+      "play", {"--scenario", "circle", "--frames", "5", "--set", "offset=-1", "--out", P("out")});
   EXPECT_EQ(r.rc, 2) << Describe(r);
   EXPECT_EQ(ReadFile(P("out/frames/00000.png")), "the previous run's frame");
   ExpectNoTemporaries(P("out/frames"));
@@ -195,14 +195,12 @@ TEST_F(Frames, RenderRefusesABadMemoryAndABadOutput) {
                          "--out", P("out")})
                 .rc,
             0);
+  ExpectOneLineError(Run("render", {"--load-memory", P("m.bin"), "--out", P("no/such/fig.png")}),
+                     {P("no/such/fig.png")});
+  ExpectOneLineError(Run("render", {"--load-memory", P("m.bin"), "--view", "under"}), {"--view"});
   ExpectOneLineError(
-      Run("render", {"--load-memory", P("m.bin"), "--out", P("no/such/fig.png")}),
-      {P("no/such/fig.png")});
-  ExpectOneLineError(Run("render", {"--load-memory", P("m.bin"), "--view", "under"}),
-                     {"--view"});
-  ExpectOneLineError(Run("render", {"--load-memory", P("m.bin"), "--out", P("f.png"), "--size",
-                                    "100x100"}),
-                     {"--size"});
+      Run("render", {"--load-memory", P("m.bin"), "--out", P("f.png"), "--size", "100x100"}),
+      {"--size"});
 }
 
 }  // namespace
