@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <utility>
 #include <vector>
 
@@ -112,6 +113,17 @@ Outcome StopLog(CsvRecorder& log) {
   return Ok("wrote " + std::to_string(rows) + " rows to " + path);
 }
 
+Outcome ContinueLog(CsvRecorder& log) {
+  if (!log.Recording()) return Ok("");
+  const std::string was = log.Path();
+  const Outcome stopped = StopLog(log);
+  if (!stopped.ok) return stopped;
+  const std::string next = NumberedPath(was);
+  const Outcome started = StartLog(log, next);
+  if (!started.ok) return Failed(stopped.message + "; " + started.message);
+  return Ok("reset: " + stopped.message + "; the log goes on in " + next);
+}
+
 void PlotsPanel(const History& history) {
   ImGui::SetNextWindowPos(ImVec2(330, 542), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(620, 170), ImGuiCond_FirstUseEver);
@@ -119,6 +131,7 @@ void PlotsPanel(const History& history) {
     ImGui::End();
     return;
   }
+  KeepOnScreen();
   const float w = std::max(80.0f, 0.5f * ImGui::GetContentRegionAvail().x - 6);
   const auto force = history.Series([](const HistorySample& s) { return s.force_n; });
   // no prediction yet: plotted as 0
@@ -150,14 +163,15 @@ void PlotsPanel(const History& history) {
 }
 
 void MemoryPanel(game::Session& session, MemoryPanelState& state) {
-  // collapsed at first, its title in the sky above the robot (it grows when opened)
-  ImGui::SetNextWindowPos(ImVec2(330, 10), ImGuiCond_FirstUseEver);
+  // collapsed at first, in the left column under View (it grows when opened)
+  ImGui::SetNextWindowPos(ImVec2(10, 620), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(140, 0), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Memory", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::End();
     return;
   }
+  KeepOnScreen();
   const learning::Learner& learner = session.Controller().GetLearner();
   ImGui::Text("%s, %.1f MB", Prototypes(learner.memory().Size()).c_str(),
               static_cast<double>(learner.MemoryBytes()) / (1 << 20));
@@ -175,21 +189,48 @@ void MemoryPanel(game::Session& session, MemoryPanelState& state) {
 
 void RecordPanel(CsvRecorder& log, const FrameRecordingInfo& frames, RecordPanelState& state,
                  PanelRequests& req) {
-  ImGui::SetNextWindowPos(ImVec2(650, 10), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(10, 650), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(140, 0), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Record", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::End();
     return;
   }
+  KeepOnScreen();
   // the CSV log: the path is fixed while it runs
   bool logging = log.Recording();
   ImGui::BeginDisabled(logging);
   ImGui::SetNextItemWidth(220);
   ImGui::InputText("csv##record", &state.csv_path);
   ImGui::EndDisabled();
-  if (ImGui::Checkbox("log CSV", &logging))
-    state.status = logging ? StartLog(log, state.csv_path) : StopLog(log);
+  if (ImGui::Checkbox("log CSV", &logging)) {
+    std::error_code ec;
+    if (!logging) {
+      state.status = StopLog(log);
+    } else if (std::filesystem::exists(state.csv_path, ec)) {
+      // a file already there is not replaced without asking
+      state.csv_alternative = NumberedPath(state.csv_path);
+      ImGui::OpenPopup("Replace the log?");
+    } else {
+      state.status = StartLog(log, state.csv_path);
+    }
+  }
+  if (ImGui::BeginPopupModal("Replace the log?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("%s is already there.", state.csv_path.c_str());
+    if (ImGui::Button("Replace it")) {
+      state.status = StartLog(log, state.csv_path);
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button(("Write " + state.csv_alternative).c_str())) {
+      state.csv_path = state.csv_alternative;
+      state.status = StartLog(log, state.csv_path);
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
   if (log.Recording()) {
     ImGui::SameLine();
     ImGui::Text("%llu rows", static_cast<unsigned long long>(log.Rows()));

@@ -32,6 +32,9 @@ Outcome ClearMemory(game::Session& session);
 /// Starts or stops the CSV log (the headless format; renamed into place when it stops).
 Outcome StartLog(CsvRecorder& log, const std::string& path);
 Outcome StopLog(CsvRecorder& log);
+/// A reset while logging: the log so far kept where it is, the rows from now on in the next
+/// numbered file beside it (NumberedPath), both said in the one status line.
+Outcome ContinueLog(CsvRecorder& log);
 
 struct MemoryPanelState {
   std::string path = "memory.bin";  ///< what `play --save-memory` writes
@@ -47,6 +50,7 @@ struct FrameRecordingInfo {
 
 struct RecordPanelState {
   std::string csv_path = "log.csv";
+  std::string csv_alternative;  ///< the numbered name offered when csv_path is there
   std::string screenshot_path = "screenshot.png";
   bool video = false;  ///< frames as an mp4 (else a PNG sequence)
   std::string frames_dir = "frames";

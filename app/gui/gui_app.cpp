@@ -33,6 +33,7 @@
 #include "param_panels.h"
 #include "settings.h"
 #include "sim_clock.h"
+#include "sticky/learning/learner.h"
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"
 #include "sticky/scene/builder.h"
@@ -150,8 +151,8 @@ std::optional<IniFile> OpenSettings(const GuiOptions& opt, AppSettings* s) {
   if (opt.no_settings) return std::nullopt;
   std::string dir = opt.config_dir;
   if (dir.empty()) {
-    // a smoke run is a check: it leaves the user's config alone
-    if (opt.smoke_frames > 0) return std::nullopt;
+    // a scripted run is a check or a recording: it leaves the user's config alone
+    if (opt.smoke_frames > 0 || opt.seconds > 0) return std::nullopt;
     dir = ConfigDirFor(std::getenv("XDG_CONFIG_HOME"), std::getenv("HOME"));
   }
   std::string why = "no HOME";
@@ -212,6 +213,7 @@ class GuiApp {
   // a frame's steps, in order
   double FrameTime();
   void DrawPanels(PanelRequests& req);
+  void DrawEveryPanel(PanelRequests& req);
   void ApplyKeys(PanelRequests& req);
   PointerInput ReadPointer() const;
   void ApplyMouse(PointerInput& pointer);
@@ -221,9 +223,12 @@ class GuiApp {
   void KeepSettings();
   void DrawFrame(const PanelRequests& req);
   bool EndFrame(double wall_dt, int steps);
-  void PrintSmokeLine() const;
+  void PrintRunLine() const;
+  // the steps a timed run takes (--seconds)
+  int64_t TimedSteps() const { return std::llround(opt_.seconds / clock_.Dt()); }
 
   void Adopt(std::unique_ptr<game::Session> next);
+  void ToggleFullScreen();
 
   const GuiOptions opt_;
   Prepared prep_;
@@ -250,6 +255,9 @@ class GuiApp {
   CsvRecorder csv_log_;
   FrameRecorder frame_rec_;
   double sim_at_start_ = 0;
+  int64_t steps_run_ = 0;           // since the window opened, across resets
+  bool press_meant_hand_ = false;   // the left button went down on (or for) the hand
+  int windowed_[4] = {0, 0, 0, 0};  // x, y, width, height before full screen
 
   // the frame loop's times
   std::chrono::steady_clock::time_point t0_, last_, sim_end_;
@@ -274,9 +282,11 @@ GuiApp::Prepared GuiApp::Prepare(const GuiOptions& opt) {
   }
   p.setup = app::PrepareGame(p.game);
   if (!opt.screenshot.empty()) {
-    if (opt.smoke_frames <= 0) throw UsageError("--screenshot: needs --smoke-frames N");
+    if (opt.smoke_frames <= 0 && opt.seconds <= 0)
+      throw UsageError("--screenshot: needs --smoke-frames N or --seconds S");
     app::CheckOutputFile(opt.screenshot);
   }
+  if (!opt.log.empty()) app::CheckOutputFile(opt.log);
   return p;
 }
 
@@ -290,6 +300,7 @@ GLFWwindow* GuiApp::OpenWindow(const GuiOptions& opt, const std::string& title) 
   GLFWwindow* w = glfwCreateWindow(opt.width, opt.height, title.c_str(), nullptr, nullptr);
   if (!w) NoDisplay(glfw_error.empty() ? "no window could be created" : glfw_error);
   glfwMakeContextCurrent(w);
+  // a smoke run draws as fast as it can; a timed run keeps to the display like play by hand
   glfwSwapInterval(opt.smoke_frames > 0 ? 0 : 1);
   return w;
 }
@@ -314,11 +325,17 @@ GuiApp::GuiApp(const GuiOptions& opt)
   panels_.show_help = settings_.show_help;
   camera_.SetView(settings_.camera);
   clock_.SetSpeed(settings_.speed);
+  // --log: from the first step, as play writes it
+  if (!opt.log.empty()) {
+    record_.csv_path = opt.log;
+    record_.status = StartLog(csv_log_, opt.log);
+    if (!record_.status.ok) throw UsageError("--log: " + record_.status.message);
+  }
 }
 
 // a new game in the window (a Reset, a demo stage): the Partner panel's settings, no grab,
-// the clock from 0, no pending learner note, new plots; a CSV log ends here (its time would
-// start again)
+// the clock from 0, no pending learner note, new plots; a CSV log is kept as it is (its time
+// would start again) and goes on in a new numbered file, said in the Record panel
 void GuiApp::Adopt(std::unique_ptr<game::Session> next) {
   session_ = std::move(next);
   ApplyPartnerSettings(panels_, *session_);
@@ -328,7 +345,22 @@ void GuiApp::Adopt(std::unique_ptr<game::Session> next) {
   params_.learner_needs_reset = false;
   params_.learner_message.clear();
   history_.Clear();
-  if (csv_log_.Recording()) record_.status = StopLog(csv_log_);
+  if (csv_log_.Recording()) record_.status = ContinueLog(csv_log_);
+}
+
+// F11: the primary monitor's whole screen at its mode, or back to the window as it was
+void GuiApp::ToggleFullScreen() {
+  GLFWwindow* w = window_.get();
+  if (glfwGetWindowMonitor(w)) {
+    glfwSetWindowMonitor(w, nullptr, windowed_[0], windowed_[1], windowed_[2], windowed_[3], 0);
+    return;
+  }
+  GLFWmonitor* monitor = glfwGetPrimaryMonitor();
+  const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
+  if (!mode) return;
+  glfwGetWindowPos(w, &windowed_[0], &windowed_[1]);
+  glfwGetWindowSize(w, &windowed_[2], &windowed_[3]);
+  glfwSetWindowMonitor(w, monitor, 0, 0, mode->width, mode->height, mode->refreshRate);
 }
 
 int GuiApp::Run() {
@@ -341,9 +373,11 @@ int GuiApp::Run() {
     PanelRequests req;
     DrawPanels(req);
     ApplyKeys(req);
+    ResetDialog(session_->Controller().GetLearner().memory().Size(), req);
     PointerInput pointer = ReadPointer();
     ApplyMouse(pointer);
     camera_.Apply(pointer);
+    camera_.Follow(session_->Controller().Status().hand, session_->Hand().Position(), wall_dt);
     CarryOut(req);
     const int steps = StepGame(wall_dt);
     UpdateDemo(req, pointer.left_taken);
@@ -354,10 +388,11 @@ int GuiApp::Run() {
   // the log and the frames still running go into place (the window closes)
   for (const Outcome& o : {StopLog(csv_log_), frame_rec_.Stop()})
     if (!o.ok) std::cerr << "sticky-hands: " << o.message << "\n";
-  if (opt_.smoke_frames > 0) PrintSmokeLine();
+  if (opt_.smoke_frames > 0 || opt_.seconds > 0) PrintRunLine();
   // the layout and settings as they are at the end
   SaveSettings(ini_);
-  return 0;
+  // a state gone non-finite is an error, as in play
+  return session_->GetSummary().finite ? 0 : 1;
 }
 
 // the events, the framebuffer's size, the wall time since the last frame (the first frame's
@@ -372,6 +407,25 @@ double GuiApp::FrameTime() {
 }
 
 void GuiApp::DrawPanels(PanelRequests& req) {
+  game::Session& s = *session_;
+  // on the scene whatever Tab hides: who leads, the selected hand's hint, a freeze's banner
+  LeadSign(s);
+  if (grab_.Selected() && !grab_.Active())
+    ImGui::GetBackgroundDrawList()->AddText(
+        ImVec2(12, ImGui::GetIO().DisplaySize.y - 2 * ImGui::GetFontSize()),
+        IM_COL32(120, 210, 255, 255),
+        "hand selected: a left drag anywhere leads it (G or Esc: let go of the selection)");
+  if (panels_.hidden) {
+    ImGui::GetBackgroundDrawList()->AddText(ImVec2(12, 10), IM_COL32(200, 200, 200, 160),
+                                            "Tab: panels");
+  } else {
+    DrawEveryPanel(req);
+  }
+  // last: in front of any panel clicked this frame
+  FreezeBanner(s, req);
+}
+
+void GuiApp::DrawEveryPanel(PanelRequests& req) {
   game::Session& s = *session_;
   SimulationPanel(s, clock_, stats_, panels_, req);
   ViewPanel(camera_, panels_, req);
@@ -431,7 +485,26 @@ void GuiApp::ApplyKeys(PanelRequests& req) {
         break;
       case Action::kPartnerToScript:
         grab_.End();
+        grab_.Select(false);
         s.ReturnToScript();
+        break;
+      case Action::kSelectHand:
+        grab_.Select(!grab_.Selected());
+        break;
+      case Action::kDeselect:
+        grab_.Select(false);
+        break;
+      case Action::kResume:
+        req.resume = true;
+        break;
+      case Action::kTogglePanels:
+        panels_.hidden = !panels_.hidden;
+        break;
+      case Action::kFullScreen:
+        ToggleFullScreen();
+        break;
+      case Action::kFollowContact:
+        camera_.SetFollow(!camera_.Following());
         break;
       case Action::kNone:
         break;
@@ -469,11 +542,24 @@ void GuiApp::ApplyMouse(PointerInput& pointer) {
       ImGui::IsMousePosValid() &&
       camera_.Camera().Ray(io.MousePos.x * sx, io.MousePos.y * sy, fb_w_, fb_h_, &o, &d);
   const Eigen::Vector3d hand = s.Hand().Position();
-  const bool over_hand =
-      ray && !io.WantCaptureMouse && HandGrab::Hit(o, d, hand, s.Hand().Params().radius) >= 0;
-  if (over_hand && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !io.KeyShift &&
-      grab_.Begin(o, d, hand, camera_.Camera().Eye() - hand))
-    s.UserLead(hand);
+  // on or near the hand's disc on the screen, or anywhere once it is selected (G)
+  Eigen::Vector2d disc_c;
+  double disc_r = 0;
+  const bool on_screen =
+      ScreenDisc(camera_.Camera(), hand, s.Hand().Params().radius, fb_w_, fb_h_, &disc_c, &disc_r);
+  const Eigen::Vector2d at(io.MousePos.x * sx, io.MousePos.y * sy);
+  const bool near_hand =
+      ray && !io.WantCaptureMouse &&
+      (HandGrab::Hit(o, d, hand, s.Hand().Params().radius) >= 0 ||
+       (on_screen && HandGrab::PressTakes(false, at / sx, disc_c / sx, disc_r / sx)));
+  const bool takes = ray && !io.WantCaptureMouse && (near_hand || grab_.Selected());
+  if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !io.KeyShift) {
+    // a press that meant the hand never orbits, even when the plane cannot be had
+    press_meant_hand_ = takes;
+    if (takes && grab_.Begin(o, d, hand, camera_.Camera().Eye() - hand)) s.UserLead(hand);
+  }
+  if (!io.MouseDown[0]) press_meant_hand_ = false;
+  if (press_meant_hand_) pointer.left_taken = true;
   if (grab_.Active()) {
     if (!io.MouseDown[0]) {
       grab_.End();
@@ -488,23 +574,29 @@ void GuiApp::ApplyMouse(PointerInput& pointer) {
       pointer.left_taken = true;
     }
   }
-  if (over_hand || grab_.Active()) ImGui::SetMouseCursor(ImGuiMouseCursor_Hand);
+  if (takes || grab_.Active()) ImGui::SetMouseCursor(ImGuiMouseCursor_Hand);
 }
 
 // the panels' requests that change the game or the camera
 void GuiApp::CarryOut(const PanelRequests& req) {
   if (req.view_changed) camera_.SetView(req.view);
   if (req.reset_camera) camera_.Reset();
+  if (req.toggle_follow) camera_.SetFollow(!camera_.Following());
   if (req.resume) session_->Controller().Resume();
-  if (req.reset) {
+  if (req.reset && req.reset_confirmed) {
     game::SessionConfig cfg = session_->Config();
     cfg.seed = static_cast<uint64_t>(panels_.seed);
     cfg.learner = params_.learner;
     cfg.control = params_.control;
     // the old session stays when the new one cannot be built (a memory file gone)
     try {
-      Adopt(app::StartSession(*prep_.setup.model, cfg, opt_.load_memory));
-    } catch (const UsageError& e) {
+      std::unique_ptr<game::Session> next =
+          app::StartSession(*prep_.setup.model, cfg, opt_.load_memory);
+      if (req.reset_keep_memory)
+        next->Controller().ReplaceLearner(learning::Learner::Deserialize(
+            session_->Controller().GetLearner().Serialize(), "the running memory"));
+      Adopt(std::move(next));
+    } catch (const std::exception& e) {
       std::cerr << "sticky-hands: reset failed: " << e.what() << "\n";
     }
   }
@@ -517,7 +609,12 @@ void GuiApp::CarryOut(const PanelRequests& req) {
 int GuiApp::StepGame(double wall_dt) {
   game::Session& s = *session_;
   const bool skipping = prep_.demo && s.Time() < prep_.demo->Current().start;
-  const int steps = skipping ? 0 : clock_.Advance(wall_dt);
+  int steps = skipping ? 0 : clock_.Advance(wall_dt);
+  // a timed run ends on its step exactly
+  if (opt_.seconds > 0)
+    steps =
+        static_cast<int>(std::min<int64_t>(steps, std::max<int64_t>(0, TimedSteps() - steps_run_)));
+  steps_run_ += steps;
   const auto sim0 = std::chrono::steady_clock::now();
   for (int i = 0; i < steps; ++i) {
     if (s.Step()) {
@@ -611,7 +708,8 @@ bool GuiApp::EndFrame(double wall_dt, int steps) {
     stats_.fps = 1000.0 / stats_.frame_ms;
     stats_.sim_ratio = Smooth(stats_.sim_ratio, steps * clock_.Dt() / wall_dt, 30);
   }
-  const bool last_frame = opt_.smoke_frames > 0 && frames_ >= opt_.smoke_frames;
+  const bool last_frame = (opt_.smoke_frames > 0 && frames_ >= opt_.smoke_frames) ||
+                          (opt_.seconds > 0 && steps_run_ >= TimedSteps());
   if (last_frame && !opt_.screenshot.empty()) {
     if (fb_w_ <= 0 || fb_h_ <= 0)
       throw UsageError("--screenshot: the window has no pixels (minimised?)");
@@ -628,14 +726,20 @@ bool GuiApp::EndFrame(double wall_dt, int steps) {
   return last_frame;
 }
 
-void GuiApp::PrintSmokeLine() const {
+// a scripted run's line: a timed run's starts with play's summary of the game since the last
+// reset; then the window's frames and where their time went
+void GuiApp::PrintRunLine() const {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
   nlohmann::ordered_json j;
+  if (opt_.seconds > 0) {
+    j = app::SummaryJson(*session_, wall);
+    j["log"] = opt_.log.empty() ? std::string() : record_.csv_path;
+  }
   j["frames"] = frames_;
   j["fps"] = wall > 0 ? frames_ / wall : 0.0;
   j["wall_seconds"] = wall;
   j["sim_seconds"] = session_->Time() - sim_at_start_;
-  j["steps"] = clock_.Steps();
+  if (opt_.seconds <= 0) j["steps"] = clock_.Steps();
   j["dropped_steps"] = clock_.DroppedSteps();
   // where a frame's time went (ms, means over the frames)
   j["step_ms_per_frame"] = frames_ > 0 ? 1000.0 * sim_seconds_spent_ / frames_ : 0.0;
@@ -643,7 +747,7 @@ void GuiApp::PrintSmokeLine() const {
   j["samples"] = opt_.samples;
   j["width"] = fb_w_;
   j["height"] = fb_h_;
-  j["scenario"] = session_->Config().scenario.name;
+  if (opt_.seconds <= 0) j["scenario"] = session_->Config().scenario.name;
   // the settings in force (from the ini, when one was read)
   j["camera"] = std::string(scene::ViewName(camera_.Preset()));
   j["speed"] = clock_.Speed();

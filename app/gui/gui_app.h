@@ -20,13 +20,20 @@ struct GuiOptions {
   /// (frames, fps, ...) on stdout
   int smoke_frames = 0;
   std::string screenshot;  ///< with smoke_frames: the last frame as a PNG
+  /// > 0: close the window after this many simulated seconds (from the start, across
+  /// resets) and print one JSON line: play's summary of the game since the last reset, plus
+  /// frames and fps
+  double seconds = 0;
+  /// the CSV log in play's format from the first step ("": none); a reset goes on in a new
+  /// numbered file (log-2.csv)
+  std::string log;
   /// the guided tour (gui/demo.h) instead of one scenario; demo_stage: the stage to start
   /// at (1-based)
   bool demo = false;
   int demo_stage = 1;
   /// where imgui.ini (the layout and the app's settings) is kept: "" for the per-user
-  /// folder ($XDG_CONFIG_HOME/sticky-hands, else ~/.config/sticky-hands), which a smoke run
-  /// leaves alone; no_settings: none read or written
+  /// folder ($XDG_CONFIG_HOME/sticky-hands, else ~/.config/sticky-hands), which a scripted
+  /// run (smoke_frames, seconds) leaves alone; no_settings: none read or written
   std::string config_dir;
   bool no_settings = false;
 };

@@ -36,6 +36,19 @@ Action KeyAction(int key) {
       return Action::kTogglePartnerLead;
     case GLFW_KEY_P:
       return Action::kPartnerToScript;
+    case GLFW_KEY_G:
+      return Action::kSelectHand;
+    case GLFW_KEY_ESCAPE:
+      return Action::kDeselect;
+    case GLFW_KEY_ENTER:
+    case GLFW_KEY_KP_ENTER:
+      return Action::kResume;
+    case GLFW_KEY_TAB:
+      return Action::kTogglePanels;
+    case GLFW_KEY_F11:
+      return Action::kFullScreen;
+    case GLFW_KEY_F:
+      return Action::kFollowContact;
     default:
       return Action::kNone;
   }
@@ -58,9 +71,11 @@ std::optional<scene::ViewPreset> ViewOf(Action a) {
 
 const std::vector<int>& BoundKeys() {
   static const std::vector<int> keys = {
-      GLFW_KEY_SPACE, GLFW_KEY_N,           GLFW_KEY_R, GLFW_KEY_EQUAL, GLFW_KEY_KP_ADD,
-      GLFW_KEY_MINUS, GLFW_KEY_KP_SUBTRACT, GLFW_KEY_C, GLFW_KEY_1,     GLFW_KEY_2,
-      GLFW_KEY_3,     GLFW_KEY_4,           GLFW_KEY_L, GLFW_KEY_P};
+      GLFW_KEY_SPACE,  GLFW_KEY_N,           GLFW_KEY_R,        GLFW_KEY_EQUAL, GLFW_KEY_KP_ADD,
+      GLFW_KEY_MINUS,  GLFW_KEY_KP_SUBTRACT, GLFW_KEY_C,        GLFW_KEY_1,     GLFW_KEY_2,
+      GLFW_KEY_3,      GLFW_KEY_4,           GLFW_KEY_L,        GLFW_KEY_P,     GLFW_KEY_G,
+      GLFW_KEY_ESCAPE, GLFW_KEY_ENTER,       GLFW_KEY_KP_ENTER, GLFW_KEY_TAB,   GLFW_KEY_F11,
+      GLFW_KEY_F};
   return keys;
 }
 
@@ -74,18 +89,23 @@ std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_
 }
 
 std::string BindingsHelp() {
-  return "left drag on the partner's hand   take it: the hand follows the pointer on a\n"
-         "             plane facing you; release: the partner follows\n"
+  return "left drag on (or near) the partner's hand   take it: the hand follows the\n"
+         "             pointer on a plane facing you; release: the partner follows\n"
+         "G            select the hand: a left drag anywhere leads it (G or Esc: no more)\n"
          "Ctrl + wheel (holding the hand)  the plane into the scene / back\n"
          "L            the mouse's partner leads (held still) / follows\n"
          "P            the scenario plays the partner again\n"
          "Space        pause / resume\n"
          "N            one learner period, 0.1 s (paused); Shift+N one 2 ms step\n"
-         "R            reset the game\n"
+         "R            reset the game (asks first when the robot has learnt)\n"
+         "Enter        resume the robot after a safety freeze\n"
+         "Tab          hide / show the panels\n"
+         "F11          full screen / window\n"
+         "F            the camera follows the contact / stays\n"
          "+ / -        speed x2 / half\n"
          "1 2 3 4      front, side, top, three-quarter view\n"
          "C            reset the camera\n"
-         "left drag    orbit, off the hand (right drag too)\n"
+         "left drag    orbit, away from the hand (right drag too)\n"
          "middle drag  pan (or Shift + drag)\n"
          "wheel        zoom\n"
          "Keys act while the pointer is over the scene, not over a panel,\n"
@@ -109,6 +129,9 @@ void CameraControl::SetView(scene::ViewPreset preset) {
 
 void CameraControl::Apply(const PointerInput& in) {
   if (in.imgui_wants_mouse) return;
+  const bool wheel = in.wheel != 0 && std::isfinite(in.wheel);
+  if (follow_ && wheel)
+    follow_zoom_ = std::clamp(follow_zoom_ * std::pow(kZoomPerClick, in.wheel), 0.2, 5.0);
   switch (DragFor(in)) {
     case Drag::kOrbit:
       // dragging right turns the scene right (the eye goes left), dragging down tilts it
@@ -116,12 +139,54 @@ void CameraControl::Apply(const PointerInput& in) {
       camera_.Orbit(-in.dx * kOrbitRadPerPx, in.dy * kOrbitRadPerPx);
       break;
     case Drag::kPan:
+      if (in.dx != 0 || in.dy != 0) follow_ = false;
       camera_.Pan(in.dx, in.dy, in.height_px);
       break;
     case Drag::kNone:
       break;
   }
-  if (in.wheel != 0 && std::isfinite(in.wheel)) camera_.Zoom(std::pow(kZoomPerClick, in.wheel));
+  if (wheel && !follow_) camera_.Zoom(std::pow(kZoomPerClick, in.wheel));
+}
+
+void CameraControl::SetFollow(bool on) {
+  follow_ = on;
+  follow_zoom_ = 1.0;
+}
+
+void CameraControl::EaseTo(const Eigen::Vector3d& target, double size, double dt, double tau) {
+  if (!target.allFinite() || !std::isfinite(size) || !(size > 0) || !std::isfinite(dt)) return;
+  const double a = tau > 0 ? 1.0 - std::exp(-std::max(dt, 0.0) / tau) : 1.0;
+  camera_.target += a * (target - camera_.target);
+  // size: the height shown at the target
+  if (camera_.orthographic) {
+    camera_.ortho_height += a * (size - camera_.ortho_height);
+  } else {
+    const double distance = 0.5 * size / std::tan(0.5 * camera_.fov_y);
+    camera_.distance += a * (distance - camera_.distance);
+  }
+}
+
+void CameraControl::Follow(const Eigen::Vector3d& palm, const Eigen::Vector3d& hand, double dt) {
+  if (!follow_) return;
+  const double span = (palm - hand).norm() + 2 * kFollowMargin;
+  EaseTo(0.5 * (palm + hand), follow_zoom_ * span / kFollowFill, dt, kFollowTau);
+}
+
+bool ScreenDisc(const scene::Camera& camera, const Eigen::Vector3d& centre, double radius,
+                int width, int height, Eigen::Vector2d* c_px, double* r_px) {
+  Eigen::Vector3d c, rim;
+  if (!camera.Project(centre, width, height, &c) ||
+      !camera.Project(centre + radius * camera.Up(), width, height, &rim))
+    return false;
+  *c_px = c.head<2>();
+  *r_px = (rim.head<2>() - c.head<2>()).norm();
+  return std::isfinite(*r_px);
+}
+
+bool HandGrab::PressTakes(bool selected, const Eigen::Vector2d& p, const Eigen::Vector2d& c,
+                          double r) {
+  if (selected) return true;
+  return p.allFinite() && c.allFinite() && (p - c).norm() <= r + kPickPixels;
 }
 
 double HandGrab::Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d,

@@ -26,6 +26,12 @@ enum class Action {
   kViewThreeQuarter,   ///< 4
   kTogglePartnerLead,  ///< L: the mouse's partner leads (held where it is) or follows
   kPartnerToScript,    ///< P: the scenario drives the partner again
+  kSelectHand,         ///< G: select the partner's hand (a left drag anywhere leads it) or not
+  kDeselect,           ///< Escape: no hand selected
+  kResume,             ///< Enter: the robot out of its safety freeze
+  kTogglePanels,       ///< Tab: hide or show every panel
+  kFullScreen,         ///< F11: full screen or back
+  kFollowContact,      ///< F: the camera follows the contact (frames both hands) or stays
 };
 
 /// The action a key (a GLFW key code) is bound to; kNone for unbound keys.
@@ -50,6 +56,9 @@ class HandGrab {
  public:
   /// m: the hand is picked within this much of its sphere
   static constexpr double kPickMargin = 0.015;
+  /// px: a press this far outside the hand's disc on the screen takes it too (a newcomer
+  /// missed the 20 px target moving at 0.1 m/s, and the miss orbited the camera)
+  static constexpr double kPickPixels = 28;
   static constexpr double kDepthPerClick = 0.01;  ///< m per wheel click
   static constexpr double kMaxDepth = 0.15;       ///< m, the plane's offset either way at most
   /// m: the hand's target stays within this of where the grab began (a ray almost along the
@@ -60,6 +69,14 @@ class HandGrab {
   /// a negative number when it misses.
   static double Hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                     const Eigen::Vector3d& centre, double radius);
+  /// Whether a press at pixel p takes the hand whose disc on the screen is (c, r) pixels:
+  /// within r + kPickPixels of c, or anywhere while the hand is selected.
+  static bool PressTakes(bool selected, const Eigen::Vector2d& p, const Eigen::Vector2d& c,
+                         double r);
+  /// Selected (G): a left drag anywhere in the scene leads the hand; not: only a press on or
+  /// near it.
+  void Select(bool on) { selected_ = on; }
+  bool Selected() const { return selected_; }
   /// Takes the hand: the plane through `centre` with the normal `facing`, toward the camera's
   /// eye in the window, so the plane is the screen's in every view (the palm's plane is seen
   /// edge-on from the side and threw the hand 0.36 m for 41 px, measured). False (and nothing
@@ -80,7 +97,7 @@ class HandGrab {
   const Eigen::Vector3d& Normal() const { return normal_; }
 
  private:
-  bool active_ = false;
+  bool active_ = false, selected_ = false;
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero(), normal_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d offset_ = Eigen::Vector3d::Zero();  // centre - the ray's hit on the plane
   double depth_ = 0;
@@ -99,6 +116,11 @@ struct PointerInput {
 };
 
 enum class Drag { kNone, kOrbit, kPan };
+/// The sphere (centre, radius) on a width x height image: its centre and radius in pixels;
+/// false when it is behind the eye.
+bool ScreenDisc(const scene::Camera& camera, const Eigen::Vector3d& centre, double radius,
+                int width, int height, Eigen::Vector2d* c_px, double* r_px);
+
 /// What a drag does: the left (on empty space) or the right button orbit, the middle button
 /// or any button with Shift pans.
 Drag DragFor(const PointerInput& in);
@@ -110,17 +132,33 @@ class CameraControl {
   static constexpr double kZoomPerClick = 0.9;  ///< distance factor per wheel click away
 
   explicit CameraControl(scene::ViewPreset preset = scene::ViewPreset::kThreeQuarter);
-  /// Orbits, pans and zooms by the frame's mouse; nothing while ImGui wants the mouse.
+  /// Orbits, pans and zooms by the frame's mouse; nothing while ImGui wants the mouse. A pan
+  /// ends following (it moves the target away); the wheel while following scales the
+  /// framing.
   void Apply(const PointerInput& in);
+  /// Following the contact (F): each frame the target eases toward the middle of the two
+  /// hands and the distance toward one where they and kFollowMargin around them fill
+  /// kFollowFill of the height; the user's orbit is kept.
+  void SetFollow(bool on);
+  bool Following() const { return follow_; }
+  void Follow(const Eigen::Vector3d& palm, const Eigen::Vector3d& hand, double dt);
+  static constexpr double kFollowMargin = 0.12;  ///< m around the hands
+  static constexpr double kFollowFill = 0.6;     ///< of the image's height
+  static constexpr double kFollowTau = 0.4;      ///< s, how fast the camera eases
   /// The preset's view (and the preset Reset returns to).
   void SetView(scene::ViewPreset preset);
   void Reset() { SetView(preset_); }
+  /// Eases the target and the distance (or the orthographic height) toward these, as
+  /// following does over dt with the time constant tau (the tour's camera moves).
+  void EaseTo(const Eigen::Vector3d& target, double size, double dt, double tau);
   scene::ViewPreset Preset() const { return preset_; }
   const scene::Camera& Camera() const { return camera_; }
 
  private:
   scene::ViewPreset preset_;
   scene::Camera camera_;
+  bool follow_ = false;
+  double follow_zoom_ = 1.0;  // the wheel's scale on the framing while following
 };
 
 }  // namespace sticky::gui

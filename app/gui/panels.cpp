@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include <imgui.h>
+#include <imgui_internal.h>  // BringWindowToDisplayFront
 
 #include "sticky/control/controller.h"
 
@@ -106,6 +107,9 @@ void ViewPanel(const CameraControl& camera, PanelState& state, PanelRequests& re
     if (current) ImGui::PopStyleColor();
   }
   if (ImGui::Button("Reset camera (C)")) req.reset_camera = true;
+  ImGui::SameLine();
+  bool follow = camera.Following();
+  if (ImGui::Checkbox("follow the contact (F)", &follow)) req.toggle_follow = true;
 
   scene::SceneOptions& o = state.view;
   ImGui::Checkbox("robot", &o.robot);
@@ -223,6 +227,105 @@ void CaptionPanel(const DemoTour& tour, double t, PanelRequests& req) {
                      ImVec2(kWidth - ImGui::GetCursorPosX() + ImGui::GetStyle().WindowPadding.x, 0),
                      label);
   ImGui::End();
+}
+
+void KeepOnScreen() {
+  const ImVec2 display = ImGui::GetIO().DisplaySize, at = ImGui::GetWindowPos(),
+               size = ImGui::GetWindowSize();
+  const ImVec2 to(std::clamp(at.x, 0.0f, std::max(0.0f, display.x - size.x)),
+                  std::clamp(at.y, 0.0f, std::max(0.0f, display.y - size.y)));
+  if (to.x != at.x || to.y != at.y) ImGui::SetWindowPos(to);
+}
+
+Lead WhoLeads(const game::Session& session) {
+  const control::ControlStatus& st = session.Controller().Status();
+  if (st.mode == control::Mode::kFrozen) return Lead::kFrozen;
+  if (st.mode == control::Mode::kLost) return Lead::kLost;
+  return st.partner_leads > 0.5 ? Lead::kPartner : Lead::kRobot;
+}
+
+std::string LeadWords(Lead lead, bool user_partner) {
+  switch (lead) {
+    case Lead::kPartner:
+      return user_partner ? "YOU LEAD" : "PARTNER LEADS";
+    case Lead::kRobot:
+      return "ROBOT LEADS";
+    case Lead::kLost:
+      return user_partner ? "LOST: the robot waits for your hand"
+                          : "LOST: the robot waits for the partner's hand";
+    case Lead::kFrozen:
+      return "FROZEN";
+  }
+  return "";
+}
+
+void LeadSign(const game::Session& session) {
+  const Lead lead = WhoLeads(session);
+  if (lead == Lead::kFrozen) return;  // the banner says it
+  const std::string words = LeadWords(lead, session.Driver() == game::PartnerDriver::kUser);
+  // the partner's skin, the robot's palm, amber for a loss
+  const ImU32 colour = lead == Lead::kPartner ? IM_COL32(222, 173, 140, 255)
+                       : lead == Lead::kRobot ? IM_COL32(90, 150, 230, 255)
+                                              : IM_COL32(240, 160, 40, 255);
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  ImFont* font = ImGui::GetFont();
+  const float size = 2.0f * ImGui::GetFontSize();
+  const ImVec2 text = font->CalcTextSizeA(size, 1e9f, 0.0f, words.c_str());
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  const ImVec2 at(0.5f * (display.x - text.x), 12.0f);
+  dl->AddRectFilled(ImVec2(at.x - 12, at.y - 6), ImVec2(at.x + text.x + 12, at.y + text.y + 6),
+                    IM_COL32(20, 22, 28, 190), 8.0f);
+  dl->AddText(font, size, at, colour, words.c_str());
+}
+
+void FreezeBanner(const game::Session& session, PanelRequests& req) {
+  const control::ControlStatus& st = session.Controller().Status();
+  if (st.mode != control::Mode::kFrozen) return;
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(0.5f * display.x, 10), ImGuiCond_Always, ImVec2(0.5f, 0.0f));
+  ImGui::SetNextWindowSizeConstraints(ImVec2(360, 0),
+                                      ImVec2(std::max(360.0f, display.x - 40), 1e9f));
+  ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(0.55f, 0.08f, 0.06f, 0.95f));
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoMove;
+  if (ImGui::Begin("##freeze", nullptr, flags)) {
+    // above every panel, without taking the keyboard from a text field
+    ImGui::BringWindowToDisplayFront(ImGui::GetCurrentWindow());
+    ImGui::SetWindowFontScale(1.3f);
+    ImGui::PushTextWrapPos(std::min(640.0f, display.x - 60));
+    ImGui::TextUnformatted(st.freeze.Plain().c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::TextUnformatted("It holds still until you resume.");
+    if (ImGui::Button("Resume (Enter)")) req.resume = true;
+  }
+  ImGui::End();
+  ImGui::PopStyleColor();
+}
+
+void ResetDialog(size_t prototypes, PanelRequests& req) {
+  constexpr const char* kTitle = "Reset the game?";
+  if (req.reset && !req.reset_confirmed) {
+    if (prototypes == 0) {
+      req.reset_confirmed = true;  // nothing learnt: nothing to lose
+    } else {
+      req.reset = false;
+      ImGui::OpenPopup(kTitle);
+    }
+  }
+  if (!ImGui::BeginPopupModal(kTitle, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::Text("The robot has learnt %zu prototypes. A reset starts the game again.", prototypes);
+  if (ImGui::Button("Reset, keep what it learnt")) {
+    req.reset = req.reset_confirmed = req.reset_keep_memory = true;
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Reset and forget")) {
+    req.reset = req.reset_confirmed = true;
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(ImGuiKey_Escape)) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
 }
 
 }  // namespace sticky::gui

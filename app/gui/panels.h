@@ -23,11 +23,14 @@ struct FrameStats {
 
 /// The requests of one frame's panels.
 struct PanelRequests {
-  bool reset = false;   ///< rebuild the session (with `seed`)
-  bool resume = false;  ///< leave the robot's freeze
+  bool reset = false;              ///< rebuild the session (with `seed`); asks first (ResetDialog)
+  bool reset_confirmed = false;    ///< the dialog said yes (or there was nothing to lose)
+  bool reset_keep_memory = false;  ///< the new session starts from the old one's memory
+  bool resume = false;             ///< leave the robot's freeze
   bool view_changed = false;
   scene::ViewPreset view = scene::ViewPreset::kThreeQuarter;
   bool reset_camera = false;
+  bool toggle_follow = false;  ///< the camera follows the contact, or stops
   // the Record panel's (data_panels.h), carried out once the frame is drawn
   std::string screenshot;     ///< write the window's picture to this PNG ("": none)
   bool frames_start = false;  ///< start writing frames (RecordPanelState says where)
@@ -37,7 +40,8 @@ struct PanelRequests {
 
 /// The settings the panels edit and keep between frames.
 struct PanelState {
-  int64_t seed = 1;  ///< the seed the next reset uses
+  int64_t seed = 1;     ///< the seed the next reset uses
+  bool hidden = false;  ///< Tab: every panel hidden (the scene's sign and banner stay)
   scene::SceneOptions view;
   bool show_help = false;
   // the Partner panel's settings, applied again to a reset's new session
@@ -69,6 +73,25 @@ void HelpPanel(PanelState& state);
 /// The demo's caption: the stage (number, title), what is happening now at the session's
 /// time t and what to look at, the stage's progress, Previous and Next.
 void CaptionPanel(const DemoTour& tour, double t, PanelRequests& req);
+
+/// Call inside a panel (after Begin): moves it back within the display when it grew past an
+/// edge (a collapsed panel at the bottom opened below the window, its buttons unreachable).
+void KeepOnScreen();
+
+/// Who moves the pair now, for the sign on the scene.
+enum class Lead { kPartner, kRobot, kLost, kFrozen };
+Lead WhoLeads(const game::Session& session);
+/// The sign's words: "PARTNER LEADS" ("YOU LEAD" when the mouse has the partner),
+/// "ROBOT LEADS", "LOST: ...", "FROZEN".
+std::string LeadWords(Lead lead, bool user_partner);
+/// The sign at the top middle of the scene, large (panels cover it).
+void LeadSign(const game::Session& session);
+/// A freeze's banner above every panel: what stopped in plain words, Resume (Enter).
+void FreezeBanner(const game::Session& session, PanelRequests& req);
+/// Turns a reset request into a question when the robot has learnt something: Reset keeping
+/// what it learnt, Reset and forget, or Cancel. Call every frame; `prototypes` is the
+/// memory's size.
+void ResetDialog(size_t prototypes, PanelRequests& req);
 
 /// Sets the speed from a slider's position in [0, 1] (logarithmic over 0.25x to 8x) and back.
 double SpeedFromSlider(double u);

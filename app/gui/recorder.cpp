@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <regex>
 #include <stdexcept>
 
 #include "sticky/io/trajectory.h"
@@ -68,6 +70,26 @@ bool FrameSchedule::AfterStep() {
     return false;
   ++next_frame_;
   return true;
+}
+
+std::string NumberedPath(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  std::string stem = p.stem().string();
+  // "log-2" goes on as "log-3", not "log-2-2"
+  int n = 2;
+  static const std::regex kNumbered("(.*)-([0-9]{1,6})");
+  std::smatch m;
+  if (std::regex_match(stem, m, kNumbered)) {
+    stem = m[1].str();
+    n = std::stoi(m[2].str()) + 1;
+  }
+  for (;; ++n) {
+    const fs::path next =
+        p.parent_path() / (stem + "-" + std::to_string(n) + p.extension().string());
+    std::error_code ec;
+    if (!fs::exists(next, ec)) return next.string();
+  }
 }
 
 }  // namespace sticky::gui

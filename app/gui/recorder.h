@@ -45,6 +45,11 @@ class CsvRecorder {
   uint64_t rows_ = 0;
 };
 
+/// The first of dir/stem-2.ext, stem-3.ext, ... that does not exist ("log.csv" ->
+/// "log-2.csv"; "log-2.csv" -> "log-3.csv"): where a log goes on after a reset, or a new
+/// log goes instead of replacing a file.
+std::string NumberedPath(const std::string& path);
+
 /// Frames at `hz` per simulated second from the step a recording starts: frame n (from 1)
 /// is due at the step nearest n / hz s after it, whatever the display rate or the game's
 /// speed (what `play --frames` does).

@@ -204,6 +204,42 @@ TEST_F(DataPanels, ALogThatCannotBeWrittenSaysSoAndOneNotStoppedLeavesTheOldFile
   EXPECT_EQ(Listing(), std::set<std::string>{"log.csv"}) << "no temporary left";
 }
 
+// a reset used to end the log silently: the rows so far stay in log.csv, the game goes on in
+// log-2.csv, then log-3.csv, each said in the status line
+TEST_F(DataPanels, AResetKeepsTheLogAndGoesOnInANumberedFile) {
+  const std::string path = Path("log.csv");
+  CsvRecorder log;
+  ASSERT_TRUE(StartLog(log, path).ok);
+  for (int i = 0; i < 500; ++i)
+    if (session_->Step()) log.Add(session_->LastRow());
+  Outcome o = ContinueLog(log);
+  ASSERT_TRUE(o.ok) << o.message;
+  EXPECT_NE(o.message.find("wrote 10 rows to " + path), std::string::npos) << o.message;
+  EXPECT_NE(o.message.find(Path("log-2.csv")), std::string::npos) << o.message;
+  EXPECT_EQ(log.Path(), Path("log-2.csv"));
+  const std::string first = ReadBytes(path);
+  EXPECT_EQ(std::count(first.begin(), first.end(), '\n'), 11);
+  for (int i = 0; i < 250; ++i)
+    if (session_->Step()) log.Add(session_->LastRow());
+  ASSERT_TRUE(ContinueLog(log).ok);
+  EXPECT_EQ(log.Path(), Path("log-3.csv"));
+  ASSERT_TRUE(StopLog(log).ok);
+  const std::string second = ReadBytes(Path("log-2.csv"));
+  EXPECT_EQ(std::count(second.begin(), second.end(), '\n'), 6);
+  EXPECT_EQ(Listing(), (std::set<std::string>{"log.csv", "log-2.csv", "log-3.csv"}));
+  EXPECT_TRUE(ContinueLog(log).message.empty()) << "not logging: nothing to go on";
+}
+
+TEST_F(DataPanels, NumberedNamesSkipWhatIsThere) {
+  EXPECT_EQ(NumberedPath(Path("log.csv")), Path("log-2.csv"));
+  WriteBytes(Path("log-2.csv"), "x");
+  WriteBytes(Path("log-3.csv"), "x");
+  EXPECT_EQ(NumberedPath(Path("log.csv")), Path("log-4.csv"));
+  EXPECT_EQ(NumberedPath(Path("log-3.csv")), Path("log-4.csv")) << "not log-3-2.csv";
+  EXPECT_EQ(NumberedPath(Path("run-7")), Path("run-8"));
+  EXPECT_EQ(NumberedPath("plain.csv"), "plain-2.csv");
+}
+
 TEST(FrameScheduleTest, PicksFramesBySimulatedTime) {
   // 30 Hz at 500 Hz: 16.67 steps a frame, frame n at the step nearest n / 30 s
   FrameSchedule s(30, 0.002);
@@ -321,6 +357,21 @@ TEST_F(DataPanelsUi, TheRecordPanelLogsAndAsksForTheScreenshotAndTheFrames) {
   EXPECT_TRUE(record_.status.ok) << record_.status.message;
   const std::string csv = ReadBytes(record_.csv_path);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 11) << "the header and 10 rows";
+
+  // again with the same name: asked first, the file untouched until the answer
+  Press("Record", "log CSV");
+  EXPECT_FALSE(log_.Recording()) << "not started over the file";
+  EXPECT_FALSE(ImGui::GetCurrentContext()->OpenPopupStack.empty()) << "asked";
+  EXPECT_EQ(record_.csv_alternative, Path("log-2.csv"));
+  ImGuiWindow* ask = ImGui::FindWindowByName("Replace the log?");
+  ASSERT_NE(ask, nullptr);
+  Press("Replace the log?", ("Write " + Path("log-2.csv")).c_str());
+  EXPECT_TRUE(log_.Recording());
+  EXPECT_EQ(log_.Path(), Path("log-2.csv"));
+  EXPECT_EQ(ReadBytes(Path("log.csv")), csv) << "the first log kept";
+  Press("Record", "log CSV");
+  EXPECT_FALSE(log_.Recording());
+  EXPECT_TRUE(ImGui::GetCurrentContext()->OpenPopupStack.empty());
 
   record_.screenshot_path = Path("shot.png");
   EXPECT_EQ(Press("Record", "Screenshot").screenshot, Path("shot.png"));

@@ -312,4 +312,38 @@ TEST_F(GuiSmoke, ASmokeRunLeavesTheUsersFolderAloneAndABadFolderIsSaidOnce) {
   EXPECT_EQ(b.at("settings"), "");
 }
 
+// a timed run is a test's or a recorded demo's: S simulated seconds, play's summary and the
+// window's frames in one line, and untouched its --log is play's log.csv byte for byte
+TEST_F(GuiSmoke, ATimedRunPrintsPlaysSummaryAndLogsWhatPlayLogs) {
+  SKIP_WITHOUT_XVFB();
+  const std::string log = P("gui.csv");
+  const nlohmann::json j =
+      Smoke(io_, {"--scenario", "circle", "--seconds", "2.5", "--log", log, "--no-settings"});
+  ASSERT_FALSE(j.is_null());
+  EXPECT_DOUBLE_EQ(j.at("seconds").get<double>(), 2.5);
+  EXPECT_EQ(j.at("steps").get<int>(), 1250);
+  for (const char* key : {"contact_fraction", "force_mean_n", "freezes", "partner_lost",
+                          "prototypes", "finite", "frames", "fps", "log"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_GT(j.at("frames").get<int>(), 10);
+  EXPECT_GT(j.at("contact_fraction").get<double>(), 0.9);
+  EXPECT_EQ(j.at("log").get<std::string>(), log);
+  const RunResult play = sticky_test::RunProgram(
+      io_, {"play", "--scenario", "circle", "--seconds", "2.5", "--out", P("play"), "--quiet"});
+  ASSERT_EQ(play.rc, 0) << Describe(play);
+  EXPECT_EQ(sticky_test::ReadFile(log), sticky_test::ReadFile(P("play/log.csv")));
+}
+
+TEST_F(GuiNoDisplay, TimedRunsAndLogsRefuseBadInputInOneLine) {
+  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--seconds", "nan"}, {"DISPLAY="}),
+                     {"--seconds"});
+  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--seconds", "-1"}, {"DISPLAY="}),
+                     {"--seconds"});
+  ExpectOneLineError(
+      sticky_test::RunProgram(io_, {"gui", "--log", P("absent/log.csv")}, {"DISPLAY="}),
+      {"absent"});
+  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--log", P("")}, {"DISPLAY="}),
+                     {"folder"});
+}
+
 }  // namespace

@@ -207,4 +207,87 @@ TEST(HandGrab, KeysSwitchThePartner) {
   EXPECT_EQ(sticky::gui::KeyAction(GLFW_KEY_P), sticky::gui::Action::kPartnerToScript);
 }
 
+TEST(Input, TheWindowKeysHaveTheirActions) {
+  EXPECT_EQ(KeyAction(GLFW_KEY_G), Action::kSelectHand);
+  EXPECT_EQ(KeyAction(GLFW_KEY_ESCAPE), Action::kDeselect);
+  EXPECT_EQ(KeyAction(GLFW_KEY_ENTER), Action::kResume);
+  EXPECT_EQ(KeyAction(GLFW_KEY_KP_ENTER), Action::kResume);
+  EXPECT_EQ(KeyAction(GLFW_KEY_TAB), Action::kTogglePanels);
+  EXPECT_EQ(KeyAction(GLFW_KEY_F11), Action::kFullScreen);
+  EXPECT_EQ(KeyAction(GLFW_KEY_F), Action::kFollowContact);
+  for (const char* words : {"G ", "Enter", "Tab", "F11", "F  "})
+    EXPECT_NE(BindingsHelp().find(words), std::string::npos) << words;
+}
+
+// the hand 20 px across at 0.1 m/s was missed, and the miss orbited: a press within
+// kPickPixels of its disc takes it, and anywhere once it is selected
+TEST(HandGrab, APressNearTheHandOrAnywhereOnceSelectedTakesIt) {
+  const Camera cam = Camera::Preset(ViewPreset::kThreeQuarter);
+  const Eigen::Vector3d c(0.18, 0.28, 0.34);
+  Eigen::Vector2d disc;
+  double r = 0;
+  ASSERT_TRUE(ScreenDisc(cam, c, 0.04, 1280, 720, &disc, &r));
+  // 4 cm at about 1.6 m, 720 px over 0.7 rad: about 24 px
+  const double expected = 0.04 / ((cam.Eye() - c).norm() * 2 * std::tan(cam.fov_y / 2)) * 720;
+  EXPECT_NEAR(r, expected, 0.1 * expected);
+  const Eigen::Vector2d right(1, 0);
+  EXPECT_TRUE(HandGrab::PressTakes(false, disc + (r + HandGrab::kPickPixels - 1) * right, disc, r));
+  EXPECT_FALSE(
+      HandGrab::PressTakes(false, disc + (r + HandGrab::kPickPixels + 1) * right, disc, r));
+  EXPECT_TRUE(HandGrab::PressTakes(true, disc + 400 * right, disc, r));
+  EXPECT_FALSE(HandGrab::PressTakes(false, Eigen::Vector2d(NAN, 0), disc, r));
+  // behind the eye: no disc
+  EXPECT_FALSE(
+      ScreenDisc(cam, cam.Eye() + 2 * (cam.Eye() - cam.target), 0.04, 1280, 720, &disc, &r));
+
+  // selected, a grab taken far from the hand keeps the hand where it is
+  HandGrab g;
+  g.Select(true);
+  EXPECT_TRUE(g.Selected());
+  Eigen::Vector3d px, o, d, out;
+  ASSERT_TRUE(cam.Project(c, 1280, 720, &px));
+  ASSERT_TRUE(cam.Ray(px.x() + 300, px.y() + 150, 1280, 720, &o, &d));
+  ASSERT_TRUE(g.Begin(o, d, c, cam.Eye() - c));
+  ASSERT_TRUE(g.Target(o, d, &out));
+  EXPECT_LT((out - c).norm(), 1e-9);
+  ASSERT_TRUE(cam.Ray(px.x() + 330, px.y() + 150, 1280, 720, &o, &d));
+  ASSERT_TRUE(g.Target(o, d, &out));
+  Eigen::Vector3d q;
+  ASSERT_TRUE(cam.Project(out, 1280, 720, &q));
+  // the same step in W as the pointer's hit 300 px away: a pixel off in perspective
+  EXPECT_NEAR(q.x(), px.x() + 30, 2.0) << "the drag moves it, from where it was";
+}
+
+TEST(Input, TheFollowingCameraFramesBothHandsAndAPanEndsIt) {
+  CameraControl cam(ViewPreset::kThreeQuarter);
+  const Eigen::Vector3d palm(0.05, 0.30, 0.30), hand(0.09, 0.30, 0.33);
+  cam.Follow(palm, hand, 1.0);
+  EXPECT_EQ(cam.Camera().target, Camera::Preset(ViewPreset::kThreeQuarter).target)
+      << "not following: nothing moves";
+  cam.SetFollow(true);
+  for (int i = 0; i < 300; ++i) cam.Follow(palm, hand, 1.0 / 60);  // 5 s
+  EXPECT_LT((cam.Camera().target - 0.5 * (palm + hand)).norm(), 1e-4);
+  // the hands and the margin fill kFollowFill of the height
+  const double shown = 2 * cam.Camera().distance * std::tan(cam.Camera().fov_y / 2);
+  EXPECT_NEAR(shown * CameraControl::kFollowFill, 0.05 + 2 * CameraControl::kFollowMargin, 1e-3);
+  // after one time constant the camera has gone about 63% of the way
+  CameraControl half(ViewPreset::kThreeQuarter);
+  half.SetFollow(true);
+  const Eigen::Vector3d t0 = half.Camera().target;
+  half.Follow(palm, hand, CameraControl::kFollowTau);
+  EXPECT_NEAR((half.Camera().target - t0).norm() / (0.5 * (palm + hand) - t0).norm(),
+              1 - std::exp(-1.0), 1e-9);
+  // the wheel scales the framing, a pan ends following
+  PointerInput in;
+  in.wheel = 2;
+  cam.Apply(in);
+  for (int i = 0; i < 300; ++i) cam.Follow(palm, hand, 1.0 / 60);
+  EXPECT_NEAR(2 * cam.Camera().distance * std::tan(cam.Camera().fov_y / 2) / shown, 0.81, 1e-3);
+  in = {};
+  in.middle = true;
+  in.dx = 30;
+  cam.Apply(in);
+  EXPECT_FALSE(cam.Following());
+}
+
 }  // namespace

@@ -133,4 +133,91 @@ TEST_F(Panels, DrawWithNoBackendAndAskForNothingUntouched) {
   EXPECT_EQ(params.control, g.cfg.control);
 }
 
+// one frame of the dialog; `press`: a button of `window` to activate first (an item is
+// activated in one frame and pressed in the next)
+PanelRequests DialogFrame(size_t prototypes, bool ask, const char* window = nullptr,
+                          const char* press = nullptr) {
+  ImGui::NewFrame();
+  if (window) {
+    ImGuiWindow* w = ImGui::FindWindowByName(window);
+    EXPECT_NE(w, nullptr) << window;
+    if (w) ImGui::ActivateItem(w->GetID(press));
+  }
+  PanelRequests req;
+  req.reset = ask;
+  ResetDialog(prototypes, req);
+  ImGui::Render();
+  return req;
+}
+
+// a stray R wiped the learnt memory with no question (issue 13)
+TEST_F(Panels, AResetWithALearntMemoryAsksFirst) {
+  PanelRequests req = DialogFrame(0, true);
+  EXPECT_TRUE(req.reset && req.reset_confirmed) << "nothing learnt: nothing to ask";
+  EXPECT_FALSE(req.reset_keep_memory);
+
+  req = DialogFrame(42, true);
+  EXPECT_FALSE(req.reset) << "held for the answer";
+  EXPECT_FALSE(ImGui::GetCurrentContext()->OpenPopupStack.empty()) << "asked";
+  DialogFrame(42, false);
+  DialogFrame(42, false, "Reset the game?", "Reset, keep what it learnt");
+  req = DialogFrame(42, false);
+  EXPECT_TRUE(req.reset && req.reset_confirmed && req.reset_keep_memory);
+  EXPECT_TRUE(ImGui::GetCurrentContext()->OpenPopupStack.empty()) << "answered";
+
+  DialogFrame(42, true);
+  DialogFrame(42, false, "Reset the game?", "Reset and forget");
+  req = DialogFrame(42, false);
+  EXPECT_TRUE(req.reset && req.reset_confirmed);
+  EXPECT_FALSE(req.reset_keep_memory);
+
+  DialogFrame(42, true);
+  DialogFrame(42, false, "Reset the game?", "Cancel");
+  req = DialogFrame(42, false);
+  EXPECT_FALSE(req.reset);
+  EXPECT_TRUE(ImGui::GetCurrentContext()->OpenPopupStack.empty()) << "answered";
+}
+
+TEST_F(Panels, TheSignSaysWhoLeadsAndAFreezeHasABannerInFrontWithResume) {
+  Game g;
+  for (int i = 0; i < 1500; ++i) g.session.Step();  // 3 s of the circle, led by its script
+  EXPECT_EQ(WhoLeads(g.session), Lead::kPartner);
+  EXPECT_EQ(LeadWords(Lead::kPartner, false), "PARTNER LEADS");
+  EXPECT_EQ(LeadWords(Lead::kPartner, true), "YOU LEAD");
+  EXPECT_EQ(LeadWords(Lead::kRobot, false), "ROBOT LEADS");
+  EXPECT_EQ(LeadWords(Lead::kLost, true).rfind("LOST", 0), 0u);
+
+  g.session.Controller().Freeze(g.session.Time());
+  g.session.Step();
+  ASSERT_EQ(WhoLeads(g.session), Lead::kFrozen);
+  // drawn over a panel that was focused last: the banner is in front of it
+  for (int frame = 0; frame < 3; ++frame) {
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos(ImVec2(400, 0));
+    ImGui::SetNextWindowSize(ImVec2(500, 300));
+    ImGui::Begin("Other");
+    ImGui::End();
+    ImGui::SetWindowFocus("Other");  // clicked: brought to the front
+    PanelRequests req;
+    FreezeBanner(g.session, req);
+    ImGui::Render();
+  }
+  ImGuiWindow* banner = ImGui::FindWindowByName("##freeze");
+  ASSERT_NE(banner, nullptr);
+  const ImVector<ImGuiWindow*>& order = ImGui::GetCurrentContext()->Windows;  // back to front
+  EXPECT_GT(order.index_from_ptr(order.find(banner)),
+            order.index_from_ptr(order.find(ImGui::FindWindowByName("Other"))))
+      << "displayed in front of the focused panel";
+  // Resume
+  ImGui::NewFrame();
+  ImGui::ActivateItem(banner->GetID("Resume (Enter)"));
+  PanelRequests req;
+  FreezeBanner(g.session, req);
+  ImGui::Render();
+  ImGui::NewFrame();
+  FreezeBanner(g.session, req);
+  ImGui::Render();
+  EXPECT_TRUE(req.resume);
+}
+
 }  // namespace
