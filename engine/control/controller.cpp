@@ -178,6 +178,11 @@ void Controller::Start(double t, const Eigen::Vector3d& hand) {
   drawn_back_ = false;
   // a new game: the press the offset sets, the partner leading
   press_ = params_.stiffness * params_.offset;
+  // resumed from a freeze while pushed: the target set for the push the frozen hand bore,
+  // not grown in from nothing (SessionTest.AResumeWhilePushedDoesNotFreezeAgainAtOnce)
+  start_push_ = resume_push_;
+  resume_push_ = 0.0;
+  if (start_push_ > 0) press_ = std::clamp(start_push_, params_.press_min, params_.press_max);
   lead_ = 1.0;
   side_error_ = 0.0;
   push_fast_ = push_slow_ = press_;
@@ -197,6 +202,7 @@ void Controller::ReplaceLearner(learning::Learner learner) {
 void Controller::Resume() {
   if (status_.mode != Mode::kFrozen) return;
   started_ = false;  // the next Update starts from the hand where it is
+  resume_push_ = std::clamp(status_.push, 0.0, params_.press_max);
 }
 
 void Controller::Freeze(double t) {
@@ -445,7 +451,11 @@ void Controller::AimHand(const Suggestion& s, const sim::LinkFrames& X_WL) {
   (void)X_WL;
   const Eigen::Vector3d f = Forward();
   normal_stiffness_ = NormalStiffness();
-  Eigen::Vector3d target = s.p + Ramp(status_.t) * (press_ / normal_stiffness_) * f;
+  // the offset grows in: from nothing, or after a resume from the push the frozen hand bore
+  const double r = Ramp(status_.t);
+  const double depth = start_push_ > 0 ? ((1.0 - r) * start_push_ + r * press_) / normal_stiffness_
+                                       : r * (press_ / normal_stiffness_);
+  Eigen::Vector3d target = s.p + depth * f;
   const Eigen::Vector3d reach = target - shoulder_;
   beyond_ = reach.norm() > params_.max_reach;
   if (beyond_) target = shoulder_ + reach * (params_.max_reach / reach.norm());

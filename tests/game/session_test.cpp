@@ -80,6 +80,45 @@ TEST_F(SessionTest, AShoveFreezesTheRobotWithin10ms) {
   EXPECT_EQ(s.Controller().Status().mode, control::Mode::kFrozen);
 }
 
+// Resumed under the press that pushed the frozen hand back, the robot let its hand go from
+// nothing and froze again within 0.1-0.25 s (8-12 N, the wrist spun); the target set for the
+// push the frozen hand bore, it plays on. The press of a person who keeps holding the hand
+// still (15 N) and of one who follows the robot (8 and 10 N) after the shove's freeze.
+TEST_F(SessionTest, AResumeWhilePushedDoesNotFreezeAgainAtOnce) {
+  struct Case {
+    bool holds_still;
+    double push, seconds;  // N; s without a freeze after the resume
+  };
+  for (const Case c : {Case{true, 15.0, 10.0}, Case{false, 8.0, 2.0}, Case{false, 10.0, 1.5}}) {
+    Session s(model_, Config("shove"));
+    while (s.Time() < 22 && s.Controller().Status().mode != control::Mode::kFrozen) s.Step();
+    ASSERT_EQ(s.Controller().Status().mode, control::Mode::kFrozen);
+    if (c.holds_still)
+      s.UserLead(s.Controller().Status().hand);
+    else
+      s.UserFollow();
+    s.SetPartnerPush(c.push);
+    for (int i = 0; i < 1000; ++i) s.Step();  // 2 s pressing the frozen hand
+    s.Controller().Resume();
+    const double t0 = s.Time();
+    double force = 0;
+    int n = 0;
+    while (s.Time() < t0 + c.seconds) {
+      s.Step();
+      force += s.Contact().normal_force;
+      ++n;
+    }
+    std::printf("%s at %.0f N: %s %.1f s after the resume, mean force %.1f N\n",
+                c.holds_still ? "held still" : "following", c.push,
+                std::string(control::ModeName(s.Controller().Status().mode)).c_str(), c.seconds,
+                force / n);
+    EXPECT_EQ(s.Controller().Status().freezes, 1)
+        << c.push << " N: " << s.Controller().Status().freeze.Plain();
+    EXPECT_EQ(s.Controller().Status().mode, control::Mode::kPlaying) << c.push;
+    EXPECT_TRUE(s.Contact().in_contact) << c.push;
+  }
+}
+
 TEST_F(SessionTest, APartnerThatLetsGoIsNotChasedAndTheGameResumes) {
   const SessionConfig cfg = Config("let-go");
   // let-go: the circle to 30 s, away 30-35 s, back to the hand (following) from 35 s,

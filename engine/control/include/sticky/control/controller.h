@@ -210,6 +210,8 @@ class Controller {
   std::array<double, 15> taken_{};
   size_t taken_next_ = 0;
   double own_normal_ = 0.0, own_side_ = 0.0;
+  double start_push_ = 0.0;     // N, the push a start resumed from a freeze bore
+  double resume_push_ = 0.0;    // N, the push the frozen hand bore when resumed
   double settle_until_ = -1.0;  // the press is held and the depth kept from the learner until then
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
   // this cycle: the palm centre's position, velocity, angular velocity, normal; the shoulder;
