@@ -10,7 +10,7 @@ packages=(cmake g++ make pkg-config python3
   libbullet-dev libbullet-extras-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   liborocos-kdl-dev libpng-dev
   libepoxy-dev libegl-dev libegl1-mesa-dev libgl-dev libgl1-mesa-dri libstb-dev libimgui-dev
-  libglfw3-dev xvfb
+  libglfw3-dev xvfb xdotool
   ffmpeg)
 
 missing=()

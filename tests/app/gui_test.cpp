@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -345,5 +346,206 @@ TEST_F(GuiNoDisplay, TimedRunsAndLogsRefuseBadInputInOneLine) {
   ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--log", P("")}, {"DISPLAY="}),
                      {"folder"});
 }
+
+// A newcomer's first minutes, through the X server as a person's mouse and keys would come:
+// the view's key, G to take the partner's hand without aiming, a drag of screen circles one
+// way or the other, the release; the log (--log) and the summary (--seconds) of the real
+// window then say whether it held. Issue 13 had it lose the contact in 91% of the
+// rows and freeze on release in the three-quarter view.
+class GuiDriven : public sticky_test::ProgramTest {
+ protected:
+  GuiDriven() : ProgramTest("sticky_gui_driven_") {}
+
+  // a program started with ours as its environment but the display; its stdout into `out`
+  static pid_t Start(const std::vector<std::string>& args, const std::string& display,
+                     const std::string& out = "/dev/null") {
+    std::vector<std::string> env = {"DISPLAY=" + display};
+    for (char** e = environ; *e; ++e)
+      if (std::string(*e).rfind("DISPLAY=", 0) != 0) env.emplace_back(*e);
+    std::vector<char*> argv, envp;
+    std::vector<std::string> a = args;
+    for (auto& x : a) argv.push_back(x.data());
+    argv.push_back(nullptr);
+    for (auto& x : env) envp.push_back(x.data());
+    envp.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    pid_t pid = -1;
+    const int e = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
+    posix_spawn_file_actions_destroy(&fa);
+    return e == 0 ? pid : -1;
+  }
+  static int Wait(pid_t pid) {
+    int status = 0;
+    if (pid <= 0 || waitpid(pid, &status, 0) != pid) return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  static int Run(const std::vector<std::string>& args, const std::string& display) {
+    return Wait(Start(args, display));
+  }
+  static void Xdo(const std::string& display, std::vector<std::string> args) {
+    args.insert(args.begin(), "xdotool");
+    EXPECT_EQ(Run(args, display), 0) << args[1];
+  }
+  static void Key(const std::string& display, const std::string& key) {
+    Xdo(display, {"keydown", key});
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    Xdo(display, {"keyup", key});
+  }
+};
+
+// the view's key and the way round the screen circle goes (+1: clockwise on the screen, y down)
+struct DriveCase {
+  const char* name;
+  const char* view_key;
+  int way;
+};
+
+void PrintTo(const DriveCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class GuiDrivenView : public GuiDriven, public ::testing::WithParamInterface<DriveCase> {};
+
+TEST_P(GuiDrivenView, GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTheLoopOn) {
+  SKIP_WITHOUT_XVFB();
+  if (!fs::exists("/usr/bin/xdotool"))
+    GTEST_SKIP() << "/usr/bin/xdotool is not installed (apt-get install xdotool, or "
+                    "scripts/setup.sh): nothing to drive the window with";
+  constexpr double kLap = 6.0, kLaps = 2.0, kAfter = 10.0, kRadiusPx = 40;
+  const char* view = GetParam().view_key;
+  {
+    Xvfb x;
+    ASSERT_FALSE(x.Display().empty()) << "Xvfb did not start";
+    const std::string d = x.Display(), log = P(std::string("drive") + view + ".csv"),
+                      out = P(std::string("drive") + view + ".json");
+    const double seconds = 2.0 + kLaps * kLap + kAfter;
+    // the window, in the background; its JSON line into a file
+    const pid_t gui = Start({sticky_test::Program().string(), "gui", "--scenario", "circle",
+                             "--no-settings", "--seconds", std::to_string(seconds), "--log", log},
+                            d, out);
+    ASSERT_GT(gui, 0);
+    Xdo(d, {"search", "--sync", "--name", "sticky-hands"});
+    // over the scene, away from the hand (the keys act there), the view, G
+    const double cx = 640, cy = 300;
+    Xdo(d, {"mousemove", std::to_string(int(cx)), std::to_string(int(cy))});
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    Key(d, view);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    Key(d, "g");
+    Xdo(d, {"mousedown", "1"});
+    const auto t0 = std::chrono::steady_clock::now();
+    const double drag = kLaps * kLap;
+    for (;;) {
+      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (t > drag) break;
+      const double a = GetParam().way * 2 * M_PI * t / kLap;
+      Xdo(d, {"mousemove", std::to_string(int(cx + kRadiusPx * (std::cos(a) - 1))),
+              std::to_string(int(cy + kRadiusPx * std::sin(a)))});
+      std::this_thread::sleep_for(std::chrono::milliseconds(15));
+    }
+    Xdo(d, {"mouseup", "1"});
+    ASSERT_EQ(Wait(gui), 0);
+    const nlohmann::json j = nlohmann::json::parse(sticky_test::ReadFile(out));
+    EXPECT_EQ(j.at("freezes").get<int>(), 0) << j.dump();
+
+    // the log: the user's lead (partner_mode lead, from G to the release), then following
+    const std::string csv = sticky_test::ReadFile(log);
+    std::vector<std::vector<std::string>> rows;
+    std::vector<std::string> header;
+    {
+      size_t at = 0;
+      while (at < csv.size()) {
+        const size_t end = csv.find('\n', at);
+        std::vector<std::string> cells;
+        std::string line = csv.substr(at, end - at), cell;
+        for (char c : line) {
+          if (c == ',') {
+            cells.push_back(cell);
+            cell.clear();
+          } else {
+            cell += c;
+          }
+        }
+        cells.push_back(cell);
+        if (header.empty())
+          header = cells;
+        else
+          rows.push_back(cells);
+        at = end == std::string::npos ? csv.size() : end + 1;
+      }
+    }
+    const auto col = [&](const std::string& name) {
+      const auto it = std::find(header.begin(), header.end(), name);
+      EXPECT_NE(it, header.end()) << name;
+      return static_cast<size_t>(it - header.begin());
+    };
+    const size_t c_t = col("t"), c_pm = col("partner_mode"), c_contact = col("contact"),
+                 c_mode = col("mode"), c_x = col("hand_x"), c_y = col("hand_y"),
+                 c_z = col("hand_z");
+    double led_from = -1, released = -1;
+    for (const auto& r : rows) {
+      const double t = std::stod(r[c_t]);
+      if (r[c_pm] == "lead" && t > 1.0) {
+        if (led_from < 0) led_from = t;
+        released = t;
+      }
+    }
+    // the circle's script leads throughout: the drag led (G took the hand, pressed 110 px away
+    // from it), and the release left the user's partner following (below)
+    ASSERT_GT(released - led_from, 3.0) << "the drag led the hand";
+    int during = 0, during_contact = 0, after = 0, after_contact = 0, after_playing = 0,
+        following = 0;
+    double path = 0;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo, last(0, 0, 0);
+    bool first = true;
+    for (const auto& r : rows) {
+      const double t = std::stod(r[c_t]);
+      const bool contact = std::stod(r[c_contact]) > 0.5;
+      if (t > led_from + 0.5 && t <= released) {
+        ++during;
+        during_contact += contact;
+      }
+      if (t > released + 3.0) {
+        const Eigen::Vector3d h(std::stod(r[c_x]), std::stod(r[c_y]), std::stod(r[c_z]));
+        ++after;
+        after_contact += contact;
+        after_playing += r[c_mode] == "playing";
+        following += r[c_pm] == "follow";
+        if (!first) path += (h - last).norm();
+        first = false;
+        last = h;
+        lo = lo.cwiseMin(h);
+        hi = hi.cwiseMax(h);
+      }
+    }
+    const double after_s = after / 10.0;
+    std::printf(
+        "view %s: dragged %.1f s, contact %.3f; after the release %.1f s: contact %.3f, "
+        "playing %.3f, %.1f cm/s, extent %.1f cm\n",
+        view, (released - led_from), double(during_contact) / during, after_s,
+        double(after_contact) / after, double(after_playing) / after, 100 * path / after_s,
+        100 * (hi - lo).maxCoeff());
+    ASSERT_GT(during, 0);
+    ASSERT_GT(after, 30) << "time left after the release";
+    EXPECT_EQ(following, after) << "the user's partner follows: G took the hand from the script";
+    EXPECT_GE(double(during_contact) / during, 0.98) << "the contact held while dragging";
+    EXPECT_GE(double(after_contact) / after, 0.98) << "in contact after the release";
+    EXPECT_GE(double(after_playing) / after, 0.98) << "not lost, not frozen";
+    // a loop carried on: moving at a hand's pace, not run away
+    EXPECT_GT(path / after_s, 0.03) << "the robot carried a loop on";
+    EXPECT_LT((hi - lo).maxCoeff(), 0.30) << "and stayed on it";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Views, GuiDrivenView,
+    ::testing::Values(DriveCase{"three_quarter_cw", "4", 1},
+                      DriveCase{"three_quarter_ccw", "4", -1}, DriveCase{"front_cw", "1", 1},
+                      DriveCase{"front_ccw", "1", -1}, DriveCase{"side_cw", "2", 1},
+                      DriveCase{"side_ccw", "2", -1}),
+    [](const ::testing::TestParamInfo<DriveCase>& i) { return std::string(i.param.name); });
 
 }  // namespace
