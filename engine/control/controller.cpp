@@ -458,6 +458,8 @@ void Controller::AimHand(const Suggestion& s, const sim::LinkFrames& X_WL) {
   Eigen::Vector3d target = s.p + depth * f;
   const Eigen::Vector3d reach = target - shoulder_;
   beyond_ = reach.norm() > params_.max_reach;
+  // the loop itself out of reach, not only its press's offset at the loop's front
+  loop_beyond_ = (s.p - shoulder_).norm() > params_.max_reach;
   if (beyond_) target = shoulder_ + reach * (params_.max_reach / reach.norm());
   status_.target = target;
   status_.push = normal_stiffness_ * (target - x_).dot(f);
@@ -475,8 +477,10 @@ void Controller::WatchPartner(double t, const Suggestion& s) {
       weak_ = false;
     }
     // nobody pushes back: the hand near its full offset for lost_seconds; or the knots have
-    // run out of reach (the push estimated there is the arm's shortfall, not a partner's)
-    const bool unpushed = status_.push < params_.lost_push * PressScale() || beyond_;
+    // run out of reach (the push estimated there is the arm's shortfall, not a partner's);
+    // a loop whose front only brings the offset out of reach is pressed there, not lost
+    // (GuiDrivenView: the carried loop's front reached it and the robot was lost)
+    const bool unpushed = status_.push < params_.lost_push * PressScale() || loop_beyond_;
     // a late follower's press lapses while the robot's loop draws the palm back: the push is
     // not read there, for at most kDrawnBackMax
     // (PartnerZooTest.AFollowerWhoLetsGoWhileTheRobotLeadsIsNotChased)

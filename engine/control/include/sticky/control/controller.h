@@ -219,7 +219,7 @@ class Controller {
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero(), v_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_ = Eigen::Vector3d::Zero(), n_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d shoulder_ = Eigen::Vector3d::Zero();
-  bool beyond_ = false;
+  bool beyond_ = false, loop_beyond_ = false;
   int joint_error_dof_ = -1, joint_speed_dof_ = -1;  // where this cycle's largest values are
   ControlStatus status_;
 
