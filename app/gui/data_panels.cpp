@@ -37,9 +37,11 @@ void StatusLine(const Outcome& status) {
 }
 
 // one plot over the history: the current value in its label, a y range from 0 (or the
-// smallest value) to a little above the largest, never narrower than `min_span`
+// smallest value) to a little above the largest, never narrower than `min_span`; the value
+// axis's ends written at its left, a time axis under it (ticks every 10 s back from now over
+// the `seconds` the history spans)
 void Plot(const char* name, const std::vector<float>& v, const char* format, float min_span,
-          bool from_zero, float width) {
+          bool from_zero, float width, double seconds) {
   char label[96];
   if (v.empty()) {
     std::snprintf(label, sizeof label, "%s: -", name);
@@ -58,6 +60,28 @@ void Plot(const char* name, const std::vector<float>& v, const char* format, flo
   ImGui::PushID(name);
   ImGui::PlotLines("##plot", v.empty() ? nullptr : v.data(), static_cast<int>(v.size()), 0, nullptr,
                    lo, hi, ImVec2(width, 42));
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImU32 ink = IM_COL32(190, 190, 190, 200);
+  char text[48];
+  std::snprintf(text, sizeof text, format, static_cast<double>(hi));
+  dl->AddText(ImVec2(a.x + 2, a.y), ink, text);
+  std::snprintf(text, sizeof text, format, static_cast<double>(lo));
+  dl->AddText(ImVec2(a.x + 2, b.y - ImGui::GetFontSize()), ink, text);
+  // the time axis: a tick and its label every 10 s back from the newest sample
+  const float axis_y = b.y + 1;
+  dl->AddLine(ImVec2(a.x, axis_y), ImVec2(b.x, axis_y), ink);
+  for (int k = 0; seconds > 0 && k * 10.0 <= seconds + 1e-9; ++k) {
+    const float x = b.x - static_cast<float>(k * 10.0 / seconds) * (b.x - a.x);
+    dl->AddLine(ImVec2(x, axis_y), ImVec2(x, axis_y + 4), ink);
+    if (k == 0)
+      std::snprintf(text, sizeof text, "now");
+    else
+      std::snprintf(text, sizeof text, "-%d s", 10 * k);
+    const float w = ImGui::CalcTextSize(text).x;
+    dl->AddText(ImVec2(std::clamp(x - 0.5f * w, a.x, b.x - w), axis_y + 4), ink, text);
+  }
+  ImGui::Dummy(ImVec2(width, ImGui::GetFontSize() + 5));
   ImGui::PopID();
 }
 
@@ -125,8 +149,8 @@ Outcome ContinueLog(CsvRecorder& log) {
 }
 
 void PlotsPanel(const History& history) {
-  ImGui::SetNextWindowPos(ImVec2(330, 542), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(620, 170), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(330, 515), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(620, 200), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Plots")) {
     ImGui::End();
     return;
@@ -139,19 +163,21 @@ void PlotsPanel(const History& history) {
       [](const HistorySample& s) { return std::max(0.0, 1000.0 * s.prediction_error); });
   const auto protos = history.Series([](const HistorySample& s) { return s.prototypes; });
   const auto shifts = history.Series([](const HistorySample& s) { return s.knot_shifts; });
+  // the time the plots span, first sample to newest
+  const double span = history.Empty() ? 0.0 : history.Newest().t - history.At(0).t;
 
   if (ImGui::BeginTable("plots", 2)) {
     ImGui::TableNextColumn();
-    Plot("contact force (N)", force, "%.2f", 2.0f, true, w);
+    Plot("contact force (N)", force, "%.2f", 2.0f, true, w, span);
     ImGui::TableNextColumn();
-    Plot("prediction error (mm)", error, "%.1f", 5.0f, true, w);
+    Plot("prediction error (mm)", error, "%.1f", 5.0f, true, w, span);
     ImGui::TableNextColumn();
-    Plot("prototypes", protos, "%.0f", 10.0f, false, w);
+    Plot("prototypes", protos, "%.0f", 10.0f, false, w, span);
     ImGui::TableNextColumn();
     char name[64];
     std::snprintf(name, sizeof name, "knot translations per 0.1 s (%.0f in all)",
                   history.Empty() ? 0.0 : history.Newest().knot_shifts_total);
-    Plot(name, shifts, "%.0f", 1.0f, true, w);
+    Plot(name, shifts, "%.0f", 1.0f, true, w, span);
     ImGui::EndTable();
   }
   if (ImGui::IsWindowHovered())

@@ -241,7 +241,20 @@ Lead WhoLeads(const game::Session& session) {
   const control::ControlStatus& st = session.Controller().Status();
   if (st.mode == control::Mode::kFrozen) return Lead::kFrozen;
   if (st.mode == control::Mode::kLost) return Lead::kLost;
-  return st.partner_leads > 0.5 ? Lead::kPartner : Lead::kRobot;
+  // what the partner does, which the app knows (the robot only guesses it: a leader on the
+  // loop the robot learnt moves as the robot would)
+  if (session.Driver() == game::PartnerDriver::kUser)
+    return session.UserLeading() ? Lead::kPartner : Lead::kRobot;
+  switch (session.Partner().mode) {
+    case scenarios::PartnerMode::kFollow:
+      return Lead::kRobot;
+    case scenarios::PartnerMode::kAway:
+      return Lead::kLost;
+    case scenarios::PartnerMode::kLead:
+    case scenarios::PartnerMode::kShove:
+      break;
+  }
+  return Lead::kPartner;
 }
 
 std::string LeadWords(Lead lead, bool user_partner) {

@@ -78,7 +78,8 @@ void CaptionPanel(const DemoTour& tour, double t, PanelRequests& req);
 /// edge (a collapsed panel at the bottom opened below the window, its buttons unreachable).
 void KeepOnScreen();
 
-/// Who moves the pair now, for the sign on the scene.
+/// Who moves the pair now, for the sign on the scene: frozen or lost as the robot is, else
+/// what the partner does (the script's segment, or the mouse leading or following).
 enum class Lead { kPartner, kRobot, kLost, kFrozen };
 Lead WhoLeads(const game::Session& session);
 /// The sign's words: "PARTNER LEADS" ("YOU LEAD" when the mouse has the partner),

@@ -1,6 +1,10 @@
 #include "param_panels.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,22 +15,62 @@
 #include "sticky/learning/learner.h"
 
 namespace sticky::gui {
+
+std::string ShowValue(const std::string& kind, const std::string& text) {
+  if (kind != "real") return text;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || !std::isfinite(v)) return text;
+  char out[32];
+  std::snprintf(out, sizeof out, "%.6g", v);
+  return out;
+}
+
+std::string ParamLabel(const learning::ParamInfo& info, const std::string& value) {
+  // "prediction match bound M_p, m" -> "prediction match bound M_p (m)"
+  std::string words = info.doc;
+  const size_t comma = words.rfind(", ");
+  if (comma != std::string::npos && words.size() - comma - 2 <= 16 &&
+      words.find('(', comma) == std::string::npos)
+    words = words.substr(0, comma) + " (" + words.substr(comma + 2) + ")";
+  // an angle in degrees as well: M_a = pi/4 reads 45 deg
+  if (info.kind == "real" && info.doc.size() >= 5 &&
+      info.doc.compare(info.doc.size() - 5, 5, ", rad") == 0) {
+    char deg[32];
+    std::snprintf(deg, sizeof deg, "[%.4g deg] ", std::strtod(value.c_str(), nullptr) * 180 / M_PI);
+    words = deg + words;
+  }
+  return words;
+}
+
+std::string ParamTooltip(const learning::ParamInfo& info) {
+  return info.name + ": " + info.doc + "\n" + info.kind + ", " + info.range +
+         (info.kind == "bool" ? "" : "\nEnter applies the value typed");
+}
+
 namespace {
 
 // one row per parameter: a checkbox for a flag, else a text field taking its value on
 // Enter; the hover shows the range and what it is
 template <class Params, class Edit>
 void ParamRows(const std::vector<learning::ParamInfo>& table, const Params& values,
-               std::map<std::string, std::string>& editing, Edit edit) {
+               std::map<std::string, std::string>& editing, Edit edit,
+               const std::vector<std::string>& elsewhere = {}) {
   for (const auto& info : table) {
+    // one control per parameter: those with their own (the gains' sliders) are not repeated
+    if (std::find(elsewhere.begin(), elsewhere.end(), info.name) != elsewhere.end()) continue;
     ImGui::PushID(info.name.c_str());
+    const std::string value = values.Get(info.name);
     if (info.kind == "bool") {
-      bool on = values.Get(info.name) == "1";
+      bool on = value == "1";
       if (ImGui::Checkbox(info.name.c_str(), &on)) edit(info.name, on ? "1" : "0");
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", ParamTooltip(info).c_str());
+      ImGui::SameLine();
+      ImGui::TextDisabled("%s", ParamLabel(info, value).c_str());
     } else {
       const bool typing = editing.count(info.name) > 0;
-      std::string text = typing ? editing[info.name] : values.Get(info.name);
-      ImGui::SetNextItemWidth(110);
+      std::string text = typing ? editing[info.name] : ShowValue(info.kind, value);
+      ImGui::SetNextItemWidth(90);
       const bool enter =
           ImGui::InputText(info.name.c_str(), &text, ImGuiInputTextFlags_EnterReturnsTrue);
       if (enter) {
@@ -37,9 +81,11 @@ void ParamRows(const std::vector<learning::ParamInfo>& table, const Params& valu
       } else {
         editing.erase(info.name);  // left without Enter: back to the value
       }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", ParamTooltip(info).c_str());
+      ImGui::SameLine();
+      ImGui::TextDisabled("%s", ParamLabel(info, value).c_str());
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", ParamTooltip(info).c_str());
     }
-    if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("%s\n%s: %s", info.doc.c_str(), info.kind.c_str(), info.range.c_str());
     ImGui::PopID();
   }
 }
@@ -112,14 +158,32 @@ void LearnerPanel(game::Session& session, ParamPanelState& state, PanelRequests&
               l.params().search_budget > 0
                   ? (std::to_string(l.params().search_budget) + " voxels").c_str()
                   : "none");
-  // the blending gains on logarithmic sliders (0 at the left end), applied at once
+  // the blending gains on fine logarithmic sliders (Ctrl+click types a value, 0 included),
+  // with steps of 10% either side; applied at once
   for (const char* name : {"gp", "gv"}) {
-    float value = static_cast<float>(std::stod(state.learner.Get(name)));
-    ImGui::SetNextItemWidth(180);
-    if (ImGui::SliderFloat((std::string(name) + "##log").c_str(), &value, 0.0f, 1.0f, "%.5f",
-                           ImGuiSliderFlags_Logarithmic)) {
+    const learning::ParamInfo& info =
+        *std::find_if(learning::ParamTable().begin(), learning::ParamTable().end(),
+                      [&](const learning::ParamInfo& i) { return i.name == name; });
+    double value = std::stod(state.learner.Get(name));
+    std::optional<double> next;
+    ImGui::PushID(name);
+    ImGui::TextUnformatted(
+        (std::string(name) + ": " + ParamLabel(info, state.learner.Get(name))).c_str());
+    ImGui::SetNextItemWidth(kGainSliderPx);
+    double shown = value;
+    if (ImGui::SliderScalar("##log", ImGuiDataType_Double, &shown, &kGainMin, &kGainMax, "%.4g",
+                            ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_NoRoundToFormat))
+      next = shown;
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("%s\nCtrl+click to type a value (0 to 1)", ParamTooltip(info).c_str());
+    ImGui::SameLine();
+    if (ImGui::SmallButton("-")) next = value / kGainStep;
+    ImGui::SameLine();
+    if (ImGui::SmallButton("+")) next = value > 0 ? value * kGainStep : kGainMin;
+    ImGui::PopID();
+    if (next) {
       char text[32];
-      std::snprintf(text, sizeof text, "%.9g", static_cast<double>(value));
+      std::snprintf(text, sizeof text, "%.6g", *next);
       const ParamEdit e = EditLearnerParam(session, state.learner, name, text);
       state.learner_message = e.message;
     }
@@ -135,7 +199,8 @@ void LearnerPanel(game::Session& session, ParamPanelState& state, PanelRequests&
               const ParamEdit e = EditLearnerParam(session, state.learner, name, value);
               state.learner_message = e.message;
               if (e.needs_reset) state.learner_needs_reset = true;
-            });
+            },
+            {"gp", "gv"});
   ImGui::End();
 }
 
@@ -158,6 +223,13 @@ void ControllerPanel(game::Session& session, ParamPanelState& state, PanelReques
   } else {
     ImGui::Text("%s, push %.1f N, hand %.2f m/s", std::string(control::ModeName(st.mode)).c_str(),
                 st.push, st.hand_v.norm());
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("the robot's mode, the partner's push it estimates (N), its hand's speed");
+    ImGui::Text("it feels the partner leading: %.0f%%", 100 * st.partner_leads);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip(
+          "partner_leads: 100%% the partner moves the pair (the robot follows its depth), 0%% "
+          "the robot leads (it keeps the taught depth, the press is force)");
   }
   if (!state.control_message.empty())
     ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", state.control_message.c_str());

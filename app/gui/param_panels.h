@@ -40,6 +40,22 @@ struct ParamPanelState {
   std::map<std::string, std::string> editing;
 };
 
+/// A parameter's value as the panels show it: a real to 6 significant digits (no float
+/// noise: 0.08235, not 0.0823500007), anything else as it is.
+std::string ShowValue(const std::string& kind, const std::string& text);
+/// The words beside a parameter's field: its doc with the unit in brackets ("prediction
+/// match bound M_p (m)"), an angle in degrees first ("[45 deg] prediction match bound
+/// M_a (rad)").
+std::string ParamLabel(const learning::ParamInfo& info, const std::string& value);
+/// Its tooltip: name, doc, kind and range.
+std::string ParamTooltip(const learning::ParamInfo& info);
+
+/// The gains' sliders: logarithmic over [kGainMin, kGainMax] across kGainSliderPx (a decade
+/// every 55 px: a 50 px drag multiplied g_p by 33 on the old one), the buttons a kGainStep
+/// factor.
+inline constexpr double kGainMin = 1e-5, kGainMax = 0.1, kGainStep = 1.1;
+inline constexpr float kGainSliderPx = 220;
+
 void LearnerPanel(game::Session& session, ParamPanelState& state, PanelRequests& req);
 void ControllerPanel(game::Session& session, ParamPanelState& state, PanelRequests& req);
 

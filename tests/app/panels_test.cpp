@@ -3,6 +3,8 @@
 #include "panels.h"
 #include "param_panels.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -11,6 +13,7 @@
 #include <imgui_internal.h>
 #include "headless_imgui.h"
 
+#include "sticky/learning/params.h"
 #include "sticky/scenarios/scenario.h"
 #include "sticky/sim/robot_model.h"
 
@@ -218,6 +221,85 @@ TEST_F(Panels, TheSignSaysWhoLeadsAndAFreezeHasABannerInFrontWithResume) {
   FreezeBanner(g.session, req);
   ImGui::Render();
   EXPECT_TRUE(req.resume);
+}
+
+// the fields showed float noise (0.0823500007, 7.9999998e-05, M_a as 0.7853981633974) and
+// bare names (mp, gd) until hovered
+TEST(ParamText, ValuesToSixDigitsLabelsInWordsWithUnitsAndAnglesInDegrees) {
+  EXPECT_EQ(ShowValue("real", "0.0823500007"), "0.08235");
+  EXPECT_EQ(ShowValue("real", "7.9999998e-05"), "8e-05");
+  EXPECT_EQ(ShowValue("real", "0.7853981633974"), "0.785398");
+  EXPECT_EQ(ShowValue("int", "20000"), "20000");
+  EXPECT_EQ(ShowValue("real", "abc"), "abc");
+  const auto& table = sticky::learning::ParamTable();
+  const auto find = [&](const char* name) {
+    return *std::find_if(table.begin(), table.end(),
+                         [&](const sticky::learning::ParamInfo& i) { return i.name == name; });
+  };
+  EXPECT_EQ(ParamLabel(find("mp"), "0.15"), "prediction match bound M_p (m)");
+  EXPECT_EQ(ParamLabel(find("ma"), "0.7853981633974"), "[45 deg] prediction match bound M_a (rad)");
+  EXPECT_EQ(ParamLabel(find("gp"), "0.0025"), "positional gravity g_p (eq 6)");
+  const std::string tip = ParamTooltip(find("mp"));
+  for (const char* part : {"mp", "M_p", ", m", "real", "(0, 2]"})
+    EXPECT_NE(tip.find(part), std::string::npos) << part << " in " << tip;
+  // every parameter has a label in words and a tooltip with its range
+  for (const auto& info : table) {
+    EXPECT_FALSE(ParamLabel(info, "1").empty()) << info.name;
+    EXPECT_NE(ParamTooltip(info).find(info.range), std::string::npos) << info.name;
+  }
+}
+
+// the learner panel's frame; `press`: an item of it to activate first
+void LearnerFrame(Game& g, ParamPanelState& params, const char* press = nullptr) {
+  ImGui::NewFrame();
+  if (press) {
+    ImGuiWindow* w = ImGui::FindWindowByName("Learner");
+    ASSERT_NE(w, nullptr);
+    ImGui::PushOverrideID(w->GetID("gp"));
+    const ImGuiID id = ImGui::GetID(press);
+    ImGui::PopID();
+    ImGui::ActivateItem(id);
+  }
+  PanelRequests req;
+  LearnerPanel(g.session, params, req);
+  ImGui::Render();
+}
+
+TEST_F(Panels, TheGainsHaveOneFineLogarithmicSliderEachAndStepButtons) {
+  Game g;
+  ParamPanelState params;
+  params.learner = g.cfg.learner;
+  params.control = g.cfg.control;
+  for (int i = 0; i < 3; ++i) LearnerFrame(g, params);
+  const double gp = g.session.Controller().GetLearner().params().gp;
+  LearnerFrame(g, params, "+");
+  LearnerFrame(g, params);
+  EXPECT_NEAR(g.session.Controller().GetLearner().params().gp, gp * kGainStep, 1e-9)
+      << "+ takes 10% more, at once";
+  LearnerFrame(g, params, "-");
+  LearnerFrame(g, params);
+  EXPECT_NEAR(g.session.Controller().GetLearner().params().gp, gp, 1e-9);
+  // a decade every 55 px: 50 px of drag is at most a factor of 10^(50/55), not 33
+  EXPECT_LT(std::pow(kGainMax / kGainMin, 50.0 / kGainSliderPx), 8.5);
+}
+
+TEST_F(Panels, TheSignFollowsWhatThePartnerDoes) {
+  Game g;
+  sticky::game::SessionConfig cfg = g.cfg;
+  cfg.scenario = sticky::scenarios::LoadScenario(std::string(STICKY_SOURCE_DIR) +
+                                                 "/assets/scenarios/lead-then-follow.toml");
+  sticky::game::Session s(g.model, cfg);
+  while (s.Time() < 5) s.Step();
+  EXPECT_EQ(WhoLeads(s), Lead::kPartner);
+  while (s.Time() < 62) s.Step();  // the script follows from 60 s
+  EXPECT_EQ(WhoLeads(s), Lead::kRobot);
+  s.UserLead(s.Hand().Position());
+  s.Step();
+  EXPECT_EQ(WhoLeads(s), Lead::kPartner);
+  EXPECT_EQ(LeadWords(WhoLeads(s), true), "YOU LEAD");
+  s.UserFollow();
+  s.Step();
+  EXPECT_EQ(WhoLeads(s), Lead::kRobot);
 }
 
 }  // namespace
