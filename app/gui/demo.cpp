@@ -21,13 +21,16 @@ std::vector<DemoStage> DemoTour::DefaultStages() {
         {7,
          "The dots are prototypes: small pieces of the path the robot remembers. Watch them "
          "fill in the circle. New ones are dark blue; they turn green, then yellow, as the "
-         "hands pass them again."},
+         "hands pass them again.",
+         Shot::kLoop},
         {18,
          "The green line ahead of the hand is the robot's guess of where the hands go next. "
-         "It bends round the circle: the robot has learnt it."},
+         "It bends round the circle: the robot has learnt it.",
+         Shot::kLoop},
         {30,
          "The red arrow is the contact force, about 5 N: a light touch, as between two "
-         "people's hands."}}},
+         "people's hands.",
+         Shot::kContact}}},
       {"figure-eight",
        "Learning a new loop",
        0,
@@ -37,25 +40,31 @@ std::vector<DemoStage> DemoTour::DefaultStages() {
          "memory."},
         {10,
          "New prototypes appear along both loops as the hands go round. Nobody tells the "
-         "robot the shape: it learns it from the hand it touches."},
+         "robot the shape: it learns it from the hand it touches.",
+         Shot::kLoop},
         {24,
          "Look at the crossing in the middle: the path goes through it twice. The robot "
-         "tells the two ways apart by the direction the hand moves."},
-        {38, "The green guess now follows the eight: the new loop is learnt."}}},
+         "tells the two ways apart by the direction the hand moves.",
+         Shot::kLoop},
+        {38, "The green guess now follows the eight: the new loop is learnt.", Shot::kLoop}}},
       {"lead-then-follow",
        "The robot leads",
        40,
        45,
        {{40,
          "A twisted loop (the paper's Fig. 5). The partner has led it for 40 s already, and "
-         "the robot has learnt it."},
-        {52, "In a few seconds the partner stops leading and only keeps a light touch."},
+         "the robot has learnt it.",
+         Shot::kLoop},
+        {52, "In a few seconds the partner stops leading and only keeps a light touch.",
+         Shot::kContact},
         {60,
          "The partner now lets the robot lead: watch the robot carry the loop on by "
-         "itself."},
+         "itself.",
+         Shot::kContact},
         {70,
          "The robot's hand now moves from its memory: it plays back the loop it learnt, and "
-         "the partner follows."}}},
+         "the partner follows.",
+         Shot::kLoop}}},
       {"shove",
        "A shove and the safety freeze",
        12,
@@ -65,11 +74,12 @@ std::vector<DemoStage> DemoTour::DefaultStages() {
          "hard."},
         {19.5, "Now: a sudden, hard shove."},
         {20.5,
-         "The robot froze: a safety limit tripped, and the red banner names it. It holds "
-         "still instead of fighting the push."},
+         "The robot froze: a safety limit tripped, and the red banner at the top says in "
+         "plain words which part went too fast or too far. It holds still instead of fighting "
+         "the push."},
         {24,
-         "A frozen robot stays frozen until a person has looked and presses Resume (in the "
-         "Controller panel)."}}},
+         "A frozen robot stays frozen until a person has looked and presses Resume (the "
+         "banner's button, or Enter)."}}},
       {"paper-session",
        "The paper's session",
        150,
@@ -92,6 +102,32 @@ std::vector<DemoStage> DemoTour::DefaultStages() {
 DemoTour::DemoTour(std::vector<DemoStage> stages, bool loop)
     : stages_(std::move(stages)), loop_(loop) {
   if (stages_.empty()) stages_.push_back({"circle", "The circle", 0, 30, {}});
+}
+
+double ShotSize(Shot shot) {
+  switch (shot) {
+    case Shot::kContact:
+      return 0.6;
+    case Shot::kLoop:
+      return 0.9;
+    case Shot::kWide:
+      break;
+  }
+  return 0;
+}
+
+int DemoTour::CaptionIndexAt(double t) const {
+  const DemoStage& s = Current();
+  if (finished_ || t < s.start - 1e-9 || s.captions.empty()) return -1;
+  int shown = 0;
+  for (size_t i = 0; i < s.captions.size(); ++i)
+    if (s.captions[i].at <= t + 1e-9) shown = static_cast<int>(i);
+  return shown;
+}
+
+Shot DemoTour::ShotAt(double t) const {
+  const int i = CaptionIndexAt(t);
+  return i < 0 ? Shot::kWide : Current().captions[static_cast<size_t>(i)].shot;
 }
 
 std::string DemoTour::CaptionAt(double t) const {

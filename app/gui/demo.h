@@ -11,9 +11,17 @@
 namespace sticky::gui {
 
 /// A caption shown from the session's time `at` (s) until the next one.
+/// What the camera shows while a caption is up: the preset's wide view, the two hands close
+/// (the contact, the force, the robot's hand as it leads), or the loop around them (the
+/// prototypes, the predicted path, a new loop).
+enum class Shot { kWide, kContact, kLoop };
+/// m: the height each shot shows at the contact (kWide: the preset's own view).
+double ShotSize(Shot shot);
+
 struct Caption {
   double at = 0;
   std::string text;
+  Shot shot = Shot::kWide;
 };
 
 /// One stage: a scenario played over the session's times [start, start + seconds].
@@ -45,6 +53,10 @@ class DemoTour {
   /// The caption at the session's time t: before the stage's start, a line saying it is
   /// skipping ahead; at the end of a tour that does not loop, the final caption.
   std::string CaptionAt(double t) const;
+  /// The shot of the caption shown at t, and which caption it is (-1 while skipping ahead):
+  /// the app moves the camera to each caption's shot once.
+  Shot ShotAt(double t) const;
+  int CaptionIndexAt(double t) const;
   /// The session's time at which the current stage ends (its start + seconds + the time
   /// spent held).
   double EndTime() const;

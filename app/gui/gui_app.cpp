@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -229,6 +230,7 @@ class GuiApp {
 
   void Adopt(std::unique_ptr<game::Session> next);
   void ToggleFullScreen();
+  void TourCamera(const PointerInput& pointer, double wall_dt);
 
   const GuiOptions opt_;
   Prepared prep_;
@@ -255,8 +257,13 @@ class GuiApp {
   CsvRecorder csv_log_;
   FrameRecorder frame_rec_;
   double sim_at_start_ = 0;
-  int64_t steps_run_ = 0;           // since the window opened, across resets
-  bool press_meant_hand_ = false;   // the left button went down on (or for) the hand
+  int64_t steps_run_ = 0;          // since the window opened, across resets
+  bool press_meant_hand_ = false;  // the left button went down on (or for) the hand
+  // the tour's camera: the caption whose shot it moves to, and whether the user has taken
+  // the camera since (then it is theirs until the next caption)
+  int shot_caption_ = -2;
+  size_t shot_stage_ = 0;
+  bool camera_taken_ = false;
   int windowed_[4] = {0, 0, 0, 0};  // x, y, width, height before full screen
 
   // the frame loop's times
@@ -348,6 +355,34 @@ void GuiApp::Adopt(std::unique_ptr<game::Session> next) {
   if (csv_log_.Recording()) record_.status = ContinueLog(csv_log_);
 }
 
+// the tour's shots: each caption moves the camera to what it talks about, over about a
+// second, unless the user turns the camera meanwhile (then it stays theirs until the next)
+void GuiApp::TourCamera(const PointerInput& pointer, double wall_dt) {
+  const DemoTour* demo = prep_.demo.get();
+  if (!demo) return;
+  const int caption = demo->CaptionIndexAt(session_->Time());
+  if (caption != shot_caption_ || demo->StageIndex() != shot_stage_) {
+    shot_caption_ = caption;
+    shot_stage_ = demo->StageIndex();
+    camera_taken_ = false;
+  }
+  if (!pointer.imgui_wants_mouse && (DragFor(pointer) != Drag::kNone || pointer.wheel != 0))
+    camera_taken_ = true;
+  if (camera_taken_ || camera_.Following()) return;
+  const Shot shot = demo->ShotAt(session_->Time());
+  if (shot == Shot::kWide) {
+    const scene::Camera wide = scene::Camera::Preset(camera_.Preset());
+    const double size =
+        wide.orthographic ? wide.ortho_height : 2 * wide.distance * std::tan(0.5 * wide.fov_y);
+    camera_.EaseTo(wide.target, size, wall_dt, 0.8);
+    return;
+  }
+  // the loop's shot eases its centre slowly, so the camera does not swing round with the hand
+  const Eigen::Vector3d contact =
+      0.5 * (session_->Controller().Status().hand + session_->Hand().Position());
+  camera_.EaseTo(contact, ShotSize(shot), wall_dt, shot == Shot::kLoop ? 1.5 : 0.6);
+}
+
 // F11: the primary monitor's whole screen at its mode, or back to the window as it was
 void GuiApp::ToggleFullScreen() {
   GLFWwindow* w = window_.get();
@@ -378,6 +413,7 @@ int GuiApp::Run() {
     ApplyMouse(pointer);
     camera_.Apply(pointer);
     camera_.Follow(session_->Controller().Status().hand, session_->Hand().Position(), wall_dt);
+    TourCamera(pointer, wall_dt);
     CarryOut(req);
     const int steps = StepGame(wall_dt);
     UpdateDemo(req, pointer.left_taken);
@@ -429,8 +465,11 @@ void GuiApp::DrawEveryPanel(PanelRequests& req) {
   game::Session& s = *session_;
   SimulationPanel(s, clock_, stats_, panels_, req);
   ViewPanel(camera_, panels_, req);
-  LearnerPanel(s, params_, req);
-  ControllerPanel(s, params_, req);
+  // a tour is watched: its parameter panels stay out of the way
+  if (!prep_.demo) {
+    LearnerPanel(s, params_, req);
+    ControllerPanel(s, params_, req);
+  }
   PartnerPanel(s, grab_, panels_);
   HelpPanel(panels_);
   // a tour's caption takes the bottom of the window: the plots start folded there

@@ -16,6 +16,8 @@ namespace {
 using sticky::gui::Caption;
 using sticky::gui::DemoStage;
 using sticky::gui::DemoTour;
+using sticky::gui::Shot;
+using sticky::gui::ShotSize;
 
 const std::string kScenarios = std::string(STICKY_SOURCE_DIR) + "/assets/scenarios";
 
@@ -182,6 +184,37 @@ TEST(DemoTour, NextAndPreviousWrapRoundAndGoToClamps) {
   DemoTour empty(std::vector<DemoStage>{});
   EXPECT_EQ(empty.StageCount(), 1u);
   EXPECT_FALSE(empty.Update(std::nan("")));
+}
+
+// the tour's camera never moved in on what the captions pointed at (issue 13): each caption
+// has a shot, the close ones where a caption talks of the contact, the force or the loop
+TEST(DemoTour, EachCaptionHasAShotThatMovesInOnWhatItTalksAbout) {
+  DemoTour tour;
+  EXPECT_EQ(tour.CaptionIndexAt(0), 0);
+  EXPECT_EQ(tour.ShotAt(0), Shot::kWide) << "the circle's first caption: the whole scene";
+  EXPECT_EQ(tour.CaptionIndexAt(31), 3);
+  EXPECT_EQ(tour.ShotAt(31), Shot::kContact) << "the force arrow";
+  EXPECT_EQ(tour.ShotAt(8), Shot::kLoop) << "the prototypes filling the circle";
+  EXPECT_GT(ShotSize(Shot::kLoop), ShotSize(Shot::kContact));
+  EXPECT_EQ(ShotSize(Shot::kWide), 0.0) << "the preset's own view";
+  tour.GoTo(2);  // the robot leads, from 40 s
+  EXPECT_EQ(tour.CaptionIndexAt(10), -1) << "skipping ahead";
+  EXPECT_EQ(tour.ShotAt(10), Shot::kWide);
+  EXPECT_EQ(tour.ShotAt(61), Shot::kContact) << "the robot's hand as it leads";
+  tour.GoTo(3);  // the shove: the whole robot
+  for (double t : {12.0, 20.0, 21.0, 25.0}) EXPECT_EQ(tour.ShotAt(t), Shot::kWide) << t;
+  int close = 0;
+  for (const DemoStage& stage : DemoTour::DefaultStages())
+    for (const Caption& c : stage.captions) close += c.shot != Shot::kWide;
+  EXPECT_GE(close, 8);
+  // the freeze's caption says it in the banner's plain words and names the way out
+  const auto captions = DemoTour::DefaultStages()[3].captions;
+  bool plain = false, resume = false;
+  for (const Caption& c : captions) {
+    plain = plain || c.text.find("plain words") != std::string::npos;
+    resume = resume || c.text.find("Enter") != std::string::npos;
+  }
+  EXPECT_TRUE(plain && resume);
 }
 
 }  // namespace
