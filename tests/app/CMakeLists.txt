@@ -12,9 +12,10 @@ add_dependencies(frames_test sticky-hands)
 # the window's pieces that need none: the clock, the bindings, the panels (ImGui, no backend)
 sticky_add_test(sim_clock_test SOURCES sim_clock_test.cpp LIBS sticky_gui_core LABELS app)
 sticky_add_test(input_test SOURCES input_test.cpp LIBS sticky_gui_core glfw LABELS app)
-# the window itself: no display (label app), and a smoke run under Xvfb started by the test
-# (label gui)
-sticky_add_test(gui_test SOURCES gui_test.cpp
+# the window itself: no display, smoke runs under an Xvfb each test starts, and the window
+# driven through the X server in real time (label gui; run alone, so a loaded machine does
+# not put the game behind the wall clock the drags keep)
+sticky_add_test(gui_test SERIAL SOURCES gui_test.cpp
   LIBS sticky_render sticky_game sticky_scene sticky_scenarios nlohmann_json::nlohmann_json
   LABELS gui)
 add_dependencies(gui_test sticky-hands)

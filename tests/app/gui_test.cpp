@@ -358,7 +358,7 @@ class GuiDriven : public sticky_test::ProgramTest {
 
   // a program started with ours as its environment but the display; its stdout into `out`
   static pid_t Start(const std::vector<std::string>& args, const std::string& display,
-                     const std::string& out = "/dev/null") {
+                     const std::string& out = "/dev/null", const std::string& err = "/dev/null") {
     std::vector<std::string> env = {"DISPLAY=" + display};
     for (char** e = environ; *e; ++e)
       if (std::string(*e).rfind("DISPLAY=", 0) != 0) env.emplace_back(*e);
@@ -371,7 +371,7 @@ class GuiDriven : public sticky_test::ProgramTest {
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     pid_t pid = -1;
     const int e = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&fa);
@@ -425,7 +425,7 @@ TEST_P(GuiDrivenView, GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTh
     // the window, in the background; its JSON line into a file
     const pid_t gui = Start({sticky_test::Program().string(), "gui", "--scenario", "circle",
                              "--no-settings", "--seconds", std::to_string(seconds), "--log", log},
-                            d, out);
+                            d, out, out + ".err");
     ASSERT_GT(gui, 0);
     Xdo(d, {"search", "--sync", "--name", "sticky-hands"});
     // over the scene, away from the hand (the keys act there), the view, G
@@ -447,7 +447,7 @@ TEST_P(GuiDrivenView, GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTh
       std::this_thread::sleep_for(std::chrono::milliseconds(15));
     }
     Xdo(d, {"mouseup", "1"});
-    ASSERT_EQ(Wait(gui), 0);
+    ASSERT_EQ(Wait(gui), 0) << sticky_test::ReadFile(out + ".err");
     const nlohmann::json j = nlohmann::json::parse(sticky_test::ReadFile(out));
     EXPECT_EQ(j.at("freezes").get<int>(), 0) << j.dump();
 
@@ -533,7 +533,8 @@ TEST_P(GuiDrivenView, GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTh
     EXPECT_EQ(following, after) << "the user's partner follows: G took the hand from the script";
     EXPECT_GE(double(during_contact) / during, 0.98) << "the contact held while dragging";
     EXPECT_GE(double(after_contact) / after, 0.98) << "in contact after the release";
-    EXPECT_GE(double(after_playing) / after, 0.98) << "not lost, not frozen";
+    EXPECT_GE(double(after_playing) / after, 0.98)
+        << "not lost, not frozen; the window said: " << sticky_test::ReadFile(out + ".err");
     // a loop carried on: moving at a hand's pace, not run away
     EXPECT_GT(path / after_s, 0.03) << "the robot carried a loop on";
     EXPECT_LT((hi - lo).maxCoeff(), 0.30) << "and stayed on it";
