@@ -15,10 +15,10 @@
 #include "cli_common.h"
 #include "frame_output.h"
 #include "game_setup.h"
-#include "sticky/render/renderer.h"
 #include "sticky/control/params.h"
 #include "sticky/game/session.h"
 #include "sticky/io/trajectory.h"
+#include "sticky/render/renderer.h"
 #include "sticky/scenarios/scenario.h"
 #include "sticky/sim/robot_model.h"
 
