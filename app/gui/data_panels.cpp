@@ -111,6 +111,17 @@ Outcome LoadMemory(game::Session& session, const std::string& path) {
   return Ok("loaded " + Prototypes(c.GetLearner().memory().Size()) + " from " + path);
 }
 
+Outcome CarryMemory(const game::Session& from, game::Session& to) {
+  control::Controller& c = to.Controller();
+  try {
+    c.ReplaceLearner(learning::Learner::Deserialize(from.Controller().GetLearner().Serialize(),
+                                                    "the running memory"));
+  } catch (const std::exception& e) {
+    return Failed(std::string("reset: the memory could not be kept: ") + e.what());
+  }
+  return Ok("reset, keeping " + Prototypes(c.GetLearner().memory().Size()));
+}
+
 Outcome ClearMemory(game::Session& session) {
   control::Controller& c = session.Controller();
   const size_t before = c.GetLearner().memory().Size();

@@ -26,6 +26,9 @@ Outcome SaveMemory(const game::Session& session, const std::string& path);
 /// Replaces the running learner's memory by the file's, keeping the running learner
 /// parameters; a missing, malformed or otherwise shaped file changes nothing.
 Outcome LoadMemory(game::Session& session, const std::string& path);
+/// A reset that keeps what the robot learnt: `from`'s whole memory into `to`'s learner, with
+/// `to`'s parameters (a memory the new parameters cannot take is refused, `to` unchanged).
+Outcome CarryMemory(const game::Session& from, game::Session& to);
 /// Forgets every prototype (a fresh learner with the running parameters).
 Outcome ClearMemory(game::Session& session);
 

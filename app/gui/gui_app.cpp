@@ -34,7 +34,6 @@
 #include "param_panels.h"
 #include "settings.h"
 #include "sim_clock.h"
-#include "sticky/learning/learner.h"
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"
 #include "sticky/scene/builder.h"
@@ -631,10 +630,9 @@ void GuiApp::CarryOut(const PanelRequests& req) {
     try {
       std::unique_ptr<game::Session> next =
           app::StartSession(*prep_.setup.model, cfg, opt_.load_memory);
-      if (req.reset_keep_memory)
-        next->Controller().ReplaceLearner(learning::Learner::Deserialize(
-            session_->Controller().GetLearner().Serialize(), "the running memory"));
+      const Outcome kept = req.reset_keep_memory ? CarryMemory(*session_, *next) : Outcome{};
       Adopt(std::move(next));
+      if (!kept.message.empty()) memory_.status = kept;
     } catch (const std::exception& e) {
       std::cerr << "sticky-hands: reset failed: " << e.what() << "\n";
     }

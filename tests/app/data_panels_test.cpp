@@ -149,6 +149,26 @@ TEST_F(DataPanels, AMissingOrMalformedFileKeepsTheMemory) {
   EXPECT_EQ(session_->Controller().GetLearner().Serialize(), before);
 }
 
+// Reset's "keep what it learnt": the new game starts from the old one's memory, with the
+// new game's parameters; a memory they cannot take leaves the new learner as it was
+TEST_F(DataPanels, AResetCanCarryTheLearntMemoryIntoTheNewGame) {
+  Run(8.0);
+  const size_t learnt = Prototypes();
+  ASSERT_GT(learnt, 10u);
+  sticky::game::Session next(model_, cfg_);
+  EXPECT_EQ(next.Controller().GetLearner().memory().Size(), 0u);
+  const Outcome o = CarryMemory(*session_, next);
+  ASSERT_TRUE(o.ok) << o.message;
+  EXPECT_EQ(next.Controller().GetLearner().memory().Size(), learnt);
+  EXPECT_NE(o.message.find(std::to_string(learnt)), std::string::npos) << o.message;
+  // other voxels: refused, nothing changed
+  sticky::game::SessionConfig other = cfg_;
+  other.learner.voxel *= 2;
+  sticky::game::Session odd(model_, other);
+  EXPECT_FALSE(CarryMemory(*session_, odd).ok);
+  EXPECT_EQ(odd.Controller().GetLearner().memory().Size(), 0u);
+}
+
 TEST_F(DataPanels, ClearForgetsEveryPrototype) {
   Run(8.0);
   const size_t n = Prototypes();
