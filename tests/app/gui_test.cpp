@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "log_csv.h"
 #include "run_program.h"
 #include "sticky/game/session.h"
 #include "sticky/render/offscreen.h"
@@ -452,43 +453,12 @@ TEST_P(GuiDrivenView, GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTh
     EXPECT_EQ(j.at("freezes").get<int>(), 0) << j.dump();
 
     // the log: the user's lead (partner_mode lead, from G to the release), then following
-    const std::string csv = sticky_test::ReadFile(log);
-    std::vector<std::vector<std::string>> rows;
-    std::vector<std::string> header;
-    {
-      size_t at = 0;
-      while (at < csv.size()) {
-        const size_t end = csv.find('\n', at);
-        std::vector<std::string> cells;
-        std::string line = csv.substr(at, end - at), cell;
-        for (char c : line) {
-          if (c == ',') {
-            cells.push_back(cell);
-            cell.clear();
-          } else {
-            cell += c;
-          }
-        }
-        cells.push_back(cell);
-        if (header.empty())
-          header = cells;
-        else
-          rows.push_back(cells);
-        at = end == std::string::npos ? csv.size() : end + 1;
-      }
-    }
-    const auto col = [&](const std::string& name) {
-      const auto it = std::find(header.begin(), header.end(), name);
-      EXPECT_NE(it, header.end()) << name;
-      return static_cast<size_t>(it - header.begin());
-    };
-    const size_t c_t = col("t"), c_pm = col("partner_mode"), c_contact = col("contact"),
-                 c_mode = col("mode"), c_x = col("hand_x"), c_y = col("hand_y"),
-                 c_z = col("hand_z");
+    const sticky_test::Log rows = sticky_test::ParseLog(sticky_test::ReadFile(log));
+    ASSERT_FALSE(rows.rows.empty()) << "an empty log";
     double led_from = -1, released = -1;
-    for (const auto& r : rows) {
-      const double t = std::stod(r[c_t]);
-      if (r[c_pm] == "lead" && t > 1.0) {
+    for (size_t i = 0; i < rows.rows.size(); ++i) {
+      const double t = rows.At(i, "t");
+      if (rows.Word(i, "partner_mode") == "lead" && t > 1.0) {
         if (led_from < 0) led_from = t;
         released = t;
       }
@@ -501,19 +471,19 @@ TEST_P(GuiDrivenView, GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTh
     double path = 0;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo, last(0, 0, 0);
     bool first = true;
-    for (const auto& r : rows) {
-      const double t = std::stod(r[c_t]);
-      const bool contact = std::stod(r[c_contact]) > 0.5;
+    for (size_t i = 0; i < rows.rows.size(); ++i) {
+      const double t = rows.At(i, "t");
+      const bool contact = rows.At(i, "contact") > 0.5;
       if (t > led_from + 0.5 && t <= released) {
         ++during;
         during_contact += contact;
       }
       if (t > released + 3.0) {
-        const Eigen::Vector3d h(std::stod(r[c_x]), std::stod(r[c_y]), std::stod(r[c_z]));
+        const Eigen::Vector3d h(rows.At(i, "hand_x"), rows.At(i, "hand_y"), rows.At(i, "hand_z"));
         ++after;
         after_contact += contact;
-        after_playing += r[c_mode] == "playing";
-        following += r[c_pm] == "follow";
+        after_playing += rows.Word(i, "mode") == "playing";
+        following += rows.Word(i, "partner_mode") == "follow";
         if (!first) path += (h - last).norm();
         first = false;
         last = h;

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "log_csv.h"
 #include "run_program.h"
 
 namespace {
@@ -44,45 +45,9 @@ const std::vector<std::string> kColumns = {
 // columns that hold words, not numbers
 const std::set<std::string> kWordColumns = {"partner_mode", "gaze", "mode"};
 
-std::vector<std::string> SplitCells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  std::string c;
-  while (std::getline(ss, c, ',')) cells.push_back(c);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-/// The number in s, all of it, or NaN.
-double Num(const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  return (!s.empty() && end == s.c_str() + s.size()) ? v : std::nan("");
-}
-
-struct Log {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-
-  size_t Col(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    EXPECT_NE(it, header.end()) << "no column " << name;
-    return static_cast<size_t>(it - header.begin());
-  }
-  double At(size_t row, const std::string& name) const { return Num(rows[row][Col(name)]); }
-  const std::string& Word(size_t row, const std::string& name) const {
-    return rows[row][Col(name)];
-  }
-};
-
-Log ParseLog(const std::string& text) {
-  Log log;
-  std::stringstream ss(text);
-  std::string line;
-  if (std::getline(ss, line)) log.header = SplitCells(line);
-  while (std::getline(ss, line)) log.rows.push_back(SplitCells(line));
-  return log;
-}
+using sticky_test::Log;
+using sticky_test::Num;
+using sticky_test::ParseLog;
 
 /// Every row has every column, and every numeric cell is a finite number.
 void ExpectWellFormed(const Log& log) {
