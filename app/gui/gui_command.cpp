@@ -31,19 +31,23 @@ CLI::App* AddGuiCommand(CLI::App& app, GuiOptions& opt) {
                   "software rasteriser)")
       ->check(CLI::IsMember({0, 2, 4, 8}))
       ->capture_default_str();
+  auto* seconds =
+      cmd->add_option("--seconds", opt.seconds,
+                      "close the window after this many simulated seconds and print one "
+                      "JSON line: play's summary fields, plus frames and fps (for tests and "
+                      "demos)")
+          ->check(app::FiniteRange(1e-3, 1e6));
   cmd->add_option("--smoke-frames", opt.smoke_frames,
                   "draw N frames with the scenario playing, print one JSON line (frames, fps) "
                   "and quit (a check that the window works)")
-      ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seconds", opt.seconds,
-                  "close the window after this many simulated seconds and print one JSON "
-                  "line: play's summary fields, plus frames and fps (for tests and demos)")
-      ->check(app::FiniteRange(1e-3, 1e6));
+      ->check(CLI::Range(1, 1000000))
+      ->excludes(seconds);
   cmd->add_option("--log", opt.log,
-                  "write the CSV log (play's log.csv format) from the start; after a reset "
-                  "it goes on in a numbered file (log-2.csv)");
+                  "write the CSV log (play's log.csv format) from the start, replacing the "
+                  "file when the window closes; after a reset it goes on in a numbered file "
+                  "(log-2.csv)");
   cmd->add_option("--screenshot", opt.screenshot,
-                  "with --smoke-frames: the last frame, panels and all, as a PNG");
+                  "with --smoke-frames or --seconds: the last frame, panels and all, as a PNG");
   auto* demo = cmd->add_flag("--demo", opt.demo,
                              "a guided tour for teaching: the taught circle, a new loop "
                              "learnt, the robot leading, a shove and the safety freeze, the "

@@ -15,8 +15,8 @@ namespace sticky::gui {
 enum class Action {
   kNone,
   kTogglePause,        ///< Space
-  kStep,               ///< N: one step (pauses first)
-  kReset,              ///< R: the session rebuilt from its configuration
+  kStep,               ///< N: one learner period, Shift+N one physics step (pauses first)
+  kReset,              ///< R: the session rebuilt from its configuration (asked first)
   kFaster,             ///< + (or =): speed x2
   kSlower,             ///< -: speed / 2
   kResetCamera,        ///< C: the current preset's view again

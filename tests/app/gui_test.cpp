@@ -341,6 +341,10 @@ TEST_F(GuiNoDisplay, TimedRunsAndLogsRefuseBadInputInOneLine) {
                      {"--seconds"});
   ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--seconds", "-1"}, {"DISPLAY="}),
                      {"--seconds"});
+  // two ways to end a run: one at a time
+  ExpectOneLineError(
+      sticky_test::RunProgram(io_, {"gui", "--seconds", "2", "--smoke-frames", "5"}, {"DISPLAY="}),
+      {"--seconds", "--smoke-frames"});
   ExpectOneLineError(
       sticky_test::RunProgram(io_, {"gui", "--log", P("absent/log.csv")}, {"DISPLAY="}),
       {"absent"});
