@@ -467,7 +467,7 @@ void GuiApp::DrawEveryPanel(PanelRequests& req) {
   // a tour is watched: its parameter panels stay out of the way
   if (!prep_.demo) {
     LearnerPanel(s, params_, req);
-    ControllerPanel(s, params_, req);
+    ControllerPanel(s, params_);
   }
   PartnerPanel(s, grab_, panels_);
   HelpPanel(panels_);
@@ -580,17 +580,19 @@ void GuiApp::ApplyMouse(PointerInput& pointer) {
       ImGui::IsMousePosValid() &&
       camera_.Camera().Ray(io.MousePos.x * sx, io.MousePos.y * sy, fb_w_, fb_h_, &o, &d);
   const Eigen::Vector3d hand = s.Hand().Position();
-  // on or near the hand's disc on the screen, or anywhere once it is selected (G)
-  Eigen::Vector2d disc_c;
+  // on or near the hand's disc on the screen (in the pointer's points, not the framebuffer's
+  // pixels), or anywhere once it is selected (G)
+  Eigen::Vector2d disc = Eigen::Vector2d::Constant(NAN);
   double disc_r = 0;
-  const bool on_screen =
-      ScreenDisc(camera_.Camera(), hand, s.Hand().Params().radius, fb_w_, fb_h_, &disc_c, &disc_r);
-  const Eigen::Vector2d at(io.MousePos.x * sx, io.MousePos.y * sy);
-  const bool near_hand =
+  if (ScreenDisc(camera_.Camera(), hand, s.Hand().Params().radius, fb_w_, fb_h_, &disc, &disc_r)) {
+    disc = Eigen::Vector2d(disc.x() / sx, disc.y() / sy);
+    disc_r /= sy;
+  }
+  const bool takes =
       ray && !io.WantCaptureMouse &&
       (HandGrab::Hit(o, d, hand, s.Hand().Params().radius) >= 0 ||
-       (on_screen && HandGrab::PressTakes(false, at / sx, disc_c / sx, disc_r / sx)));
-  const bool takes = ray && !io.WantCaptureMouse && (near_hand || grab_.Selected());
+       HandGrab::PressTakes(grab_.Selected(), Eigen::Vector2d(io.MousePos.x, io.MousePos.y), disc,
+                            disc_r));
   if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !io.KeyShift) {
     // a press that meant the hand never orbits, even when the plane cannot be had
     press_meant_hand_ = takes;

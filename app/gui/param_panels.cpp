@@ -204,22 +204,20 @@ void LearnerPanel(game::Session& session, ParamPanelState& state, PanelRequests&
   ImGui::End();
 }
 
-void ControllerPanel(game::Session& session, ParamPanelState& state, PanelRequests& req) {
+void ControllerPanel(game::Session& session, ParamPanelState& state) {
   ImGui::SetNextWindowPos(ImVec2(960, 350), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(310, 360), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Controller")) {
     ImGui::End();
     return;
   }
-  // the freeze, in a banner with the limit that tripped and Resume
+  // a freeze: the limit and figures as logged (the banner over the scene has the plain words
+  // and the one Resume)
   const control::ControlStatus& st = session.Controller().Status();
   if (st.mode == control::Mode::kFrozen) {
-    ImGui::PushStyleColor(ImGuiCol_ChildBg, ImVec4(0.75f, 0.1f, 0.1f, 1.0f));
-    ImGui::BeginChild("frozen", ImVec2(0, 3.2f * ImGui::GetTextLineHeightWithSpacing()), true);
-    ImGui::TextWrapped("FROZEN: %s", st.freeze.Describe().c_str());
-    if (ImGui::Button("Resume")) req.resume = true;
-    ImGui::EndChild();
-    ImGui::PopStyleColor();
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "frozen: %s", st.freeze.Describe().c_str());
+    ImGui::PopTextWrapPos();
   } else {
     ImGui::Text("%s, push %.1f N, hand %.2f m/s", std::string(control::ModeName(st.mode)).c_str(),
                 st.push, st.hand_v.norm());

@@ -1,7 +1,7 @@
 // The Learner and Controller panels: every parameter of learning::LearnerParams and
 // control::ControlParams, edited by name through their Set/Get API (ParamTable,
 // ControlParamTable), applied to the running game at once where that can be done, else kept
-// for the next reset; live figures; the frozen banner with Resume.
+// for the next reset; live figures; a freeze's limit and figures.
 #pragma once
 
 #include <map>
@@ -57,6 +57,6 @@ inline constexpr double kGainMin = 1e-5, kGainMax = 0.1, kGainStep = 1.1;
 inline constexpr float kGainSliderPx = 220;
 
 void LearnerPanel(game::Session& session, ParamPanelState& state, PanelRequests& req);
-void ControllerPanel(game::Session& session, ParamPanelState& state, PanelRequests& req);
+void ControllerPanel(game::Session& session, ParamPanelState& state);
 
 }  // namespace sticky::gui

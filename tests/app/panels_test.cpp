@@ -118,7 +118,7 @@ TEST_F(Panels, DrawWithNoBackendAndAskForNothingUntouched) {
     ViewPanel(camera, state, req);
     HelpPanel(state);
     LearnerPanel(session, params, req);
-    ControllerPanel(session, params, req);
+    ControllerPanel(session, params);
     ImGui::Render();
     EXPECT_FALSE(req.reset || req.resume || req.view_changed || req.reset_camera) << frame;
     ASSERT_NE(ImGui::GetDrawData(), nullptr);
