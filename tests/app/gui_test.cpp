@@ -364,9 +364,7 @@ class GuiDriven : public sticky_test::ProgramTest {
   // a program started with ours as its environment but the display; its stdout into `out`
   static pid_t Start(const std::vector<std::string>& args, const std::string& display,
                      const std::string& out = "/dev/null", const std::string& err = "/dev/null") {
-    std::vector<std::string> env = {"DISPLAY=" + display};
-    for (char** e = environ; *e; ++e)
-      if (std::string(*e).rfind("DISPLAY=", 0) != 0) env.emplace_back(*e);
+    std::vector<std::string> env = sticky_test::Environment({"DISPLAY=" + display});
     std::vector<char*> argv, envp;
     std::vector<std::string> a = args;
     for (auto& x : a) argv.push_back(x.data());

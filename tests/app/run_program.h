@@ -50,6 +50,22 @@ inline void WriteFile(const std::filesystem::path& p, const std::string& s) {
   ASSERT_TRUE(out.good()) << "cannot write " << p;
 }
 
+/// Ours as an environment, less the variables `env` (NAME=VALUE) replaces, then `env`.
+inline std::vector<std::string> Environment(const std::vector<std::string>& env) {
+  std::vector<std::string> out;
+  for (char** e = environ; *e; ++e) {
+    const std::string_view var(*e);
+    bool replaced = false;
+    for (const auto& v : env)
+      if (const auto eq = v.find('=');
+          eq != std::string::npos && var.substr(0, eq + 1) == v.substr(0, eq + 1))
+        replaced = true;
+    if (!replaced) out.emplace_back(var);
+  }
+  out.insert(out.end(), env.begin(), env.end());
+  return out;
+}
+
 /// Runs sticky-hands with args; stdout and stderr go to files in io_dir. `env` entries
 /// (NAME=VALUE) are added to the environment, replacing a variable of the same name. A run
 /// that takes longer than 60 s is killed and fails the test.
@@ -72,17 +88,8 @@ inline RunResult RunProgram(const std::filesystem::path& io_dir,
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
   // the environment: ours, less the variables env replaces, then env
-  std::vector<std::string> vars = env;
+  std::vector<std::string> vars = Environment(env);
   std::vector<char*> envp;
-  for (char** e = environ; *e; ++e) {
-    const std::string_view var(*e);
-    bool replaced = false;
-    for (const auto& v : env)
-      if (const auto eq = v.find('=');
-          eq != std::string::npos && var.substr(0, eq + 1) == v.substr(0, eq + 1))
-        replaced = true;
-    if (!replaced) envp.push_back(*e);
-  }
   for (auto& v : vars) envp.push_back(v.data());
   envp.push_back(nullptr);
   pid_t pid = 0;
