@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,16 @@ void AppendLine2D(const scene::Line2D& line, std::vector<OverlayVertex>* out) {
   out->insert(out->end(), {a0, b0, b1, a0, b1, a1});
 }
 
+// writes bytes into the bound array buffer, growing its storage (by half again) only when
+// they do not fit: new storage each frame costs page faults on llvmpipe
+void WriteArrayBuffer(const void* data, size_t bytes, size_t* capacity) {
+  if (bytes > *capacity) {
+    *capacity = bytes + bytes / 2;
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(*capacity), nullptr, GL_DYNAMIC_DRAW);
+  }
+  if (bytes > 0) glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), data);
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -115,6 +126,15 @@ struct Renderer::Impl {
   std::vector<OverlayVertex> overlay_vertices;
   std::vector<TickVertex> tick_vertices;
   std::vector<uint32_t> tick_indices;
+  // what the cloud's and ticks' vertex buffers hold now, and how many bytes they have room
+  // for: a cloud drawn again unchanged (a turning camera) is not uploaded again, and a
+  // changed one is written into the storage there is
+  struct Uploaded {
+    bool valid = false, ticks = false;
+    float tick_scale = 0;
+    std::vector<scene::CloudPoint> points;
+    size_t cloud_bytes = 0, tick_bytes = 0;
+  } uploaded;
   internal::CloudPatch patch;
   std::vector<const scene::Solid*> blended;
 
@@ -133,6 +153,8 @@ struct Renderer::Impl {
     scene::Colour background = scene::Colour::Zero();
   } layer;
   bool cache = true;
+  // the last frame's camera (none after SetCloudCache), to tell a moving camera
+  std::optional<Eigen::Matrix4f> last_view_projection;
   // a framebuffer the layer cannot be copied into (its depth format differs): the cloud
   // is drawn straight into it instead
   GLint uncopyable_fbo = -1;
@@ -282,6 +304,13 @@ bool Renderer::Impl::ResizeLayer(int width, int height, int samples) {
 }
 
 void Renderer::Impl::UploadCloud(const scene::PointCloud& pc) {
+  Uploaded& u = uploaded;
+  const size_t bytes = pc.points.size() * sizeof(scene::CloudPoint);
+  if (u.valid && u.ticks == pc.ticks && (!pc.ticks || u.tick_scale == pc.tick_scale) &&
+      u.points.size() == pc.points.size() &&
+      std::memcmp(u.points.data(), pc.points.data(), bytes) == 0) {
+    return;
+  }
   if (pc.ticks) {
     tick_vertices.resize(2 * pc.points.size());
     for (size_t i = 0; i < pc.points.size(); ++i) {
@@ -295,15 +324,16 @@ void Renderer::Impl::UploadCloud(const scene::PointCloud& pc) {
       tick_vertices[2 * i + 1] = {e.x(), e.y(), e.z(), rgba};
     }
     glBindBuffer(GL_ARRAY_BUFFER, tick_vbo);
-    glBufferData(GL_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(tick_vertices.size() * sizeof(TickVertex)),
-                 tick_vertices.data(), GL_STREAM_DRAW);
+    WriteArrayBuffer(tick_vertices.data(), tick_vertices.size() * sizeof(TickVertex),
+                     &u.tick_bytes);
   }
   glBindBuffer(GL_ARRAY_BUFFER, cloud_vbo);
-  glBufferData(GL_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(pc.points.size() * sizeof(scene::CloudPoint)),
-               pc.points.data(), GL_STREAM_DRAW);
+  WriteArrayBuffer(pc.points.data(), bytes, &u.cloud_bytes);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
+  u.valid = true;
+  u.ticks = pc.ticks;
+  u.tick_scale = pc.tick_scale;
+  u.points.assign(pc.points.begin(), pc.points.end());
 }
 
 void Renderer::Impl::DrawCloud(const scene::PointCloud& pc,
@@ -456,13 +486,28 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
 
   // the cloud first: the background and the cloud from the layer (patched where a few
   // points changed, drawn again when more did or the camera moved), copied in colour and
-  // depth; or, where the layer cannot be copied, straight into the framebuffer
+  // depth; or, while the camera moves or where the layer cannot be copied, straight in
   const scene::PointCloud& cloud = frame.prototypes;
   GLint target = 0, samples = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
   glGetIntegerv(GL_SAMPLES, &samples);
-  bool copied = false;
-  if (!cloud.points.empty() && target != r.uncopyable_fbo) {
+  bool cloud_in = false;
+  // a camera moving frame after frame (an orbit, the follow camera) would draw the layer
+  // whole each frame and copy it: the cloud goes straight in, first, as the layer would
+  // have it (CloudCacheTest.AMovingCameraDrawsTheCloudStraightAsTheLayerWould)
+  const bool moving =
+      r.cache && r.last_view_projection.has_value() && *r.last_view_projection != view_projection;
+  r.last_view_projection = view_projection;
+  if (!cloud.points.empty() && target != r.uncopyable_fbo && moving) {
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    r.UploadCloud(cloud);
+    r.DrawCloud(cloud, view_projection, nullptr, &stats_);
+    r.layer.valid = false;
+    stats_.cloud_direct = true;
+    cloud_in = true;
+  } else if (!cloud.points.empty() && target != r.uncopyable_fbo) {
     Impl::CloudLayer& l = r.layer;
     const bool fits = l.width == width && l.height == height && l.samples == samples;
     if (fits || r.ResizeLayer(width, height, samples)) {
@@ -511,8 +556,8 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
                         GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT,
                         GL_NEAREST);
       glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read));
-      copied = internal::TakeGlErrors().empty();
-      if (copied) {
+      cloud_in = internal::TakeGlErrors().empty();
+      if (cloud_in) {
         stats_.cloud_cached = same;
       } else {
         // (a window's depth format unlike the layer's) from now on the cloud goes straight in
@@ -521,7 +566,7 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
       }
     }
   }
-  if (!copied) glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (!cloud_in) glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (!cloud.points.empty()) stats_.points = static_cast<int>(cloud.points.size());
 
   // solids: one draw each (a few dozen a frame), the mesh chosen by its range in one buffer
@@ -607,7 +652,7 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   }
 
   // the cloud after the opaque solids and lines when it could not come from the layer
-  if (!copied && !cloud.points.empty()) {
+  if (!cloud_in && !cloud.points.empty()) {
     r.UploadCloud(cloud);
     r.DrawCloud(cloud, view_projection, nullptr, &stats_);
   }
@@ -665,6 +710,7 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
 
 void Renderer::SetCloudCache(bool on) {
   impl_->cache = on;
+  impl_->last_view_projection.reset();
   if (!on) impl_->layer.valid = false;
 }
 

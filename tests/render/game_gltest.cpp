@@ -79,6 +79,47 @@ TEST_F(CloudCacheTest, MovingOnePointOrTheCameraChangesThePicture) {
   EXPECT_GT(testing::Compare(moved, turned).mean, 1.0);
 }
 
+TEST_F(CloudCacheTest, AMovingCameraDrawsTheCloudStraightAsTheLayerWould) {
+  Renderer& r = SharedRenderer();
+  r.SetCloudCache(true);
+  scene::SceneFrame frame = testing::TestScene(2000);
+  scene::Camera camera = testing::TestCamera();
+  OffscreenTarget target(kWidth, kHeight, 4);
+  target.Bind();
+  r.Draw(frame, camera, kWidth, kHeight);
+  r.Draw(frame, camera, kWidth, kHeight);
+  ASSERT_TRUE(r.Stats().cloud_cached);
+  // turning frame after frame, one point moving on the second turn: straight in, every
+  // point drawn, each picture the one a layer drawn for that camera and cloud gives
+  std::vector<scene::Camera> turns;
+  std::vector<scene::SceneFrame> frames;
+  std::vector<Image> straight;
+  for (int turn = 0; turn < 3; ++turn) {
+    camera.Orbit(0.04, 0.01);
+    if (turn == 1) frame.prototypes.points[7].p = Eigen::Vector3f(-0.62f, 0.55f, 0.0f);
+    r.Draw(frame, camera, kWidth, kHeight);
+    EXPECT_TRUE(r.Stats().cloud_direct) << "turn " << turn;
+    EXPECT_FALSE(r.Stats().cloud_cached);
+    EXPECT_EQ(r.Stats().cloud_points_drawn, 2000);
+    turns.push_back(camera);
+    frames.push_back(frame);
+    straight.push_back(target.Read());
+  }
+  r.SetCloudCache(false);
+  for (size_t turn = 0; turn < turns.size(); ++turn) {
+    r.Draw(frames[turn], turns[turn], kWidth, kHeight);
+    EXPECT_FALSE(r.Stats().cloud_direct);
+    EXPECT_EQ(testing::Compare(straight[turn], target.Read()).max, 0) << "turn " << turn;
+  }
+  r.SetCloudCache(true);
+  // held still: the layer is drawn once more, then reused
+  r.Draw(frame, camera, kWidth, kHeight);
+  EXPECT_FALSE(r.Stats().cloud_direct);
+  r.Draw(frame, camera, kWidth, kHeight);
+  EXPECT_TRUE(r.Stats().cloud_cached);
+  EXPECT_EQ(r.Stats().cloud_points_drawn, 0);
+}
+
 TEST_F(CloudCacheTest, APatchedLayerEqualsOneDrawnAfresh) {
   Renderer& r = SharedRenderer();
   r.SetCloudCache(true);

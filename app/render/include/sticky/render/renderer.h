@@ -35,6 +35,9 @@ struct DrawStats {
   bool cloud_cached = false;
   /// The cloud changed a little: the layer was drawn again only where it changed.
   bool cloud_patched = false;
+  /// The camera moved since the last frame: the cloud was drawn straight into the
+  /// framebuffer, the layer left to be drawn again once the camera holds still.
+  bool cloud_direct = false;
   /// Points drawn this frame (all of them, a patch's, or none when the layer was reused).
   int cloud_points_drawn = 0;
 };
@@ -60,7 +63,9 @@ class Renderer {
   /// giving the picture a full redraw gives. It is drawn again whole when many points
   /// change, or the camera, the size or the bound framebuffer's sample count does. The
   /// layer's depth makes solids in front of or behind the points hide them as if drawn
-  /// together.
+  /// together. While the camera moves from frame to frame the cloud is drawn straight into
+  /// the framebuffer instead (the same picture, without the layer's copy), and the layer
+  /// drawn again on the first frame it holds still.
   void Draw(const scene::SceneFrame& frame, const scene::Camera& camera, int width, int height);
   /// Draws 2D rectangles, lines and text over what is there (no clear, no depth).
   void DrawOverlay(const scene::Overlay& overlay, int width, int height);
