@@ -97,6 +97,27 @@ struct ImGuiScope {
   ImGuiScope& operator=(const ImGuiScope&) = delete;
 };
 
+// The keys pressed since the last frame, each press once, with its modifiers: ImGui 1.86
+// (Debian 12's) reads a key's state once a frame, so a tap shorter than a frame never showed
+// as pressed (GuiDriven.AKeyTappedFasterThanAFrameStillActs). Fed by the window's key callback,
+// which hands every key to ImGui's first.
+struct KeyTaps {
+  struct Press {
+    int key = 0, mods = 0;
+  };
+  std::vector<Press> presses;
+
+  void Install(GLFWwindow* w) {
+    glfwSetWindowUserPointer(w, this);
+    glfwSetKeyCallback(w, OnKey);
+  }
+  static void OnKey(GLFWwindow* w, int key, int scancode, int action, int mods) {
+    ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
+    auto* taps = static_cast<KeyTaps*>(glfwGetWindowUserPointer(w));
+    if (taps != nullptr && action == GLFW_PRESS) taps->presses.push_back({key, mods});
+  }
+};
+
 // the default framebuffer's back buffer as an image (top row first)
 render::Image ReadBackBuffer(int width, int height) {
   render::Image im;
@@ -238,6 +259,7 @@ class GuiApp {
   std::unique_ptr<GLFWwindow, WindowDeleter> window_;
   AppSettings settings_;  // before the context: its ini handler writes from it
   ImGuiScope imgui_;
+  KeyTaps taps_;  // after imgui_: its callback is the window's from then on
   std::optional<IniFile> ini_;
   std::unique_ptr<render::Renderer> renderer_;
   scene::SceneBuilder builder_;
@@ -321,6 +343,7 @@ GuiApp::GuiApp(const GuiOptions& opt)
       renderer_(std::make_unique<render::Renderer>()),
       builder_(*prep_.setup.model),
       clock_(session_->World().Params().dt) {
+  taps_.Install(window_.get());
   panels_.seed = static_cast<int64_t>(prep_.setup.config.seed);
   params_.learner = prep_.setup.config.learner;
   params_.control = prep_.setup.config.control;
@@ -483,8 +506,12 @@ void GuiApp::DrawEveryPanel(PanelRequests& req) {
 void GuiApp::ApplyKeys(PanelRequests& req) {
   ImGuiIO& io = ImGui::GetIO();
   std::vector<int> pressed;
-  for (int k : BoundKeys())
-    if (ImGui::IsKeyPressed(k, false)) pressed.push_back(k);
+  bool shift_step = false;  // Shift+N: one physics step
+  for (const KeyTaps::Press& p : taps_.presses) {
+    pressed.push_back(p.key);
+    if (p.key == GLFW_KEY_N) shift_step = (p.mods & GLFW_MOD_SHIFT) != 0;
+  }
+  taps_.presses.clear();
   const bool over_scene = ImGui::IsMousePosValid() && !io.WantCaptureMouse;
   game::Session& s = *session_;
   for (Action a : KeyActions(pressed, io.WantCaptureKeyboard, over_scene)) {
@@ -494,7 +521,7 @@ void GuiApp::ApplyKeys(PanelRequests& req) {
         break;
       case Action::kStep:
         clock_.SetPaused(true);
-        clock_.RequestStep(io.KeyShift ? 1 : LearnerPeriodSteps(s, clock_));
+        clock_.RequestStep(shift_step ? 1 : LearnerPeriodSteps(s, clock_));
         break;
       case Action::kReset:
         req.reset = true;

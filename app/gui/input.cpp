@@ -69,16 +69,6 @@ std::optional<scene::ViewPreset> ViewOf(Action a) {
   }
 }
 
-const std::vector<int>& BoundKeys() {
-  static const std::vector<int> keys = {
-      GLFW_KEY_SPACE,  GLFW_KEY_N,           GLFW_KEY_R,        GLFW_KEY_EQUAL, GLFW_KEY_KP_ADD,
-      GLFW_KEY_MINUS,  GLFW_KEY_KP_SUBTRACT, GLFW_KEY_C,        GLFW_KEY_1,     GLFW_KEY_2,
-      GLFW_KEY_3,      GLFW_KEY_4,           GLFW_KEY_L,        GLFW_KEY_P,     GLFW_KEY_G,
-      GLFW_KEY_ESCAPE, GLFW_KEY_ENTER,       GLFW_KEY_KP_ENTER, GLFW_KEY_TAB,   GLFW_KEY_F11,
-      GLFW_KEY_F};
-  return keys;
-}
-
 std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_wants_keyboard,
                                bool pointer_over_scene) {
   std::vector<Action> out;

@@ -45,8 +45,6 @@ std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_
                                bool pointer_over_scene);
 /// The keys and mouse bindings, one per line (the Help panel).
 std::string BindingsHelp();
-/// The GLFW key codes KeyAction binds (the app asks ImGui which of them were pressed).
-const std::vector<int>& BoundKeys();
 
 /// The partner's hand taken with the mouse: a press on the hand grabs it; while held, the hand's
 /// centre goes where the pointer's ray meets a plane through the hand facing the camera (the

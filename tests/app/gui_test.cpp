@@ -513,6 +513,31 @@ TEST_P(GuiDrivenView, GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTh
   }
 }
 
+// xdotool's `key` sends the press and the release together, a tap shorter than a frame: each
+// of two such taps of - halves the speed (ImGui 1.86 alone saw neither)
+TEST_F(GuiDriven, AKeyTappedFasterThanAFrameStillActs) {
+  SKIP_WITHOUT_XVFB();
+  if (!fs::exists("/usr/bin/xdotool"))
+    GTEST_SKIP() << "/usr/bin/xdotool is not installed (apt-get install xdotool, or "
+                    "scripts/setup.sh): nothing to drive the window with";
+  Xvfb x;
+  ASSERT_FALSE(x.Display().empty()) << "Xvfb did not start";
+  const std::string d = x.Display(), out = P("tap.json");
+  const pid_t gui = Start({sticky_test::Program().string(), "gui", "--scenario", "circle",
+                           "--no-settings", "--seconds", "1.5"},
+                          d, out, out + ".err");
+  ASSERT_GT(gui, 0);
+  Xdo(d, {"search", "--sync", "--name", "sticky-hands"});
+  Xdo(d, {"mousemove", "640", "300"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  Xdo(d, {"key", "--delay", "0", "minus"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  Xdo(d, {"key", "--delay", "0", "minus"});
+  ASSERT_EQ(Wait(gui), 0) << sticky_test::ReadFile(out + ".err");
+  const nlohmann::json j = nlohmann::json::parse(sticky_test::ReadFile(out));
+  EXPECT_DOUBLE_EQ(j.at("speed").get<double>(), 0.25) << j.dump();
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Views, GuiDrivenView,
     ::testing::Values(DriveCase{"three_quarter_cw", "4", 1},

@@ -22,7 +22,8 @@ TEST(Input, KeysMapToActions) {
   EXPECT_EQ(KeyAction(GLFW_KEY_1), Action::kViewFront);
   EXPECT_EQ(KeyAction(GLFW_KEY_4), Action::kViewThreeQuarter);
   EXPECT_EQ(KeyAction(GLFW_KEY_Q), Action::kNone);
-  for (int k : BoundKeys()) EXPECT_NE(KeyAction(k), Action::kNone) << k;
+  EXPECT_EQ(KeyAction(GLFW_KEY_F11), Action::kFullScreen);
+  EXPECT_EQ(KeyAction(GLFW_KEY_TAB), Action::kTogglePanels);
 }
 
 TEST(Input, KeysActOnlyOverTheSceneAndNotWhileImGuiHasTheKeyboard) {
