@@ -106,10 +106,16 @@ struct KeyTaps {
     int key = 0, mods = 0;
   };
   std::vector<Press> presses;
+  GLFWwindow* window = nullptr;
 
   void Install(GLFWwindow* w) {
+    window = w;
     glfwSetWindowUserPointer(w, this);
     glfwSetKeyCallback(w, OnKey);
+  }
+  // the callback stays (it still hands keys to ImGui) but finds no queue
+  ~KeyTaps() {
+    if (window != nullptr) glfwSetWindowUserPointer(window, nullptr);
   }
   static void OnKey(GLFWwindow* w, int key, int scancode, int action, int mods) {
     ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);

@@ -84,6 +84,9 @@ void AppendLine2D(const scene::Line2D& line, std::vector<OverlayVertex>* out) {
   out->insert(out->end(), {a0, b0, b1, a0, b1, a1});
 }
 
+// frames a camera holds still before the cloud's layer is drawn again (Renderer::Draw)
+constexpr int kStillFrames = 2;
+
 // writes bytes into the bound array buffer, growing its storage (by half again) only when
 // they do not fit: new storage each frame costs page faults on llvmpipe
 void WriteArrayBuffer(const void* data, size_t bytes, size_t* capacity) {
@@ -153,8 +156,10 @@ struct Renderer::Impl {
     scene::Colour background = scene::Colour::Zero();
   } layer;
   bool cache = true;
-  // the last frame's camera (none after SetCloudCache), to tell a moving camera
+  // the last frame's camera (none after SetCloudCache), and the frames since it last
+  // changed, to tell a moving camera
   std::optional<Eigen::Matrix4f> last_view_projection;
+  int still_frames = kStillFrames;
   // a framebuffer the layer cannot be copied into (its depth format differs): the cloud
   // is drawn straight into it instead
   GLint uncopyable_fbo = -1;
@@ -494,17 +499,22 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   bool cloud_in = false;
   // a camera moving frame after frame (an orbit, the follow camera) would draw the layer
   // whole each frame and copy it: the cloud goes straight in, first, as the layer would
-  // have it (CloudCacheTest.AMovingCameraDrawsTheCloudStraightAsTheLayerWould)
-  const bool moving =
-      r.cache && r.last_view_projection.has_value() && *r.last_view_projection != view_projection;
+  // have it, until the camera has held still for a few frames (a drag's pause of a frame
+  // would otherwise draw the layer whole for one copy)
+  // (CloudCacheTest.AMovingCameraDrawsTheCloudStraightAsTheLayerWould)
+  if (r.last_view_projection.has_value() && *r.last_view_projection != view_projection) {
+    r.still_frames = 0;
+  } else if (r.still_frames < kStillFrames) {
+    ++r.still_frames;
+  }
   r.last_view_projection = view_projection;
+  const bool moving = r.cache && r.still_frames < kStillFrames;
   if (!cloud.points.empty() && target != r.uncopyable_fbo && moving) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     glDisable(GL_CULL_FACE);
     glDisable(GL_BLEND);
     r.UploadCloud(cloud);
     r.DrawCloud(cloud, view_projection, nullptr, &stats_);
-    r.layer.valid = false;
     stats_.cloud_direct = true;
     cloud_in = true;
   } else if (!cloud.points.empty() && target != r.uncopyable_fbo) {
@@ -711,6 +721,7 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
 void Renderer::SetCloudCache(bool on) {
   impl_->cache = on;
   impl_->last_view_projection.reset();
+  impl_->still_frames = kStillFrames;
   if (!on) impl_->layer.valid = false;
 }
 

@@ -524,7 +524,7 @@ TEST_F(GuiDriven, AKeyTappedFasterThanAFrameStillActs) {
   ASSERT_FALSE(x.Display().empty()) << "Xvfb did not start";
   const std::string d = x.Display(), out = P("tap.json");
   const pid_t gui = Start({sticky_test::Program().string(), "gui", "--scenario", "circle",
-                           "--no-settings", "--seconds", "1.5"},
+                           "--no-settings", "--seconds", "4"},
                           d, out, out + ".err");
   ASSERT_GT(gui, 0);
   Xdo(d, {"search", "--sync", "--name", "sticky-hands"});

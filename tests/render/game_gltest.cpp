@@ -112,11 +112,17 @@ TEST_F(CloudCacheTest, AMovingCameraDrawsTheCloudStraightAsTheLayerWould) {
     EXPECT_EQ(testing::Compare(straight[turn], target.Read()).max, 0) << "turn " << turn;
   }
   r.SetCloudCache(true);
-  // held still: the layer is drawn once more, then reused
+  // a turn, then held still: straight in for the turn and the frame after it (a drag's
+  // pause), then the layer drawn once and reused
   r.Draw(frame, camera, kWidth, kHeight);
-  EXPECT_FALSE(r.Stats().cloud_direct);
-  r.Draw(frame, camera, kWidth, kHeight);
-  EXPECT_TRUE(r.Stats().cloud_cached);
+  camera.Orbit(-0.04, 0.0);
+  const bool direct[] = {true, true, false, false};
+  const bool cached[] = {false, false, false, true};
+  for (int still = 0; still < 4; ++still) {
+    r.Draw(frame, camera, kWidth, kHeight);
+    EXPECT_EQ(r.Stats().cloud_direct, direct[still]) << "frame " << still;
+    EXPECT_EQ(r.Stats().cloud_cached, cached[still]) << "frame " << still;
+  }
   EXPECT_EQ(r.Stats().cloud_points_drawn, 0);
 }
 
