@@ -296,6 +296,7 @@ class GuiApp {
   // the frame loop's times
   std::chrono::steady_clock::time_point t0_, last_, sim_end_;
   int frames_ = 0, fb_w_ = 0, fb_h_ = 0;
+  ImVec2 display_{0, 0};                                   // the display's size last frame
   double sim_seconds_spent_ = 0, draw_seconds_spent_ = 0;  // wall time in steps, in drawing
 };
 
@@ -433,6 +434,12 @@ int GuiApp::Run() {
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
+    // full screen or a resized window: the panels on the right and at the bottom go with
+    // their edges (FollowDisplayEdges)
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    if (display_.x > 0 && (display.x != display_.x || display.y != display_.y))
+      FollowDisplayEdges(display_, display);
+    display_ = display;
     PanelRequests req;
     DrawPanels(req);
     ApplyKeys(req);

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include <imgui.h>
-#include <imgui_internal.h>  // BringWindowToDisplayFront
+#include <imgui_internal.h>  // BringWindowToDisplayFront, the windows' list
 
 #include "sticky/control/controller.h"
 
@@ -235,6 +235,25 @@ void KeepOnScreen() {
   const ImVec2 to(std::clamp(at.x, 0.0f, std::max(0.0f, display.x - size.x)),
                   std::clamp(at.y, 0.0f, std::max(0.0f, display.y - size.y)));
   if (to.x != at.x || to.y != at.y) ImGui::SetWindowPos(to);
+}
+
+void FollowDisplayEdges(ImVec2 before, ImVec2 after) {
+  // how near an edge a panel's side counts as touching it (the default layout leaves 5-10 px)
+  constexpr float kEdgeSlackPx = 24.0f;
+  const ImVec2 by(after.x - before.x, after.y - before.y);
+  for (ImGuiWindow* w : ImGui::GetCurrentContext()->Windows) {
+    if (w->ParentWindow != nullptr ||
+        (w->Flags & (ImGuiWindowFlags_Tooltip | ImGuiWindowFlags_Popup)) != 0)
+      continue;
+    // as it shows: a folded panel by its title bar
+    const ImVec2 at = w->Pos, size = w->Size;
+    ImVec2 to = at;
+    if (at.x + size.x >= before.x - kEdgeSlackPx && at.x + 0.5f * size.x > 0.5f * before.x)
+      to.x = std::max(0.0f, at.x + by.x);
+    if (at.y + size.y >= before.y - kEdgeSlackPx && at.y + 0.5f * size.y > 0.5f * before.y)
+      to.y = std::max(0.0f, at.y + by.y);
+    if (to.x != at.x || to.y != at.y) ImGui::SetWindowPos(w, to);
+  }
 }
 
 Lead WhoLeads(const game::Session& session) {

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include <imgui.h>
+
 #include "demo.h"
 #include "input.h"
 #include "sim_clock.h"
@@ -77,6 +79,11 @@ void CaptionPanel(const DemoTour& tour, double t, PanelRequests& req);
 /// Call inside a panel (after Begin): moves it back within the display when it grew past an
 /// edge (a collapsed panel at the bottom opened below the window, its buttons unreachable).
 void KeepOnScreen();
+
+/// Call after NewFrame when the display changed size (full screen, a resized window): each
+/// panel that touched the display's right or bottom edge, and lies on that side of its
+/// middle, moves with that edge, so a layout keeps its shape at any size.
+void FollowDisplayEdges(ImVec2 before, ImVec2 after);
 
 /// Who moves the pair now, for the sign on the scene: frozen or lost as the robot is, else
 /// what the partner does (the script's segment, or the mouse leading or following).

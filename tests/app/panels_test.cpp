@@ -303,3 +303,51 @@ TEST_F(Panels, TheSignFollowsWhatThePartnerDoes) {
 }
 
 }  // namespace
+
+// full screen and back: the panels at the right and the bottom go with those edges, the
+// left column (to its folded panels, clear of the bottom) stays, and the layout comes back
+// as it was
+TEST(PanelLayout, PanelsOnTheRightAndBottomFollowTheirEdgesWhenTheDisplayResizes) {
+  sticky_test::HeadlessImGui imgui;
+  struct Panel {
+    const char* name;
+    ImVec2 at, size;
+  };
+  const Panel panels[] = {{"left", {10, 10}, {250, 230}},
+                          {"right", {960, 10}, {310, 330}},
+                          {"bottom", {330, 515}, {620, 200}},
+                          {"low left", {10, 620}, {140, 24}},
+                          {"folded", {10, 600}, {200, 300}}};
+  auto frame = [&](ImVec2 display, const ImVec2* resized_from) {
+    ImGui::GetIO().DisplaySize = display;
+    ImGui::NewFrame();
+    if (resized_from != nullptr) FollowDisplayEdges(*resized_from, display);
+    for (const Panel& p : panels) {
+      ImGui::SetNextWindowPos(p.at, ImGuiCond_FirstUseEver);
+      ImGui::SetNextWindowSize(p.size, ImGuiCond_Always);
+      // open it would reach past the bottom; folded it is a title bar 100 px above it
+      ImGui::SetNextWindowCollapsed(std::string(p.name) == "folded", ImGuiCond_Always);
+      ImGui::Begin(p.name);
+      ImGui::End();
+    }
+    ImGui::Render();
+  };
+  auto at = [](const char* name) { return ImGui::FindWindowByName(name)->Pos; };
+  const ImVec2 small(1280, 720), large(1600, 900);
+  frame(small, nullptr);
+  frame(large, &small);
+  EXPECT_FLOAT_EQ(at("left").x, 10);
+  EXPECT_FLOAT_EQ(at("left").y, 10);
+  EXPECT_FLOAT_EQ(at("right").x, 1280);  // 10 px from the right edge, as before
+  EXPECT_FLOAT_EQ(at("right").y, 10);
+  EXPECT_FLOAT_EQ(at("bottom").x, 330);
+  EXPECT_FLOAT_EQ(at("bottom").y, 695);  // 5 px from the bottom, as before
+  EXPECT_FLOAT_EQ(at("low left").x, 10);
+  EXPECT_FLOAT_EQ(at("low left").y, 620);  // 76 px above the bottom: not at the edge
+  EXPECT_FLOAT_EQ(at("folded").y, 600);
+  frame(small, &large);
+  for (const Panel& p : panels) {
+    EXPECT_FLOAT_EQ(at(p.name).x, p.at.x) << p.name;
+    EXPECT_FLOAT_EQ(at(p.name).y, p.at.y) << p.name;
+  }
+}
