@@ -248,6 +248,7 @@ class GuiApp {
   int StepGame(double wall_dt);
   void UpdateDemo(const PanelRequests& req, bool hand_held);
   void KeepSettings();
+  void FollowDisplay();
   void DrawFrame(const PanelRequests& req);
   bool EndFrame(double wall_dt, int steps);
   void PrintRunLine() const;
@@ -296,7 +297,7 @@ class GuiApp {
   // the frame loop's times
   std::chrono::steady_clock::time_point t0_, last_, sim_end_;
   int frames_ = 0, fb_w_ = 0, fb_h_ = 0;
-  ImVec2 display_{0, 0};                                   // the display's size last frame
+  ImVec2 layout_at_{0, 0};  // the display's size the panels were laid out for (0: none yet)
   double sim_seconds_spent_ = 0, draw_seconds_spent_ = 0;  // wall time in steps, in drawing
 };
 
@@ -361,6 +362,8 @@ GuiApp::GuiApp(const GuiOptions& opt)
   panels_.show_help = settings_.show_help;
   camera_.SetView(settings_.camera);
   clock_.SetSpeed(settings_.speed);
+  layout_at_ =
+      ImVec2(static_cast<float>(settings_.display_w), static_cast<float>(settings_.display_h));
   // --log: from the first step, as play writes it
   if (!opt.log.empty()) {
     record_.csv_path = opt.log;
@@ -434,12 +437,7 @@ int GuiApp::Run() {
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
-    // full screen or a resized window: the panels on the right and at the bottom go with
-    // their edges (FollowDisplayEdges)
-    const ImVec2 display = ImGui::GetIO().DisplaySize;
-    if (display_.x > 0 && (display.x != display_.x || display.y != display_.y))
-      FollowDisplayEdges(display_, display);
-    display_ = display;
+    FollowDisplay();
     PanelRequests req;
     DrawPanels(req);
     ApplyKeys(req);
@@ -731,8 +729,29 @@ void GuiApp::UpdateDemo(const PanelRequests& req, bool hand_held) {
 }
 
 // the app's settings, marked for ImGui's next save when they changed, and the save
+// full screen, a resized window, or a layout kept at another size: the panels on the right
+// and at the bottom go with their edges (GuiSmoke.ALayoutKeptAtAnotherSizeOpensInItsShape)
+void GuiApp::FollowDisplay() {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  if (layout_at_.x > 0 && layout_at_.y > 0 &&
+      (display.x != layout_at_.x || display.y != layout_at_.y)) {
+    // the first frame: the panels are made from the kept layout in it
+    if (frames_ == 0) {
+      FollowKeptLayout(layout_at_, display);
+    } else {
+      FollowDisplayEdges(layout_at_, display);
+    }
+  }
+  layout_at_ = display;
+}
+
 void GuiApp::KeepSettings() {
-  const AppSettings now{panels_.view, camera_.Preset(), clock_.Speed(), panels_.show_help};
+  const AppSettings now{panels_.view,
+                        camera_.Preset(),
+                        clock_.Speed(),
+                        panels_.show_help,
+                        static_cast<int>(layout_at_.x),
+                        static_cast<int>(layout_at_.y)};
   if (now != settings_) {
     settings_ = now;
     ImGui::MarkIniSettingsDirty();

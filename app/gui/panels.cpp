@@ -237,22 +237,43 @@ void KeepOnScreen() {
   if (to.x != at.x || to.y != at.y) ImGui::SetWindowPos(to);
 }
 
-void FollowDisplayEdges(ImVec2 before, ImVec2 after) {
-  // how near an edge a panel's side counts as touching it (the default layout leaves 5-10 px)
+namespace {
+
+// where a panel at `at`, `size` as it shows, goes when the display changes from before to
+// after: with the right or bottom edge when it touches it and lies on that side of the
+// middle (the default layout leaves 5-10 px to the edge)
+ImVec2 FollowedPos(ImVec2 at, ImVec2 size, ImVec2 before, ImVec2 after) {
   constexpr float kEdgeSlackPx = 24.0f;
-  const ImVec2 by(after.x - before.x, after.y - before.y);
+  ImVec2 to = at;
+  if (at.x + size.x >= before.x - kEdgeSlackPx && at.x + 0.5f * size.x > 0.5f * before.x)
+    to.x = std::max(0.0f, at.x + after.x - before.x);
+  if (at.y + size.y >= before.y - kEdgeSlackPx && at.y + 0.5f * size.y > 0.5f * before.y)
+    to.y = std::max(0.0f, at.y + after.y - before.y);
+  return to;
+}
+
+}  // namespace
+
+void FollowDisplayEdges(ImVec2 before, ImVec2 after) {
   for (ImGuiWindow* w : ImGui::GetCurrentContext()->Windows) {
     if (w->ParentWindow != nullptr ||
         (w->Flags & (ImGuiWindowFlags_Tooltip | ImGuiWindowFlags_Popup)) != 0)
       continue;
     // as it shows: a folded panel by its title bar
-    const ImVec2 at = w->Pos, size = w->Size;
-    ImVec2 to = at;
-    if (at.x + size.x >= before.x - kEdgeSlackPx && at.x + 0.5f * size.x > 0.5f * before.x)
-      to.x = std::max(0.0f, at.x + by.x);
-    if (at.y + size.y >= before.y - kEdgeSlackPx && at.y + 0.5f * size.y > 0.5f * before.y)
-      to.y = std::max(0.0f, at.y + by.y);
-    if (to.x != at.x || to.y != at.y) ImGui::SetWindowPos(w, to);
+    const ImVec2 to = FollowedPos(w->Pos, w->Size, before, after);
+    if (to.x != w->Pos.x || to.y != w->Pos.y) ImGui::SetWindowPos(w, to);
+  }
+}
+
+void FollowKeptLayout(ImVec2 before, ImVec2 after) {
+  ImChunkStream<ImGuiWindowSettings>& kept = ImGui::GetCurrentContext()->SettingsWindows;
+  const float folded = ImGui::GetFrameHeight();
+  for (ImGuiWindowSettings* ws = kept.begin(); ws != nullptr; ws = kept.next_chunk(ws)) {
+    const ImVec2 size(ws->Size.x, ws->Collapsed ? folded : ws->Size.y);
+    const ImVec2 to = FollowedPos(ImVec2(ws->Pos.x, ws->Pos.y), size, before, after);
+    // the ini keeps shorts
+    auto kept_px = [](float v) { return static_cast<short>(std::min(v, 32767.0f)); };
+    ws->Pos = ImVec2ih(kept_px(to.x), kept_px(to.y));
   }
 }
 

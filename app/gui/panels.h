@@ -84,6 +84,9 @@ void KeepOnScreen();
 /// panel that touched the display's right or bottom edge, and lies on that side of its
 /// middle, moves with that edge, so a layout keeps its shape at any size.
 void FollowDisplayEdges(ImVec2 before, ImVec2 after);
+/// The same for the panels an ini kept at another display size, before they are made (their
+/// kept positions: ImGui would first pull a panel left past the edge back inside).
+void FollowKeptLayout(ImVec2 before, ImVec2 after);
 
 /// Who moves the pair now, for the sign on the scene: frozen or lost as the robot is, else
 /// what the partner does (the script's segment, or the mouse leading or following).

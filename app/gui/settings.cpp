@@ -64,6 +64,9 @@ std::optional<double> ParseDouble(std::string_view v) {
   return x;
 }
 
+// the largest display side taken from an ini (px)
+constexpr int kMaxDisplayPx = 100000;
+
 std::optional<int> ParseInt(std::string_view v) {
   int x = 0;
   const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
@@ -94,7 +97,8 @@ bool AppSettings::operator==(const AppSettings& o) const {
   for (const Switch& s : kSwitches)
     if (view.*s.field != o.view.*s.field) return false;
   return view.predicted_steps == o.view.predicted_steps && view.force_scale == o.view.force_scale &&
-         camera == o.camera && speed == o.speed && show_help == o.show_help;
+         camera == o.camera && speed == o.speed && show_help == o.show_help &&
+         display_w == o.display_w && display_h == o.display_h;
 }
 
 std::string SettingsLines(const AppSettings& s) {
@@ -109,6 +113,8 @@ std::string SettingsLines(const AppSettings& s) {
   std::snprintf(buf, sizeof buf, "%.17g", s.speed);
   out << "speed=" << buf << "\n";
   out << "help=" << (s.show_help ? 1 : 0) << "\n";
+  if (s.display_w > 0 && s.display_h > 0)
+    out << "display=" << s.display_w << "x" << s.display_h << "\n";
   return out.str();
 }
 
@@ -145,6 +151,15 @@ bool ReadSettingsLine(AppSettings& s, std::string_view line) {
     const auto x = ParseDouble(value);
     if (!x || *x < SimClock::kMinSpeed || *x > SimClock::kMaxSpeed) return false;
     s.speed = *x;
+    return true;
+  }
+  if (key == "display") {
+    const size_t x = value.find('x');
+    if (x == std::string_view::npos) return false;
+    const auto w = ParseInt(value.substr(0, x)), h = ParseInt(value.substr(x + 1));
+    if (!w || !h || *w < 1 || *h < 1 || *w > kMaxDisplayPx || *h > kMaxDisplayPx) return false;
+    s.display_w = *w;
+    s.display_h = *h;
     return true;
   }
   if (key == "help") {

@@ -23,6 +23,9 @@ struct AppSettings {
   scene::ViewPreset camera = scene::ViewPreset::kThreeQuarter;
   double speed = 1.0;  ///< the simulation's speed factor
   bool show_help = false;
+  /// The display's size (px) the panels' layout was kept at, 0 x 0 when not known: a layout
+  /// kept at one size opens in its shape at another (FollowDisplayEdges).
+  int display_w = 0, display_h = 0;
   bool operator==(const AppSettings& o) const;
   bool operator!=(const AppSettings& o) const { return !(*this == o); }
 };

@@ -291,6 +291,24 @@ TEST_F(GuiSmoke, TheLayoutAndSettingsAreKeptInTheConfigFolder) {
   EXPECT_FALSE(fs::exists(P("xdg")));
 }
 
+// a layout kept full screen (1600 x 900), opened in the 1280 x 720 window: the panel that
+// was at the right edge is at the right edge again, the one at the left stays
+TEST_F(GuiSmoke, ALayoutKeptAtAnotherSizeOpensInItsShape) {
+  SKIP_WITHOUT_XVFB();
+  const fs::path dir = P("cfg_size");
+  fs::create_directories(dir);
+  sticky_test::WriteFile(dir / "imgui.ini",
+                         "[Window][Learner]\nPos=1280,10\nSize=310,330\nCollapsed=0\n\n"
+                         "[Window][Simulation]\nPos=10,10\nSize=253,230\nCollapsed=0\n\n"
+                         "[StickyHands][Settings]\ndisplay=1600x900\n");
+  const nlohmann::json a = Smoke(io_, {"--smoke-frames", "5", "--config-dir", dir.string()});
+  ASSERT_FALSE(a.is_null());
+  const std::string ini = sticky_test::ReadFile(dir / "imgui.ini");
+  EXPECT_NE(ini.find("[Window][Learner]\nPos=960,10\n"), std::string::npos) << ini;
+  EXPECT_NE(ini.find("[Window][Simulation]\nPos=10,10\n"), std::string::npos) << ini;
+  EXPECT_NE(ini.find("display=1280x720"), std::string::npos) << ini;
+}
+
 TEST_F(GuiSmoke, ASmokeRunLeavesTheUsersFolderAloneAndABadFolderIsSaidOnce) {
   SKIP_WITHOUT_XVFB();
   const nlohmann::json a =

@@ -45,6 +45,8 @@ AppSettings NotTheDefaults() {
   s.camera = ViewPreset::kSide;
   s.speed = 0.1 * 3;  // not exactly representable in decimal: the text must round-trip
   s.show_help = true;
+  s.display_w = 1600;
+  s.display_h = 900;
   return s;
 }
 
@@ -101,6 +103,9 @@ TEST(Settings, AMalformedIniIsIgnoredLineByLine) {
       "speed=nan\n"
       "speed=\n"
       "view.predicted_steps=12x\n"
+      "display=1600\n"  // no height
+      "display=0x900\n"
+      "display=1600x-1\n"
       "no equals sign here\n"
       "=1\n"
       "unknown.key=1\n"
