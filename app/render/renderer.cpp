@@ -40,7 +40,9 @@ struct LineVertex {
   float x, y, z, r, g, b, a, width;
 };
 
-void* Offset(size_t bytes) { return reinterpret_cast<void*>(bytes); }
+void* Offset(size_t bytes) {
+  return reinterpret_cast<void*>(bytes);
+}
 
 // a vertex array and its buffer, both made and left bound for the attributes that follow
 void NewVertexArray(GLuint* vao, GLuint* vbo) {
@@ -146,7 +148,7 @@ struct Renderer::Impl {
   struct CloudLayer {
     GLuint fbo = 0, colour = 0, depth = 0;
     int width = 0, height = 0, samples = -1;
-    bool valid = false;  // holds the cloud the fields below describe
+    bool valid = false;   // holds the cloud the fields below describe
     uint8_t stencil = 0;  // the last patch's rectangles have it in the stencil, the rest not
     std::vector<internal::PointReach> reaches;  // of `points`, once a patch has needed them
     std::vector<scene::CloudPoint> points;
@@ -212,8 +214,8 @@ Renderer::Impl::Impl() {
     }
   }
   NewVertexArray(&mesh_vao, &mesh_vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(float)),
-               all.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(float)), all.data(),
+               GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), Offset(0));
   glEnableVertexAttribArray(1);
@@ -257,11 +259,9 @@ Renderer::Impl::Impl() {
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex), Offset(0));
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex),
-                        Offset(2 * sizeof(float)));
+  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex), Offset(2 * sizeof(float)));
   glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex),
-                        Offset(4 * sizeof(float)));
+  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex), Offset(4 * sizeof(float)));
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
 
@@ -322,8 +322,7 @@ void Renderer::Impl::UploadCloud(const scene::PointCloud& pc) {
       const scene::CloudPoint& c = pc.points[i];
       // a little darker than the sprite
       uint32_t rgba = c.rgba & 0xff000000u;
-      for (int k = 0; k < 3; ++k)
-        rgba |= (((c.rgba >> (8 * k)) & 0xffu) * 7u / 10u) << (8 * k);
+      for (int k = 0; k < 3; ++k) rgba |= (((c.rgba >> (8 * k)) & 0xffu) * 7u / 10u) << (8 * k);
       const Eigen::Vector3f e = c.p + pc.tick_scale * c.v;
       tick_vertices[2 * i] = {c.p.x(), c.p.y(), c.p.z(), rgba};
       tick_vertices[2 * i + 1] = {e.x(), e.y(), e.z(), rgba};
@@ -341,8 +340,7 @@ void Renderer::Impl::UploadCloud(const scene::PointCloud& pc) {
   u.points.assign(pc.points.begin(), pc.points.end());
 }
 
-void Renderer::Impl::DrawCloud(const scene::PointCloud& pc,
-                               const Eigen::Matrix4f& view_projection,
+void Renderer::Impl::DrawCloud(const scene::PointCloud& pc, const Eigen::Matrix4f& view_projection,
                                const internal::CloudPatch* patch, DrawStats* stats) {
   const size_t n = pc.points.size();
   if (patch != nullptr) {
@@ -422,7 +420,7 @@ void Renderer::Impl::DrawCloud(const scene::PointCloud& pc,
 Renderer::Impl::~Impl() {
   FreeLayer();
   const GLuint vaos[] = {mesh_vao, line_vao, cloud_vao, tick_vao, overlay_vao};
-  const GLuint buffers[] = {mesh_vbo, line_vbo,  cloud_vbo,  cloud_ebo,
+  const GLuint buffers[] = {mesh_vbo, line_vbo, cloud_vbo,  cloud_ebo,
                             tick_vbo, tick_ebo, overlay_vbo};
   glDeleteVertexArrays(5, vaos);
   glDeleteBuffers(7, buffers);
@@ -456,8 +454,8 @@ Renderer::Renderer(const RenderStyle& style) : style_(style) {
         "GL: no current OpenGL context (create an EglContext or a window's context first)");
   }
   if (epoxy_gl_version() < 33) {
-    throw RenderError("GL: the context is OpenGL " + std::to_string(epoxy_gl_version() / 10) +
-                      "." + std::to_string(epoxy_gl_version() % 10) +
+    throw RenderError("GL: the context is OpenGL " + std::to_string(epoxy_gl_version() / 10) + "." +
+                      std::to_string(epoxy_gl_version() % 10) +
                       ", the renderer needs 3.3 core (Mesa's llvmpipe gives 4.5)");
   }
   impl_ = std::make_unique<Impl>();
@@ -606,11 +604,9 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     if (s.shape != scene::Primitive::kBox) {
       const Eigen::Vector3f sc = s.scale.cast<float>().cwiseAbs();
       // the round part's radius: a sphere's largest, a cylinder's or cone's across its axis
-      const float radius = 0.5f * (s.shape == scene::Primitive::kSphere
-                                       ? sc.maxCoeff()
-                                       : std::max(sc.x(), sc.y()));
-      const float w_near =
-          projection.row(3).dot(model_view.col(3)) - 0.5f * sc.norm() * w_gradient;
+      const float radius =
+          0.5f * (s.shape == scene::Primitive::kSphere ? sc.maxCoeff() : std::max(sc.x(), sc.y()));
+      const float w_near = projection.row(3).dot(model_view.col(3)) - 0.5f * sc.norm() * w_gradient;
       if (w_near > 1e-6f) {
         lod = static_cast<size_t>(internal::LodFor(radius * px_per_clip / w_near));
       }
@@ -675,10 +671,9 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
                               static_cast<float>(s->X_WS.translation().z()), 1.0f);
       return (view * p).z();
     };
-    std::stable_sort(r.blended.begin(), r.blended.end(),
-                     [&](const scene::Solid* a, const scene::Solid* b) {
-                       return depth(a) < depth(b);
-                     });
+    std::stable_sort(
+        r.blended.begin(), r.blended.end(),
+        [&](const scene::Solid* a, const scene::Solid* b) { return depth(a) < depth(b); });
     r.mesh.Use();
     glBindVertexArray(r.mesh_vao);
     glEnable(GL_CULL_FACE);
@@ -727,8 +722,8 @@ void Renderer::SetCloudCache(bool on) {
 
 void Renderer::DrawOverlay(const scene::Overlay& overlay, int width, int height) {
   if (width <= 0 || height <= 0) {
-    throw RenderError("Renderer::DrawOverlay: the viewport is " + std::to_string(width) +
-                      " x " + std::to_string(height) + " pixels; it needs at least 1 x 1");
+    throw RenderError("Renderer::DrawOverlay: the viewport is " + std::to_string(width) + " x " +
+                      std::to_string(height) + " pixels; it needs at least 1 x 1");
   }
   Impl& r = *impl_;
   glViewport(0, 0, width, height);

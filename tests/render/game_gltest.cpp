@@ -216,8 +216,8 @@ class GameGlTest : public GlTest {
 
 scene::SceneOptions Nothing() {
   scene::SceneOptions o;
-  o.robot = o.partner = o.prototypes = o.knots = o.predicted = o.gaze = o.force =
-      o.workspace = o.grid = false;
+  o.robot = o.partner = o.prototypes = o.knots = o.predicted = o.gaze = o.force = o.workspace =
+      o.grid = false;
   return o;
 }
 
@@ -269,7 +269,9 @@ TEST_F(GameGlTest, AKnownMemoryFromTheFrontMatchesGolden) {
 
 // the colours: the partner's skin is warm (red well above blue), the robot a grey-blue
 // (blue at least red), the background its own
-bool IsSkin(const uint8_t* p) { return p[0] > p[2] + 30; }
+bool IsSkin(const uint8_t* p) {
+  return p[0] > p[2] + 30;
+}
 bool IsRobot(const uint8_t* p) {
   return p[2] + 6 >= p[0] && testing::Distance(p, 237, 240, 245) > 12;
 }
@@ -292,8 +294,8 @@ TEST_F(GameGlTest, APlayedGameShowsTheBodiesWhereTheSimulationSaysTheyAre) {
     const int x = static_cast<int>(px.x()), y = static_cast<int>(px.y());
     EXPECT_TRUE(x >= 0 && x < kWidth && y >= 0 && y < kHeight) << what << " off the picture";
     const uint8_t* c = image.At(std::clamp(x, 0, kWidth - 1), std::clamp(y, 0, kHeight - 1));
-    std::cout << what << " at (" << x << ", " << y << "): " << int{c[0]} << " " << int{c[1]}
-              << " " << int{c[2]} << "\n";
+    std::cout << what << " at (" << x << ", " << y << "): " << int{c[0]} << " " << int{c[1]} << " "
+              << int{c[2]} << "\n";
     return c;
   };
   const Eigen::Vector3d hand = session.Hand().Position();
