@@ -46,15 +46,27 @@ TEST_F(CloudCacheTest, AWarmFrameEqualsAColdOne) {
   testing::ExpectMatchesGolden("scene", Render(testing::TestScene(), camera, kWidth, kHeight));
 }
 
-TEST_F(CloudCacheTest, MovingOnePointOrTheCameraChangesThePicture) {
-  Renderer& r = SharedRenderer();
-  r.SetCloudCache(true);
+// the shared renderer, its cache on, with the test scene's cloud drawn twice into a 4x target
+// (the second frame should come from the layer)
+struct WarmCloud {
+  Renderer& r;
   scene::SceneFrame frame = testing::TestScene(2000);
   scene::Camera camera = testing::TestCamera();
-  OffscreenTarget target(kWidth, kHeight, 4);
-  target.Bind();
-  r.Draw(frame, camera, kWidth, kHeight);
-  r.Draw(frame, camera, kWidth, kHeight);
+  OffscreenTarget target{kWidth, kHeight, 4};
+  explicit WarmCloud(Renderer& renderer) : r(renderer) {
+    r.SetCloudCache(true);
+    target.Bind();
+    r.Draw(frame, camera, kWidth, kHeight);
+    r.Draw(frame, camera, kWidth, kHeight);
+  }
+};
+
+TEST_F(CloudCacheTest, MovingOnePointOrTheCameraChangesThePicture) {
+  WarmCloud w(SharedRenderer());
+  Renderer& r = w.r;
+  scene::SceneFrame& frame = w.frame;
+  scene::Camera& camera = w.camera;
+  OffscreenTarget& target = w.target;
   ASSERT_TRUE(r.Stats().cloud_cached);
   const Image before = target.Read();
 
@@ -80,14 +92,11 @@ TEST_F(CloudCacheTest, MovingOnePointOrTheCameraChangesThePicture) {
 }
 
 TEST_F(CloudCacheTest, AMovingCameraDrawsTheCloudStraightAsTheLayerWould) {
-  Renderer& r = SharedRenderer();
-  r.SetCloudCache(true);
-  scene::SceneFrame frame = testing::TestScene(2000);
-  scene::Camera camera = testing::TestCamera();
-  OffscreenTarget target(kWidth, kHeight, 4);
-  target.Bind();
-  r.Draw(frame, camera, kWidth, kHeight);
-  r.Draw(frame, camera, kWidth, kHeight);
+  WarmCloud w(SharedRenderer());
+  Renderer& r = w.r;
+  scene::SceneFrame& frame = w.frame;
+  scene::Camera& camera = w.camera;
+  OffscreenTarget& target = w.target;
   ASSERT_TRUE(r.Stats().cloud_cached);
   // turning frame after frame, one point moving on the second turn: straight in, every
   // point drawn, each picture the one a layer drawn for that camera and cloud gives
