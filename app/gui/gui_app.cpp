@@ -728,7 +728,6 @@ void GuiApp::UpdateDemo(const PanelRequests& req, bool hand_held) {
   }
 }
 
-// the app's settings, marked for ImGui's next save when they changed, and the save
 // full screen, a resized window, or a layout kept at another size: the panels on the right
 // and at the bottom go with their edges (GuiSmoke.ALayoutKeptAtAnotherSizeOpensInItsShape)
 void GuiApp::FollowDisplay() {
@@ -745,6 +744,7 @@ void GuiApp::FollowDisplay() {
   layout_at_ = display;
 }
 
+// the app's settings, marked for ImGui's next save when they changed, and the save
 void GuiApp::KeepSettings() {
   const AppSettings now{panels_.view,
                         camera_.Preset(),

@@ -268,11 +268,11 @@ void FollowDisplayEdges(ImVec2 before, ImVec2 after) {
 void FollowKeptLayout(ImVec2 before, ImVec2 after) {
   ImChunkStream<ImGuiWindowSettings>& kept = ImGui::GetCurrentContext()->SettingsWindows;
   const float folded = ImGui::GetFrameHeight();
+  // the ini keeps shorts
+  auto kept_px = [](float v) { return static_cast<short>(std::min(v, 32767.0f)); };
   for (ImGuiWindowSettings* ws = kept.begin(); ws != nullptr; ws = kept.next_chunk(ws)) {
     const ImVec2 size(ws->Size.x, ws->Collapsed ? folded : ws->Size.y);
     const ImVec2 to = FollowedPos(ImVec2(ws->Pos.x, ws->Pos.y), size, before, after);
-    // the ini keeps shorts
-    auto kept_px = [](float v) { return static_cast<short>(std::min(v, 32767.0f)); };
     ws->Pos = ImVec2ih(kept_px(to.x), kept_px(to.y));
   }
 }

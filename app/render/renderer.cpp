@@ -507,7 +507,8 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   }
   r.last_view_projection = view_projection;
   const bool moving = r.cache && r.still_frames < kStillFrames;
-  if (!cloud.points.empty() && target != r.uncopyable_fbo && moving) {
+  const bool layered = !cloud.points.empty() && target != r.uncopyable_fbo;
+  if (layered && moving) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     glDisable(GL_CULL_FACE);
     glDisable(GL_BLEND);
@@ -515,7 +516,7 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
     r.DrawCloud(cloud, view_projection, nullptr, &stats_);
     stats_.cloud_direct = true;
     cloud_in = true;
-  } else if (!cloud.points.empty() && target != r.uncopyable_fbo) {
+  } else if (layered) {
     Impl::CloudLayer& l = r.layer;
     const bool fits = l.width == width && l.height == height && l.samples == samples;
     if (fits || r.ResizeLayer(width, height, samples)) {
