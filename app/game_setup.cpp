@@ -91,6 +91,8 @@ std::unique_ptr<game::Session> StartSession(const sim::RobotModel& model,
     throw UsageError(e.what());
   } catch (const learning::ParamError& e) {
     throw UsageError(e.what());
+  } catch (const sim::RobotModelError& e) {
+    throw UsageError(e.what());
   }
   if (!load_memory.empty()) {
     learning::Learner& learner = session->Controller().GetLearner();

@@ -82,7 +82,7 @@ int RunLearn(const LearnOptions& opt) {
       const Eigen::Vector3d target(opt.recenter[0], opt.recenter[1], opt.recenter[2]);
       for (auto& p : raw.p) p += target - mean;
     }
-    input = io::Resample(raw, opt.rate);
+    input = io::Resample(raw, opt.rate, opt.input);
   } catch (const io::InputError& e) {
     throw UsageError(e.what());
   }

@@ -10,7 +10,17 @@
 #include "learn_command.h"
 #include "play_command.h"
 #include "render_command.h"
+#include "sticky/io/files.h"
 #include "trajectory_command.h"
+
+namespace {
+
+// every message is one printable line, however much of the input it quotes
+std::string OneLine(const char* what) {
+  return sticky::io::Excerpt(what, 1000);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace sticky::app;
@@ -39,7 +49,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "sticky-hands: error: " << e.what() << "\n";
+    std::cerr << "sticky-hands: error: " << OneLine(e.what()) << "\n";
     return 2;
   }
   try {
@@ -54,10 +64,10 @@ int main(int argc, char** argv) {
     }
     if (gui_cmd->parsed() || app.get_subcommands().empty()) return sticky::gui::RunGui(gui_opt);
   } catch (const UsageError& e) {
-    std::cerr << "sticky-hands: error: " << e.what() << "\n";
+    std::cerr << "sticky-hands: error: " << OneLine(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "sticky-hands: error: " << e.what() << "\n";
+    std::cerr << "sticky-hands: error: " << OneLine(e.what()) << "\n";
     return 1;
   }
   return 0;

@@ -1,7 +1,11 @@
 #include "sticky/io/trajectory.h"
 
+#include "sticky/io/files.h"
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -80,13 +84,15 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name) 
       auto [ptr, ec] = std::from_chars(b, e, v[k]);
       if (cell.empty() || ec != std::errc() || ptr != e)
         fail(lineno,
-             std::string("column ") + names[k] + ": '" + std::string(cell) + "' is not a number");
+             std::string("column ") + names[k] + ": '" + Excerpt(cell) + "' is not a number");
       if (!std::isfinite(v[k]))
         fail(lineno, std::string("column ") + names[k] + ": value is not finite");
+      if (k > 0 && std::abs(v[k]) > kMaxCsvCoordinate)
+        fail(lineno, std::string("column ") + names[k] + ": " + Excerpt(cell) +
+                         " m is beyond the workspace bound of 1e5 m");
     }
     if (!tr.t.empty() && !(v[0] > tr.t.back()))
-      fail(lineno,
-           "time " + std::string(cells[static_cast<size_t>(col[0])]) + " does not increase");
+      fail(lineno, "time " + Excerpt(cells[static_cast<size_t>(col[0])]) + " does not increase");
     tr.t.push_back(v[0]);
     tr.p.emplace_back(v[1], v[2], v[3]);
   }
@@ -95,19 +101,20 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name) 
 }
 
 Trajectory ReadTrajectoryCsv(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path + ": is a folder, not a CSV file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseTrajectoryCsv(ss.str(), path);
+  return ParseTrajectoryCsv(ReadInputFile(path, kMaxCsvBytes, "trajectory CSV"), path);
 }
 
-Trajectory Resample(const Trajectory& in, double rate) {
+Trajectory Resample(const Trajectory& in, double rate, const std::string& name) {
   if (in.size() < 2 || !(rate > 0)) return in;
   const double dt = 1.0 / rate;
+  // the length is checked before anything is allocated: rows far apart would make billions
+  const double samples = (in.t.back() - in.t.front()) * rate + 1.0;
+  if (!(samples <= static_cast<double>(kMaxSamples))) {
+    std::ostringstream os;
+    os << name << ": " << in.t.back() - in.t.front() << " s resampled at " << rate << " Hz make "
+       << samples << " samples, over the cap of " << kMaxSamples;
+    throw InputError(os.str());
+  }
   bool uniform = true;
   for (size_t i = 1; i < in.size() && uniform; ++i)
     uniform = std::abs((in.t[i] - in.t[i - 1]) - dt) < 1e-6;
@@ -130,7 +137,9 @@ Trajectory Resample(const Trajectory& in, double rate) {
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   tmp_ = path_ + ".tmp." + std::to_string(::getpid());
   f_ = std::fopen(tmp_.c_str(), "wb");
-  if (!f_) throw std::runtime_error(path_ + ": cannot write (" + tmp_ + ")");
+  if (!f_)
+    throw std::runtime_error(path_ + ": cannot write its temporary " + tmp_ + " (" +
+                             std::strerror(errno) + ")");
 }
 
 AtomicFile::~AtomicFile() {
@@ -141,18 +150,23 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::Write(std::string_view data) {
-  if (f_ && !data.empty() && std::fwrite(data.data(), 1, data.size(), f_) != data.size())
+  if (f_ && !data.empty() && std::fwrite(data.data(), 1, data.size(), f_) != data.size() &&
+      !failed_) {
     failed_ = true;
+    errno_ = errno;
+  }
 }
 
 void AtomicFile::Commit() {
   if (!f_) throw std::runtime_error(path_ + ": already committed");
   const bool ok = !failed_ && std::fflush(f_) == 0;
+  if (!ok && !failed_) errno_ = errno;
   const bool closed = std::fclose(f_) == 0;
+  if (ok && !closed) errno_ = errno;
   f_ = nullptr;
   if (!ok || !closed) {
     std::remove(tmp_.c_str());
-    throw std::runtime_error(path_ + ": write failed");
+    throw std::runtime_error(path_ + ": write failed (" + std::strerror(errno_) + ")");
   }
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);

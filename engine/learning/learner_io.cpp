@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sticky/io/files.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/learning/learner.h"
 
@@ -300,12 +301,7 @@ void Learner::Save(const std::string& path) const {
 }
 
 void Learner::Load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path + ": read failed");
-  *this = Deserialize(ss.str(), path);
+  *this = Deserialize(io::ReadInputFile(path, io::kMaxMemoryBytes, "memory file"), path);
 }
 
 }  // namespace sticky::learning

@@ -6,6 +6,8 @@
 
 #include <toml++/toml.h>
 
+#include "sticky/io/files.h"
+#include "sticky/io/trajectory.h"
 #include "sticky/learning/param_fields.h"
 
 namespace sticky::learning {
@@ -113,9 +115,12 @@ std::string LearnerParams::Get(std::string_view name) const {
 void LearnerParams::Validate() const {
   param_fields::Validate(Entries(), *this);
   // the sorted offset list grows with (mp / voxel)^3: keep it to a sane size
-  const double reach = std::ceil(std::max(mp, mp_merge) / voxel) + 1;
-  if (reach > 40)
-    throw ParamError("parameters mp / voxel = " + std::to_string(mp / voxel) +
+  // (the message names the bound that is too wide, mp_merge when it is the wider)
+  const bool merge = mp_merge > mp;
+  const double bound = merge ? mp_merge : mp;
+  if (std::ceil(bound / voxel) + 1 > 40)
+    throw ParamError(std::string("parameters ") + (merge ? "mp_merge" : "mp") +
+                     " / voxel = " + std::to_string(bound / voxel) +
                      " give too large a search neighbourhood (at most 39 voxels)");
 }
 
@@ -140,8 +145,15 @@ double RetentionPeriod(const LearnerParams& p, double n) {
 
 LearnerParams LoadParamsFile(const std::string& path, LearnerParams base) {
   toml::table tbl;
+  std::string text;
   try {
-    tbl = toml::parse_file(path);
+    text = io::ReadInputFile(path, io::kMaxTomlBytes, "params file");
+    io::CheckTomlNesting(text, path);
+  } catch (const io::InputError& e) {
+    throw ParamError(e.what());
+  }
+  try {
+    tbl = toml::parse(text, std::string_view(path));
   } catch (const toml::parse_error& err) {
     std::ostringstream os;
     os << path << ":" << err.source().begin.line << ": " << err.description();

@@ -9,6 +9,8 @@
 
 #include <toml++/toml.h>
 
+#include "sticky/io/files.h"
+
 namespace sticky::scenarios {
 namespace {
 
@@ -384,6 +386,11 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
   const Reader rd(source);
   toml::table tbl;
   try {
+    io::CheckTomlNesting(text, source);
+  } catch (const io::InputError& e) {
+    throw ScenarioError(e.what());
+  }
+  try {
     tbl = toml::parse(text, std::string_view(source));
   } catch (const toml::parse_error& err) {
     rd.Fail(static_cast<int>(err.source().begin.line), std::string(err.description()));
@@ -428,13 +435,13 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
 }
 
 Scenario LoadScenario(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw ScenarioError(path + ": is a folder, not a scenario file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseScenario(ss.str(), path);
+  std::string text;
+  try {
+    text = io::ReadInputFile(path, io::kMaxTomlBytes, "scenario file");
+  } catch (const io::InputError& e) {
+    throw ScenarioError(e.what());
+  }
+  return ParseScenario(text, path);
 }
 
 std::string ResolveScenario(const std::string& name_or_path, const std::string& scenarios_dir) {

@@ -12,4 +12,4 @@ target_include_directories(sticky_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 # BT_USE_DOUBLE_PRECISION (without it the headers describe the float layout)
 target_link_libraries(sticky_sim
   PUBLIC Eigen3::Eigen PkgConfig::BULLET
-  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML sticky_warnings)
+  PRIVATE sticky_io PkgConfig::URDFDOM PkgConfig::TINYXML sticky_warnings)

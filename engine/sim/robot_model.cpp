@@ -8,11 +8,15 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 #include <Eigen/Eigenvalues>
+
+#include "sticky/io/files.h"
+#include "sticky/io/trajectory.h"
 
 namespace sticky::sim {
 namespace {
@@ -44,6 +48,7 @@ class ErrorCapture : public console_bridge::OutputHandler {
 
 // where each <link> and <joint> is, and the joints in document order
 struct XmlIndex {
+  int robot_line = 0;
   std::map<std::string, int> link_line, joint_line;
   std::map<std::string, int> joint_order;
 };
@@ -66,8 +71,73 @@ bool ReadDouble(const TiXmlElement* e, const char* attr, double* out, const std:
   return true;
 }
 
+// the bounds of every number a URDF holds, by attribute: a robot a few metres across, of
+// finite masses, inertias and limits (RobotModelTest.NumbersThatMakeNoRobotAreRefused)
+struct NumberBound {
+  const char* element;  // nullptr: any
+  const char* attr;
+  double lo, hi;
+  const char* unit;
+};
+constexpr NumberBound kBounds[] = {
+    {"origin", "xyz", -10, 10, "m"},
+    {"origin", "rpy", -100, 100, "rad"},
+    {"axis", "xyz", -1e3, 1e3, ""},
+    {"box", "size", 0, 10, "m"},
+    {"sphere", "radius", 0, 10, "m"},
+    {"cylinder", "radius", 0, 10, "m"},
+    {"cylinder", "length", 0, 10, "m"},
+    {"mass", "value", 0, 1e4, "kg"},
+    {"inertia", nullptr, -1e4, 1e4, "kg m^2"},
+    {"limit", "lower", -100, 100, "rad"},
+    {"limit", "upper", -100, 100, "rad"},
+    {"limit", "effort", 0, 1e6, "N m"},
+    {"limit", "velocity", 0, 1e4, "rad/s"},
+    {"dynamics", nullptr, 0, 1e6, ""},
+};
+
+void CheckNumbers(const TiXmlElement* root, const std::string& source) {
+  // depth first without recursion (the nesting is capped, but a loop needs no stack at all)
+  std::vector<const TiXmlElement*> todo{root};
+  while (!todo.empty()) {
+    const TiXmlElement* e = todo.back();
+    todo.pop_back();
+    for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
+      todo.push_back(c);
+    const std::string tag = e->Value();
+    for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      for (const NumberBound& b : kBounds) {
+        if (tag != b.element || (b.attr && std::string(a->Name()) != b.attr)) continue;
+        std::istringstream in(a->Value());
+        in.imbue(std::locale::classic());
+        std::string word;
+        while (in >> word) {
+          std::istringstream w(word);
+          w.imbue(std::locale::classic());
+          double v = 0.0;
+          // a word that is no number is left to the checks below and to urdfdom
+          if (!(w >> v) || !(w >> std::ws).eof()) break;
+          if (!Finite(v) || v < b.lo || v > b.hi) {
+            std::ostringstream os;
+            os << "<" << tag << " " << a->Name() << "=\"" << io::Excerpt(a->Value())
+               << "\">: " << io::Excerpt(word, 24) << " is outside [" << b.lo << ", " << b.hi << "]"
+               << (*b.unit ? " " : "") << b.unit;
+            Fail(source, e->Row(), os.str());
+          }
+        }
+      }
+    }
+  }
+}
+
 // the checks urdfdom cannot report with a line, on the raw XML
 XmlIndex CheckXml(const std::string& xml, const std::string& source) {
+  // TinyXML and urdfdom recurse into nested elements: too deep a file would overflow the stack
+  try {
+    io::CheckXmlNesting(xml, source);
+  } catch (const io::InputError& e) {
+    throw RobotModelError(e.what());
+  }
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error()) {
@@ -82,6 +152,8 @@ XmlIndex CheckXml(const std::string& xml, const std::string& source) {
          "the root element is <" + std::string(robot ? robot->Value() : "") + ">, not <robot>");
 
   XmlIndex index;
+  index.robot_line = robot->Row();
+  CheckNumbers(robot, source);
   int order = 0;
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string tag = e->Value();
@@ -177,11 +249,13 @@ Shape ToShape(const urdf::Geometry& g, const urdf::Pose& origin, const std::stri
 }  // namespace
 
 RobotModel RobotModel::Load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw RobotModelError(path + ": cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return Parse(text.str(), path);
+  std::string text;
+  try {
+    text = io::ReadInputFile(path, io::kMaxUrdfBytes, "robot model (URDF)");
+  } catch (const io::InputError& e) {
+    throw RobotModelError(e.what());
+  }
+  return Parse(text, path);
 }
 
 RobotModel RobotModel::Parse(const std::string& xml, const std::string& source) {
@@ -207,6 +281,7 @@ RobotModel RobotModel::Parse(const std::string& xml, const std::string& source) 
   RobotModel model;
   model.name_ = urdf->getName();
   model.source_ = source;
+  model.robot_line_ = index.robot_line;
 
   // depth first from the root, children in document order (urdfdom sorts them by name)
   struct Item {
@@ -307,14 +382,19 @@ int RobotModel::FindDof(std::string_view joint_name) const {
 
 int RobotModel::LinkIndex(std::string_view name) const {
   const int i = FindLink(name);
-  if (i < 0) throw std::out_of_range(source_ + ": no link '" + std::string(name) + "'");
+  if (i < 0)
+    throw RobotModelError(source_ + ":" + std::to_string(robot_line_) +
+                          ": the <robot> has no link '" + std::string(name) +
+                          "', which the game needs");
   return i;
 }
 
 int RobotModel::DofIndex(std::string_view joint_name) const {
   const int k = FindDof(joint_name);
   if (k < 0)
-    throw std::out_of_range(source_ + ": no revolute joint '" + std::string(joint_name) + "'");
+    throw RobotModelError(source_ + ":" + std::to_string(robot_line_) +
+                          ": the <robot> has no revolute joint '" + std::string(joint_name) +
+                          "', which the game needs");
   return k;
 }
 

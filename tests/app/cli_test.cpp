@@ -1,10 +1,12 @@
 // End-to-end tests of the sticky-hands program: each test writes its input files into a
 // temporary folder of its own, runs STICKY_BIN_DIR/sticky-hands with stdout and stderr
 // redirected to files, and checks the exit code, the JSON summary and the files written.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -883,6 +885,11 @@ TEST_P(BadInputFile, ExitsWithCodeTwoNamingFileAndLineAndWritesNothing) {
         << "stderr does not name line " << GetParam().line << ": " << r.err;
   }
   EXPECT_TRUE(ContainsAnyCaseless(r.err, GetParam().any_of)) << r.err;
+  // a short excerpt of the input at most, and no control byte but the newline that ends it
+  EXPECT_LT(r.err.size(), 400u + input.size()) << r.err.substr(0, 400);
+  EXPECT_EQ(std::count_if(r.err.begin(), r.err.end(),
+                          [](char c) { return static_cast<unsigned char>(c) < 32 && c != '\n'; }),
+            0);
   EXPECT_EQ(ReadFile(P("pred.csv")), "step,t,h,x,y,z,matched\nearlier run\n");
   EXPECT_FALSE(fs::exists(P("gen.csv")));
   EXPECT_FALSE(fs::exists(P("mem.bin")));
@@ -1004,6 +1011,21 @@ INSTANTIATE_TEST_SUITE_P(Cases, BadInputFile,
                                                     },
                                                     12,
                                                     {"number", "numeric"}},
+                                           BadInput{"CoordinateBeyondTheWorkspace",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      return Join(SetCell(l, 63, 1, "1e155"));
+                                                    },
+                                                    64,
+                                                    {"workspace"}},
+                                           BadInput{"AHugeCellOfControlBytesIsQuotedShort",
+                                                    [](TextLines l) -> std::optional<std::string> {
+                                                      std::string cell;
+                                                      for (int i = 0; i < 100000; ++i)
+                                                        cell += "x\r\x01\x1b[2J";
+                                                      return Join(SetCell(l, 64, 2, cell));
+                                                    },
+                                                    65,
+                                                    {"number", "\\r\\x01\\x1b"}},
                                            BadInput{"HeaderOnly",
                                                     [](TextLines l) -> std::optional<std::string> {
                                                       return l[0] + "\n";
@@ -1058,7 +1080,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadSet{"IntegerOutOfRange", "grid=0", "grid"},
                       BadSet{"BoolNotZeroOrOne", "tracker=2", "tracker"},
                       BadSet{"UnknownVariant", "variant=best", "variant"},
-                      BadSet{"NoEqualsSign", "gp", "gp"}, BadSet{"EmptyName", "=3", "=3"}),
+                      BadSet{"NoEqualsSign", "gp", "gp"}, BadSet{"EmptyName", "=3", "=3"},
+                      BadSet{"MergeBoundTooWide", "mp_merge=2", "mp_merge"}),
     [](const ::testing::TestParamInfo<BadSet>& i) { return std::string(i.param.name); });
 
 TEST_F(Cli, BadParamsFileNamesTheFileAndLine) {
@@ -1067,9 +1090,15 @@ TEST_F(Cli, BadParamsFileNamesTheFileAndLine) {
     const char* text;
     long line;
     const char* mention;
-  } cases[] = {{"gp = 0.01\n\ngv = 5.0\n", 3, "gv"},
-               {"# comment\nno_such = 1\n", 2, "no_such"},
-               {"gp = 0.01\nmp = = 1\n", 2, ""}};
+  } cases[] = {
+      {"gp = 0.01\n\ngv = 5.0\n", 3, "gv"},
+      {"# comment\nno_such = 1\n", 2, "no_such"},
+      {"gp = 0.01\nmp = = 1\n", 2, ""},
+      // toml++ recurses on dotted keys and nested arrays: refused before it parses
+      {"gp = 0.01\na.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a.a = 1\n", 2,
+       "dotted parts"},
+      {"gp = [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n", 1,
+       "nested more than 32 deep"}};
   int n = 0;
   for (const auto& c : cases) {
     SCOPED_TRACE(c.text);
@@ -1243,6 +1272,57 @@ TEST_F(Cli, FailedSaveMemoryLeavesNoOutputsBehind) {
   EXPECT_EQ(ReadFile(P("pred.csv")), "earlier run\n");
   EXPECT_FALSE(fs::exists(P("gen.csv")));
   EXPECT_EQ(Leftovers(), std::vector<std::string>{});
+}
+
+// inputs a careless or hostile user gives: each refused in one line with exit code 2, before
+// any output is made, and none read without end
+TEST_F(Cli, HostileInputsAreRefusedInOneLineBeforeAnyOutput) {
+  const std::string fifo = P("fifo.csv");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  WriteFile(P("far.csv"), "t,x,y,z\n0,0,0.4,0.6\n1e9,0,0.4,0.6\n2e9,0,0.4,0.6\n");
+  std::string key = "a";
+  for (int i = 0; i < 31000; ++i) key += ".a";
+  WriteFile(P("dotted.toml"), "seconds = 10\n" + key + " = 1\n");
+  std::string deep = "<robot name=\"r\">\n";
+  for (int i = 0; i < 37500; ++i) deep += "<a>";
+  for (int i = 0; i < 37500; ++i) deep += "</a>";
+  WriteFile(P("deep.urdf"), deep + "</robot>\n");
+  const std::string humanoid =
+      ReadFile(std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf");
+  std::string axis = humanoid;
+  const size_t a = axis.find("<axis xyz=\"");
+  axis.replace(a, axis.find('"', a + 11) - a, "<axis xyz=\"1e308 1e308 1e308");
+  WriteFile(P("axis.urdf"), axis);
+  std::string palm = humanoid;
+  for (size_t at = palm.find("\"l_palm\""); at != std::string::npos; at = palm.find("\"l_palm\""))
+    palm.replace(at, 8, "\"l_palmx\"");
+  WriteFile(P("palm.urdf"), palm);
+  const std::string out = P("out");
+  struct Case {
+    std::vector<std::string> args;
+    std::vector<std::string> mention;
+  } cases[] = {
+      {{"learn", "--input", "/dev/zero"}, {"/dev/zero", "not a regular file"}},
+      {{"learn", "--input", fifo}, {fifo, "not a regular file"}},
+      {{"learn", "--input", P("far.csv"), "--params", "/dev/zero"}, {"/dev/zero", "params file"}},
+      {{"learn", "--input", P("far.csv")}, {P("far.csv"), "over the cap of 10000000"}},
+      {{"play", "--scenario", P("dotted.toml"), "--out", out},
+       {P("dotted.toml") + ":2:", "dotted"}},
+      {{"play", "--scenario", "circle", "--urdf", P("deep.urdf"), "--out", out},
+       {P("deep.urdf") + ":2:", "nested more than 64 deep"}},
+      {{"play", "--scenario", "circle", "--urdf", P("axis.urdf"), "--out", out},
+       {P("axis.urdf") + ":", "1e308 is outside"}},
+      {{"play", "--scenario", "circle", "--urdf", P("palm.urdf"), "--out", out},
+       {P("palm.urdf") + ":", "no link 'l_palm'"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args[0] + " " + c.args[2] + (c.args.size() > 4 ? " " + c.args[4] : ""));
+    const auto t0 = std::chrono::steady_clock::now();
+    const RunResult r = Sticky(c.args);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));
+    ExpectOneLineError(r, c.mention);
+    EXPECT_FALSE(fs::exists(out)) << "the --out folder was made before the input was checked";
+  }
 }
 
 // an input that is a folder says so

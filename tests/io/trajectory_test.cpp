@@ -181,6 +181,27 @@ TEST(Resample, HundredHertzToTen) {
   }
 }
 
+TEST(Resample, RowsFarApartAreRefusedBeforeAnythingIsAllocated) {
+  // three rows 1e9 s apart would make 2e10 samples at 10 Hz
+  Trajectory far;
+  for (int k = 0; k < 3; ++k) {
+    far.t.push_back(1e9 * k);
+    far.p.push_back(Path3(k));
+  }
+  try {
+    Resample(far, 10.0, "far.csv");
+    ADD_FAILURE() << "resampled 2e10 samples";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "far.csv: 2e+09 s resampled at 10 Hz make 2e+10 samples, over the cap of 10000000");
+  }
+  // the cap itself passes: 1e6 s at 10 Hz is 1e7 samples
+  Trajectory at_cap;
+  at_cap.t = {0.0, 999999.9};
+  at_cap.p = {Path3(0), Path3(1)};
+  EXPECT_EQ(Resample(at_cap, 10.0).size(), kMaxSamples);
+}
+
 TEST(Resample, InterpolatesLinearlyBetweenSamples) {
   // 30 Hz and irregularly timed input: the output is the linear interpolation between the
   // two input samples around each output time

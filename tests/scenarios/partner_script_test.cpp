@@ -527,10 +527,12 @@ TEST_F(Recording, MissingOrMalformedNamesTheFile) {
   std::string path = Write("s.toml", "seconds = 10\n" + kCsvLead + "csv = \"nope.csv\"\n");
   std::string msg = Error(path);
   EXPECT_EQ(msg.rfind(path + ":2: segment 1: recording ", 0), 0u) << msg;
-  EXPECT_NE(msg.find((dir_ / "nope.csv").string() + ": cannot open file"), std::string::npos)
+  EXPECT_NE(msg.find((dir_ / "nope.csv").string() + ": cannot open trajectory CSV"),
+            std::string::npos)
       << msg;
   msg = Error(Write("r.toml", kCsvLead), (dir_ / "gone.csv").string());
-  EXPECT_NE(msg.find((dir_ / "gone.csv").string() + ": cannot open file"), std::string::npos)
+  EXPECT_NE(msg.find((dir_ / "gone.csv").string() + ": cannot open trajectory CSV"),
+            std::string::npos)
       << msg;
   // a bad number on the CSV's third line
   Write("bad.csv", "t,x,y,z\n0,0,0,0\n0.1,zero,0,0\n");

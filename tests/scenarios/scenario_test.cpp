@@ -385,7 +385,8 @@ TEST_F(ScenarioFile, MissingFileOrFolder) {
     LoadScenario(missing);
     ADD_FAILURE() << "no error";
   } catch (const ScenarioError& e) {
-    EXPECT_EQ(std::string(e.what()), missing + ": cannot open file");
+    EXPECT_EQ(std::string(e.what()),
+              missing + ": cannot open scenario file (No such file or directory)");
   }
   EXPECT_THROW(LoadScenario(dir_.string()), ScenarioError);
 }

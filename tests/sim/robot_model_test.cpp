@@ -42,7 +42,7 @@ TEST(HumanoidModel, ThirteenJointsInOrder) {
   EXPECT_FALSE(m.DofMovesLink(m.DofIndex("l_elbow"), m.LinkIndex("l_upper_arm")));
   EXPECT_FALSE(m.DofMovesLink(m.DofIndex("neck_pan"), m.LinkIndex("l_palm")));
   EXPECT_EQ(m.FindLink("nope"), -1);
-  EXPECT_THROW(m.LinkIndex("nope"), std::out_of_range);
+  EXPECT_THROW(m.LinkIndex("nope"), RobotModelError);
 }
 
 TEST(HumanoidModel, LimitsAndMassesAreHuman) {
@@ -148,7 +148,8 @@ TEST(MalformedUrdf, MissingFile) {
     RobotModel::Load("/no/such/robot.urdf");
     FAIL() << "no error";
   } catch (const RobotModelError& e) {
-    EXPECT_EQ(std::string(e.what()), "/no/such/robot.urdf: cannot open file");
+    EXPECT_EQ(std::string(e.what()),
+              "/no/such/robot.urdf: cannot open robot model (URDF) (No such file or directory)");
   }
 }
 
@@ -191,6 +192,54 @@ TEST(MalformedUrdf, UrdfdomErrorsNameTheFile) {
   EXPECT_MESSAGE(xml, "test.urdf: urdfdom: ", "nowhere");
   EXPECT_MESSAGE("<robot name=\"t\">\n  <link name=\"a\"/>\n  <link name=\"a\"/>\n</robot>\n",
                  "test.urdf:3: ", "link 'a' is defined twice (first on line 2)");
+}
+
+TEST(MalformedUrdf, NumbersThatMakeNoRobotAreRefused) {
+  // values that parse but would put NaN into the simulation, on their element's line
+  EXPECT_MESSAGE(Robot("    <axis xyz=\"1e308 1e308 1e308\"/>\n" + kLimit), "test.urdf:6: ",
+                 "<axis xyz=\"1e308 1e308 1e308\">: 1e308 is outside [-1000, 1000]");
+  EXPECT_MESSAGE(Robot("    <origin xyz=\"1e308 0 0\"/>\n" + kLimit),
+                 "test.urdf:6: ", "1e308 is outside [-10, 10] m");
+  EXPECT_MESSAGE(Robot("    <origin xyz=\"0 0 0\" rpy=\"0 1e300 0\"/>\n" + kLimit),
+                 "test.urdf:6: ", "outside [-100, 100] rad");
+  EXPECT_MESSAGE(Robot("    <limit lower=\"-1e200\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n"),
+                 "test.urdf:6: ", "outside [-100, 100] rad");
+  EXPECT_MESSAGE(Robot(kLimit, "revolute",
+                       "<inertial><mass value=\"1e9\"/><inertia ixx=\"0.01\" iyy=\"0.01\" "
+                       "izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"),
+                 "test.urdf:8: ", "<mass value=\"1e9\">: 1e9 is outside [0, 10000] kg");
+  EXPECT_MESSAGE(Robot(kLimit, "revolute",
+                       "<inertial><mass value=\"1\"/><inertia ixx=\"1e300\" iyy=\"0.01\" "
+                       "izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"),
+                 "test.urdf:8: ", "ixx=\"1e300\"");
+  EXPECT_MESSAGE(
+      Robot(kLimit, "revolute", "<visual><geometry><box size=\"0.1 50 0.1\"/></geometry></visual>"),
+      "test.urdf:8: ", "50 is outside [0, 10] m");
+}
+
+TEST(MalformedUrdf, APartTheGameNeedsIsNamedWithTheFileAndTheRobotsLine) {
+  const RobotModel m = RobotModel::Parse("\n" + Robot(kLimit), "test.urdf");
+  try {
+    m.LinkIndex("l_palm");
+    ADD_FAILURE() << "no error";
+  } catch (const RobotModelError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "test.urdf:2: the <robot> has no link 'l_palm', which the game needs");
+  }
+  try {
+    m.DofIndex("neck_pan");
+    ADD_FAILURE() << "no error";
+  } catch (const RobotModelError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "test.urdf:2: the <robot> has no revolute joint 'neck_pan', which the game needs");
+  }
+}
+
+TEST(MalformedUrdf, ElementsNestedTooDeepAreRefusedBeforeTinyXmlRecurses) {
+  std::string deep = "<robot name=\"t\">\n";
+  for (int i = 0; i < 37500; ++i) deep += "<a>";
+  for (int i = 0; i < 37500; ++i) deep += "</a>";
+  EXPECT_MESSAGE(deep + "</robot>\n", "test.urdf:2: ", "nested more than 64 deep");
 }
 
 TEST(MalformedUrdf, MeshesAreRejected) {

@@ -23,7 +23,7 @@ Eigen::Vector2d PointAt(const sim::RobotModel& model, const sim::LinkFrames& X_W
                         const PanTilt& pair, const Eigen::Vector3d& p_W);
 
 /// The robot's neck and eyes, found by their joint names (neck_pan, neck_tilt, l_eye_pan,
-/// l_eye_tilt, r_eye_pan, r_eye_tilt); throws std::out_of_range when one is missing.
+/// l_eye_tilt, r_eye_pan, r_eye_tilt); throws sim::RobotModelError when one is missing.
 class Gaze {
  public:
   explicit Gaze(const sim::RobotModel& model);

@@ -9,13 +9,15 @@
 
 #include <Eigen/Core>
 
+#include "sticky/io/files.h"
+
 namespace sticky::io {
 
-/// A malformed input: the message names the file, the line and the problem.
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// The largest coordinate a trajectory may hold, m: far beyond any workspace, small enough that
+/// squared distances stay finite.
+inline constexpr double kMaxCsvCoordinate = 1e5;
+/// The most samples resampling may make (a day and more at the learner's 10 Hz).
+inline constexpr size_t kMaxSamples = 10'000'000;
 
 struct Trajectory {
   std::vector<double> t;           ///< seconds, strictly increasing
@@ -25,15 +27,16 @@ struct Trajectory {
 
 /// Reads a CSV whose header holds the columns t, x, y, z (others ignored, any order).
 /// Throws InputError for a missing file or column, a non-numeric, NaN or infinite value,
-/// a short row, or time that does not increase.
+/// a short row, a coordinate beyond kMaxCsvCoordinate, or time that does not increase.
 Trajectory ReadTrajectoryCsv(const std::string& path);
 
 /// Parses CSV text (what ReadTrajectoryCsv reads); `name` is used in messages.
 Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name);
 
 /// Linear resampling to `rate` Hz from the first time on. A trajectory already sampled at
-/// that rate (every step within 1e-6 s of 1/rate) is returned unchanged.
-Trajectory Resample(const Trajectory& in, double rate);
+/// that rate (every step within 1e-6 s of 1/rate) is returned unchanged. Throws InputError,
+/// naming `name`, where the result would exceed kMaxSamples.
+Trajectory Resample(const Trajectory& in, double rate, const std::string& name = "trajectory");
 
 /// A file written under a temporary name and renamed into place by Commit(); destroyed
 /// without Commit() (an error on the way) it removes the temporary and leaves path untouched.
@@ -51,6 +54,7 @@ class AtomicFile {
   std::string path_, tmp_;
   std::FILE* f_ = nullptr;
   bool failed_ = false;
+  int errno_ = 0;  // why the first failed write failed
 };
 
 /// Writes content to path through a temporary file in the same folder and a rename, so that

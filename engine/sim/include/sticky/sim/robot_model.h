@@ -92,7 +92,8 @@ class RobotModel {
   int FindLink(std::string_view name) const;
   /// Index into q of the revolute joint so named, or -1.
   int FindDof(std::string_view joint_name) const;
-  /// Like FindLink / FindDof but throw std::out_of_range naming what is missing.
+  /// Like FindLink / FindDof but throw RobotModelError naming the file, the line of its
+  /// <robot> and what is missing.
   int LinkIndex(std::string_view name) const;
   int DofIndex(std::string_view joint_name) const;
 
@@ -109,6 +110,7 @@ class RobotModel {
 
  private:
   std::string name_, source_;
+  int robot_line_ = 0;  // the <robot> element's line in source_
   std::vector<Link> links_;
   std::vector<int> dof_links_;
 };
