@@ -13,9 +13,12 @@
 #include <filesystem>
 #include <sstream>
 
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include "cli_common.h"
+#include "sticky/io/outputs.h"
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"
 
@@ -37,7 +40,7 @@ std::string Quoted(const std::string& s) {
 }
 
 std::string TempName(const std::string& path) {
-  return path + ".tmp-" + std::to_string(static_cast<long>(getpid()));
+  return io::TemporaryName(path);
 }
 
 }  // namespace
@@ -166,6 +169,7 @@ FrameSink::FrameSink(const FrameSettings& settings) : settings_(settings) {
     if (fs::exists(settings_.frames_dir) && !fs::is_directory(settings_.frames_dir))
       throw UsageError(settings_.frames_dir + ": exists and is not a folder");
     tmp_dir_ = TempName(settings_.frames_dir);
+    io::RegisterTemporary(tmp_dir_);
     std::error_code ec;
     fs::remove_all(tmp_dir_, ec);
     fs::create_directories(tmp_dir_, ec);
@@ -174,13 +178,21 @@ FrameSink::FrameSink(const FrameSettings& settings) : settings_(settings) {
   }
   if (!ffmpeg.empty()) {
     tmp_video_ = TempName(settings_.video);
+    io::RegisterTemporary(tmp_video_);
     std::ostringstream cmd;
     cmd << Quoted(ffmpeg) << " -y -loglevel error -f rawvideo -pix_fmt rgba -s "
         << settings_.width << "x" << settings_.height << " -framerate " << settings_.hz
         << " -i - -c:v libx264 -pix_fmt yuv420p -f mp4 " << Quoted(tmp_video_);
     // a dead ffmpeg must fail the write, not kill the program
     std::signal(SIGPIPE, SIG_IGN);
+    // ffmpeg inherits the signal mask: it must not inherit io::HandleInterrupts' blocking
+    // (an interrupt in this instant ends the run without its cleanup; the next run does it)
+    sigset_t interrupts, before;
+    sigemptyset(&interrupts);
+    for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&interrupts, s);
+    pthread_sigmask(SIG_UNBLOCK, &interrupts, &before);
     ffmpeg_ = popen(cmd.str().c_str(), "w");
+    pthread_sigmask(SIG_SETMASK, &before, nullptr);
     if (!ffmpeg_) {
       // the folder made above goes too
       writer_.reset();
@@ -196,8 +208,11 @@ FrameSink::~FrameSink() {
   writer_.reset();
   if (ffmpeg_) pclose(ffmpeg_);
   std::error_code ec;
-  if (!tmp_video_.empty()) fs::remove(tmp_video_, ec);
-  if (!tmp_dir_.empty()) fs::remove_all(tmp_dir_, ec);
+  for (const std::string* t : {&tmp_video_, &tmp_dir_})
+    if (!t->empty()) {
+      fs::remove_all(*t, ec);
+      io::ForgetTemporary(*t);
+    }
 }
 
 void FrameSink::Write(render::Image image) {
@@ -216,6 +231,11 @@ void FrameSink::Write(render::Image image) {
 }
 
 void FrameSink::Commit() {
+  Finish();
+  Rename();
+}
+
+void FrameSink::Finish() {
   if (writer_) {
     writer_->Finish();
     writer_.reset();
@@ -225,9 +245,15 @@ void FrameSink::Commit() {
     ffmpeg_ = nullptr;
     if (status != 0) throw UsageError("--video: ffmpeg failed (exit status " +
                                       std::to_string(status) + ")");
+  }
+}
+
+void FrameSink::Rename() {
+  if (!tmp_video_.empty()) {
     std::error_code ec;
     fs::rename(tmp_video_, settings_.video, ec);
     if (ec) throw UsageError(settings_.video + ": cannot write: " + ec.message());
+    io::ForgetTemporary(tmp_video_);
     tmp_video_.clear();
   }
   if (!tmp_dir_.empty()) {
@@ -235,6 +261,7 @@ void FrameSink::Commit() {
     fs::remove_all(settings_.frames_dir, ec);
     fs::rename(tmp_dir_, settings_.frames_dir, ec);
     if (ec) throw UsageError(settings_.frames_dir + ": cannot write: " + ec.message());
+    io::ForgetTemporary(tmp_dir_);
     tmp_dir_.clear();
   }
 }
@@ -284,5 +311,11 @@ void FrameOutput::Capture(const game::Session& session) {
 }
 
 void FrameOutput::Commit() { sink_->Commit(); }
+void FrameOutput::Finish() {
+  sink_->Finish();
+}
+void FrameOutput::Rename() {
+  sink_->Rename();
+}
 
 }  // namespace sticky::app

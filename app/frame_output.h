@@ -55,8 +55,12 @@ class FrameSink {
   /// Writes one frame of the settings' size (the PNG on a writer thread). Throws UsageError
   /// when ffmpeg stopped, or naming the file when an earlier PNG could not be written.
   void Write(render::Image image);
-  /// Waits for the last PNGs and moves the frames and the video into place (UsageError).
+  /// Finish() then Rename().
   void Commit();
+  /// Waits for the last PNGs and for ffmpeg (UsageError when either failed).
+  void Finish();
+  /// Moves the finished frames and video into place (UsageError).
+  void Rename();
   int Frames() const { return frames_; }
 
  private:
@@ -85,6 +89,9 @@ class FrameOutput {
   /// Waits for the last PNGs and moves the frames and the video into place. Throws
   /// UsageError when that fails (a PNG's failure names the file).
   void Commit();
+  /// The two halves of Commit, for a run that finishes all its outputs before any rename.
+  void Finish();
+  void Rename();
 
   int Frames() const { return sink_->Frames(); }
   double RenderSeconds() const { return render_seconds_; }

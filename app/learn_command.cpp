@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
+#include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/learning/evaluate.h"
 #include "sticky/learning/learner.h"
@@ -52,6 +53,18 @@ void AddLearnCommand(CLI::App& app, LearnOptions& opt) {
 
 int RunLearn(const LearnOptions& opt) {
   using learning::Learner;
+  // the outputs, one transaction: checked before any work, renamed together at the end
+  {
+    io::OutputPlan plan;
+    if (!opt.predictions.empty()) plan.Add(opt.predictions, "--predictions");
+    if (!opt.generated.empty()) plan.Add(opt.generated, "--generated");
+    if (!opt.save_memory.empty()) plan.Add(opt.save_memory, "--save-memory");
+    try {
+      plan.Check();
+    } catch (const io::InputError& e) {
+      throw UsageError(e.what());
+    }
+  }
   // the learner: a saved one, or fresh, with the parameters given
   std::optional<Learner> learner;
   if (!opt.load_memory.empty()) {
@@ -148,8 +161,16 @@ int RunLearn(const LearnOptions& opt) {
     gen_file->Write(text);
   }
   if (mem_file) mem_file->Write(learner->Serialize());
-  for (auto* f : {mem_file.get(), gen_file.get(), pred_file.get()})
-    if (f) f->Commit();
+  // every output finished (a full disk shows here), then all renamed, an interrupt waiting
+  try {
+    for (auto* f : {mem_file.get(), gen_file.get(), pred_file.get()})
+      if (f) f->Finish();
+    const auto lock = io::LockTemporaries();
+    for (auto* f : {mem_file.get(), gen_file.get(), pred_file.get()})
+      if (f) f->Rename();
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
 
   nlohmann::ordered_json j;
   const auto& st = learner->stats();

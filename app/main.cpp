@@ -11,6 +11,7 @@
 #include "play_command.h"
 #include "render_command.h"
 #include "sticky/io/files.h"
+#include "sticky/io/outputs.h"
 #include "trajectory_command.h"
 
 namespace {
@@ -24,6 +25,8 @@ std::string OneLine(const char* what) {
 
 int main(int argc, char** argv) {
   using namespace sticky::app;
+  // before any thread: an interrupt removes the run's temporaries and ends it in one line
+  sticky::io::HandleInterrupts("sticky-hands");
   CLI::App app{"sticky-hands: a humanoid robot that learns to play Tai Chi sticky hands"};
   // no subcommand: the window
   app.require_subcommand(0, 1);

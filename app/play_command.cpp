@@ -17,6 +17,7 @@
 #include "game_setup.h"
 #include "sticky/control/params.h"
 #include "sticky/game/session.h"
+#include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/render/renderer.h"
 #include "sticky/scenarios/scenario.h"
@@ -45,8 +46,9 @@ void AddPlayCommand(CLI::App& app, PlayOptions& opt) {
   cmd->add_option("--scenario", opt.scenario,
                   "a scenario name (" + ScenarioList() + ") or a TOML file")
       ->required();
+  // (0 is refused, not taken for "the scenario's": CliPlay.ZeroSecondsIsRefused)
   cmd->add_option("--seconds", opt.seconds, "simulated seconds (default: the scenario's)")
-      ->check(FiniteRange(0.0, 86400.0));
+      ->check(FiniteRange(0.002, 86400.0));
   cmd->add_option("--out", opt.out, "folder for log.csv and summary.json")->capture_default_str();
   cmd->add_option("--seed", opt.seed, "the partner's tremor seed (default: the scenario's)")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 62));
@@ -86,18 +88,32 @@ int RunPlay(const PlayOptions& opt) {
   const double seconds = opt.seconds > 0 ? opt.seconds : scenario.seconds;
   const std::unique_ptr<game::Session> session = StartSession(*model, cfg, opt.load_memory);
 
-  // the outputs: checked and opened before the run (a bad path fails at once and creates
-  // nothing), renamed into place at the end, so a failed run leaves what was there before
+  // the outputs, one transaction: checked before the run (distinct, writable; a bad path
+  // fails at once and creates nothing), written under temporaries, renamed into place only
+  // once every one is complete, so a failed run leaves what was there before
   namespace fs = std::filesystem;
-  // "" is no folder: say which option is wrong
-  if (opt.out.empty()) throw UsageError("--out: the folder name is empty");
   const std::string log_path = opt.out + "/log.csv", summary_path = opt.out + "/summary.json";
-  for (const std::string& p : {log_path, summary_path})
-    if (fs::is_directory(p)) throw UsageError(p + ": is a folder");
-  if (!opt.save_memory.empty()) CheckOutputFile(opt.save_memory);
-  std::error_code ec;
-  fs::create_directories(opt.out, ec);
-  if (ec) throw UsageError(opt.out + ": cannot create the folder: " + ec.message());
+  {
+    using Kind = io::OutputPlan::Kind;
+    io::OutputPlan plan;
+    plan.Add(opt.out, "--out", Kind::kFolder);
+    plan.Add(log_path, "--out's log.csv");
+    plan.Add(summary_path, "--out's summary.json");
+    if (!opt.save_memory.empty()) plan.Add(opt.save_memory, "--save-memory");
+    if (opt.frames > 0) plan.Add(opt.out + "/frames", "--frames", Kind::kReplaced);
+    if (!opt.video.empty()) plan.Add(opt.video, "--video");
+    try {
+      plan.Check();
+    } catch (const io::InputError& e) {
+      throw UsageError(e.what());
+    }
+  }
+  // the folder is made once the pictures' checks below have passed too
+  const bool out_existed = fs::exists(opt.out);
+  auto remove_made_out = [&] {
+    std::error_code ec;
+    if (!out_existed) fs::remove(opt.out, ec);  // only if empty
+  };
   auto open_output = [](const std::string& path) {
     try {
       return std::make_unique<io::AtomicFile>(path);
@@ -125,8 +141,17 @@ int RunPlay(const PlayOptions& opt) {
     try {
       frames = std::make_unique<FrameOutput>(*model, frame_cfg, scenario.name);
     } catch (const render::RenderError& e) {
+      remove_made_out();
       throw UsageError(std::string("cannot render frames: ") + e.what());
+    } catch (const UsageError&) {
+      remove_made_out();
+      throw;
     }
+  }
+  {
+    std::error_code ec;
+    fs::create_directories(opt.out, ec);
+    if (ec) throw UsageError(opt.out + ": cannot create the folder: " + ec.message());
   }
   const auto log = open_output(log_path);
   const auto summary_file = open_output(summary_path);
@@ -179,10 +204,15 @@ int RunPlay(const PlayOptions& opt) {
   const std::string text = j.dump(2) + "\n";
   if (mem_file) mem_file->Write(session->Controller().GetLearner().Serialize());
   summary_file->Write(text);
+  // every output finished (a full disk shows here), then all renamed, an interrupt waiting
   try {
-    if (frames) frames->Commit();
+    if (frames) frames->Finish();
     for (auto* f : {mem_file.get(), log.get(), summary_file.get()})
-      if (f) f->Commit();
+      if (f) f->Finish();
+    const auto lock = io::LockTemporaries();
+    if (frames) frames->Rename();
+    for (auto* f : {mem_file.get(), log.get(), summary_file.get()})
+      if (f) f->Rename();
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }

@@ -1,3 +1,4 @@
-add_library(sticky_io files.cpp trajectory.cpp)
+add_library(sticky_io files.cpp outputs.cpp trajectory.cpp)
 target_include_directories(sticky_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sticky_io PUBLIC Eigen3::Eigen PRIVATE sticky_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(sticky_io PUBLIC Eigen3::Eigen Threads::Threads PRIVATE sticky_warnings)

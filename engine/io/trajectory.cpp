@@ -1,5 +1,7 @@
 #include "sticky/io/trajectory.h"
 
+#include "sticky/io/outputs.h"
+
 #include "sticky/io/files.h"
 
 #include <cerrno>
@@ -135,17 +137,20 @@ Trajectory Resample(const Trajectory& in, double rate, const std::string& name) 
 }
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
-  tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+  tmp_ = TemporaryName(path_);
+  RegisterTemporary(tmp_);
   f_ = std::fopen(tmp_.c_str(), "wb");
+  if (!f_) ForgetTemporary(tmp_);
   if (!f_)
     throw std::runtime_error(path_ + ": cannot write its temporary " + tmp_ + " (" +
                              std::strerror(errno) + ")");
 }
 
 AtomicFile::~AtomicFile() {
-  if (f_) {
-    std::fclose(f_);
+  if (f_) std::fclose(f_);
+  if (!tmp_.empty()) {
     std::remove(tmp_.c_str());
+    ForgetTemporary(tmp_);
   }
 }
 
@@ -158,22 +163,28 @@ void AtomicFile::Write(std::string_view data) {
 }
 
 void AtomicFile::Commit() {
-  if (!f_) throw std::runtime_error(path_ + ": already committed");
+  Finish();
+  Rename();
+}
+
+void AtomicFile::Finish() {
+  if (!f_) throw std::runtime_error(path_ + ": already finished");
   const bool ok = !failed_ && std::fflush(f_) == 0;
   if (!ok && !failed_) errno_ = errno;
   const bool closed = std::fclose(f_) == 0;
   if (ok && !closed) errno_ = errno;
   f_ = nullptr;
-  if (!ok || !closed) {
-    std::remove(tmp_.c_str());
+  if (!ok || !closed)
     throw std::runtime_error(path_ + ": write failed (" + std::strerror(errno_) + ")");
-  }
+}
+
+void AtomicFile::Rename() {
+  if (f_ || tmp_.empty()) throw std::runtime_error(path_ + ": not finished, or renamed already");
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
-  if (ec) {
-    std::remove(tmp_.c_str());
-    throw std::runtime_error(path_ + ": cannot rename into place: " + ec.message());
-  }
+  if (ec) throw std::runtime_error(path_ + ": cannot rename into place: " + ec.message());
+  ForgetTemporary(tmp_);
+  tmp_.clear();
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {

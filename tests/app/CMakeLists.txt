@@ -34,3 +34,7 @@ target_include_directories(frame_sink_test PRIVATE ${CMAKE_SOURCE_DIR}/app)
 # the settings kept in imgui.ini (an ImGui context with no backend) and the demo's tour
 sticky_add_test(settings_test SOURCES settings_test.cpp LIBS sticky_gui_core LABELS app)
 sticky_add_test(demo_test SOURCES demo_test.cpp LIBS sticky_gui_core sticky_scenarios LABELS app)
+# a run's outputs as one transaction: distinct, renamed together, interrupts and killed runs
+# (label gl: its interrupted runs write frames)
+sticky_add_test(outputs_test SOURCES outputs_test.cpp LABELS gl)
+add_dependencies(outputs_test sticky-hands)

@@ -21,6 +21,7 @@
 
 #include <imgui_internal.h>
 #include "headless_imgui.h"
+#include "sticky/io/outputs.h"
 
 #include "sticky/learning/learner.h"
 #include "sticky/scenarios/scenario.h"
@@ -96,7 +97,7 @@ TEST_F(DataPanels, AFailedSaveKeepsTheOldFileByteIdentical) {
   WriteBytes(path, "the old memory, byte for byte");
   // the temporary beside it cannot be made (a folder stands in its way): the save fails
   // before the rename, the old file stays
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = sticky::io::TemporaryName(path);
   fs::create_directories(tmp);
   const Outcome o = SaveMemory(*session_, path);
   EXPECT_FALSE(o.ok);

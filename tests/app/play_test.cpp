@@ -566,7 +566,7 @@ TEST_F(Play, SaveMemoryIntoAMissingFolderFailsBeforeTheRun) {
 TEST_F(Play, OutUnderARegularFileIsRefused) {
   WriteFile(P("file"), "a file, not a folder\n");
   const RunResult r = Run({"--scenario", "circle", "--seconds", "4", "--out", P("file/sub")});
-  ExpectOneLineError(r, {P("file/sub"), "cannot create"});
+  ExpectOneLineError(r, {P("file/sub"), P("file") + " is a file, not a folder"});
   EXPECT_EQ(ReadFile(P("file")), "a file, not a folder\n");
 }
 

@@ -68,10 +68,12 @@ inline std::vector<std::string> Environment(const std::vector<std::string>& env)
 
 /// Runs sticky-hands with args; stdout and stderr go to files in io_dir. `env` entries
 /// (NAME=VALUE) are added to the environment, replacing a variable of the same name. A run
-/// that takes longer than 60 s is killed and fails the test.
+/// that takes longer than 60 s is killed and fails the test. A `command` given is run instead,
+/// whole (a shell that sets limits, then runs the program).
 inline RunResult RunProgram(const std::filesystem::path& io_dir,
                             const std::vector<std::string>& args,
-                            const std::vector<std::string>& env = {}) {
+                            const std::vector<std::string>& env = {},
+                            const std::vector<std::string>& command = {}) {
   static int counter = 0;
   const int n = ++counter;
   const std::string out_path = (io_dir / ("run" + std::to_string(n) + ".out")).string();
@@ -84,6 +86,7 @@ inline RunResult RunProgram(const std::filesystem::path& io_dir,
   posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<std::string> all = {Program().string()};
   all.insert(all.end(), args.begin(), args.end());
+  if (!command.empty()) all = command;
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -38,8 +38,10 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name);
 /// naming `name`, where the result would exceed kMaxSamples.
 Trajectory Resample(const Trajectory& in, double rate, const std::string& name = "trajectory");
 
-/// A file written under a temporary name and renamed into place by Commit(); destroyed
-/// without Commit() (an error on the way) it removes the temporary and leaves path untouched.
+/// A file written under a temporary name (io::TemporaryName, registered for an interrupt to
+/// remove) and renamed into place by Commit(); destroyed before its rename (an error on the
+/// way) it removes the temporary and leaves path untouched. A run with several outputs
+/// finishes them all, then renames them all (the outputs' transaction).
 class AtomicFile {
  public:
   explicit AtomicFile(std::string path);
@@ -47,8 +49,13 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   void Write(std::string_view data);
-  /// Flushes, closes and renames; throws std::runtime_error on failure.
+  /// Finish() then Rename().
   void Commit();
+  /// Flushes and closes the temporary; throws std::runtime_error (with the reason) if any
+  /// write failed. The path is not touched yet.
+  void Finish();
+  /// Renames the finished temporary into place; throws std::runtime_error on failure.
+  void Rename();
 
  private:
   std::string path_, tmp_;

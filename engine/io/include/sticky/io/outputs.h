@@ -1,0 +1,53 @@
+// The outputs of a run as one transaction: declared and checked before any work, written
+// under temporaries, renamed into place only once every write succeeded, and never left
+// half-made by an interrupt or a killed run.
+#pragma once
+
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace sticky::io {
+
+/// The temporary a run writes `path` under: path + ".tmp-" + its process id.
+std::string TemporaryName(const std::string& path);
+
+/// Temporaries of this process (files or folders), removed if an interrupt ends the run.
+void RegisterTemporary(const std::string& path);
+void ForgetTemporary(const std::string& path);
+/// Held across a group of renames, so that an interrupt comes before the group or after it.
+std::unique_lock<std::recursive_mutex> LockTemporaries();
+
+/// From now on SIGINT, SIGTERM and SIGHUP remove this process's temporaries and end it with
+/// one line on stderr and exit code 130, 143 or 129. Call once, before any other thread.
+void HandleInterrupts(const std::string& program);
+
+/// Removes what runs no longer alive left of `path` (path.tmp-PID and path.tmp.PID, files or
+/// folders, whose PID is no live process); returns how many.
+int RemoveStaleTemporaries(const std::string& path);
+
+/// The outputs of one run, declared before any work. Check() throws InputError for two that
+/// are one file once folders and links are resolved (or a file inside a folder output), one
+/// that is a folder where a file is meant (or a file where a folder is), a name too long, a
+/// folder that does not exist or cannot be written. It creates nothing; it removes the
+/// temporaries that dead runs left of each output, and all those in a kFolder output.
+class OutputPlan {
+ public:
+  enum class Kind {
+    kFile,      // a file written whole
+    kFolder,    // a folder made if missing, holding other outputs (play's --out)
+    kReplaced,  // a folder replaced whole (play's frames): nothing else may be inside it
+  };
+  /// `option` names the output in messages ("--save-memory").
+  void Add(const std::string& path, const std::string& option, Kind kind = Kind::kFile);
+  void Check() const;
+
+ private:
+  struct Entry {
+    std::string path, option;
+    Kind kind = Kind::kFile;
+  };
+  std::vector<Entry> entries_;
+};
+
+}  // namespace sticky::io
