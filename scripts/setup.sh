@@ -13,21 +13,11 @@ packages=(cmake g++ make pkg-config python3
   libglfw3-dev xvfb xdotool
   ffmpeg)
 
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "setup: installing ${missing[*]}" >&2
-  if [ "$(id -u)" -ne 0 ]; then
-    echo "setup: missing packages and not root; install them with apt-get first" >&2
-    exit 1
-  fi
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
-fi
+. scripts/install_packages.sh
+install_packages "${packages[@]}"
 
 build=${1:-build}
 shift || true
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build "$build" -j2
+# STICKY_TARGETS="a b": only those targets (a sanitizer pass builds what it runs)
+cmake --build "$build" -j2 ${STICKY_TARGETS:+--target $STICKY_TARGETS}

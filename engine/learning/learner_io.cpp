@@ -296,6 +296,16 @@ Learner Learner::Deserialize(const std::string& b, const std::string& what) {
   return L;
 }
 
+std::string WithRepairedChecksum(std::string file) {
+  if (file.size() < kHeader + 4) return file;
+  // the payload runs to the last 4 bytes, whatever the size field says
+  const uint64_t size = file.size() - kHeader - 4;
+  std::memcpy(file.data() + 12, &size, 8);
+  const uint32_t crc = Crc32(file, kHeader, kHeader + size);
+  std::memcpy(file.data() + kHeader + size, &crc, 4);
+  return file;
+}
+
 void Learner::Save(const std::string& path) const {
   io::WriteFileAtomic(path, Serialize());
 }

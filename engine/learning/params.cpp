@@ -144,10 +144,18 @@ double RetentionPeriod(const LearnerParams& p, double n) {
 }
 
 LearnerParams LoadParamsFile(const std::string& path, LearnerParams base) {
-  toml::table tbl;
   std::string text;
   try {
     text = io::ReadInputFile(path, io::kMaxTomlBytes, "params file");
+  } catch (const io::InputError& e) {
+    throw ParamError(e.what());
+  }
+  return ParseParams(text, path, std::move(base));
+}
+
+LearnerParams ParseParams(const std::string& text, const std::string& path, LearnerParams base) {
+  toml::table tbl;
+  try {
     io::CheckTomlNesting(text, path);
   } catch (const io::InputError& e) {
     throw ParamError(e.what());

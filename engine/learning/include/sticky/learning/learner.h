@@ -143,4 +143,9 @@ class Learner {
   std::optional<Candidates> next_;  // cached one-step candidates
 };
 
+/// A memory file's bytes with its payload size and CRC set to fit them (a file shorter than
+/// the header is returned as it is): for the fuzzer, so that mutated files reach the decoder
+/// past the checksum (tests/fuzz).
+std::string WithRepairedChecksum(std::string file);
+
 }  // namespace sticky::learning

@@ -99,5 +99,8 @@ double RetentionPeriod(const LearnerParams& p, double n);
 /// Parses a params file (TOML, `name = value`, one table-free key per parameter).
 /// Throws ParamError with "file:line: problem".
 LearnerParams LoadParamsFile(const std::string& path, LearnerParams base = {});
+/// The same from the file's text; `path` names it in messages.
+LearnerParams ParseParams(const std::string& text, const std::string& path,
+                          LearnerParams base = {});
 
 }  // namespace sticky::learning
