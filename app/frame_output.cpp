@@ -3,15 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
+#include <filesystem>
 #include <mutex>
+#include <sstream>
 #include <thread>
 #include <utility>
-#include <csignal>
-#include <cstdlib>
-#include <cstdio>
-#include <filesystem>
-#include <sstream>
 
 #include <pthread.h>
 #include <signal.h>
@@ -180,8 +180,8 @@ FrameSink::FrameSink(const FrameSettings& settings) : settings_(settings) {
     tmp_video_ = TempName(settings_.video);
     io::RegisterTemporary(tmp_video_);
     std::ostringstream cmd;
-    cmd << Quoted(ffmpeg) << " -y -loglevel error -f rawvideo -pix_fmt rgba -s "
-        << settings_.width << "x" << settings_.height << " -framerate " << settings_.hz
+    cmd << Quoted(ffmpeg) << " -y -loglevel error -f rawvideo -pix_fmt rgba -s " << settings_.width
+        << "x" << settings_.height << " -framerate " << settings_.hz
         << " -i - -c:v libx264 -pix_fmt yuv420p -f mp4 " << Quoted(tmp_video_);
     // a dead ffmpeg must fail the write, not kill the program
     std::signal(SIGPIPE, SIG_IGN);
@@ -243,8 +243,8 @@ void FrameSink::Finish() {
   if (ffmpeg_) {
     const int status = pclose(ffmpeg_);
     ffmpeg_ = nullptr;
-    if (status != 0) throw UsageError("--video: ffmpeg failed (exit status " +
-                                      std::to_string(status) + ")");
+    if (status != 0)
+      throw UsageError("--video: ffmpeg failed (exit status " + std::to_string(status) + ")");
   }
 }
 
@@ -303,14 +303,19 @@ void FrameOutput::Capture(const game::Session& session) {
                 frame_.contact ? frame_.force_n : 0.0);
   const float h = std::max(12.0f, settings_.height / 40.0f);
   // at the bottom: the frozen banner takes the top
-  overlay.texts.push_back({{0.6f * h, static_cast<float>(settings_.height) - 1.0f * h}, line,
-                           {0.1f, 0.1f, 0.12f, 1.0f}, h, 0.0f});
+  overlay.texts.push_back({{0.6f * h, static_cast<float>(settings_.height) - 1.0f * h},
+                           line,
+                           {0.1f, 0.1f, 0.12f, 1.0f},
+                           h,
+                           0.0f});
   renderer_->DrawOverlay(overlay, settings_.width, settings_.height);
   sink_->Write(target_->Read());
   render_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void FrameOutput::Commit() { sink_->Commit(); }
+void FrameOutput::Commit() {
+  sink_->Commit();
+}
 void FrameOutput::Finish() {
   sink_->Finish();
 }

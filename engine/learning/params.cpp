@@ -72,7 +72,9 @@ const std::vector<Entry>& Entries() {
   return entries;
 }
 
-const Entry* Find(std::string_view name) { return param_fields::Find(Entries(), name); }
+const Entry* Find(std::string_view name) {
+  return param_fields::Find(Entries(), name);
+}
 
 }  // namespace
 
