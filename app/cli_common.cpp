@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "sticky/control/params.h"
+#include "sticky/io/files.h"
 
 namespace sticky::app {
 
@@ -65,11 +66,18 @@ std::string ControlParamHelp() {
       control::ControlParamTable());
 }
 
-void CheckOutputFile(const std::string& path) {
-  namespace fs = std::filesystem;
-  if (fs::is_directory(path)) throw UsageError(path + ": is a folder");
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent)) throw UsageError(path + ": no such folder");
+void CheckOutputs(const io::OutputPlan& plan) {
+  try {
+    plan.Check();
+  } catch (const io::InputError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+void CheckOutputFile(const std::string& path, const std::string& option) {
+  io::OutputPlan plan;
+  plan.Add(path, option);
+  CheckOutputs(plan);
 }
 
 CLI::Validator FiniteRange(double lo, double hi) {

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "sticky/io/outputs.h"
 #include "sticky/learning/params.h"
 
 namespace sticky::app {
@@ -25,9 +26,10 @@ learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::
 /// --set arguments split into (NAME, VALUE); throws UsageError for one without NAME=.
 std::vector<std::pair<std::string, std::string>> SplitSets(const std::vector<std::string>& sets);
 
-/// A file the command will write: refused (UsageError) when it is a folder or its folder does
-/// not exist, before any work is done.
-void CheckOutputFile(const std::string& path);
+/// The outputs of a command, checked before any work (io::OutputPlan::Check; UsageError).
+void CheckOutputs(const io::OutputPlan& plan);
+/// One output file so checked; `option` names it in the message ("--screenshot").
+void CheckOutputFile(const std::string& path, const std::string& option);
 
 /// A number within [lo, hi]: CLI::Range lets "nan" through (every comparison with NaN is
 /// false), this does not, nor "inf".

@@ -163,7 +163,7 @@ FrameSink::FrameSink(const FrameSettings& settings) : settings_(settings) {
     if (settings_.width % 2 || settings_.height % 2)
       throw UsageError("--video: the size must be even in both directions (H.264), not " +
                        std::to_string(settings_.width) + "x" + std::to_string(settings_.height));
-    CheckOutputFile(settings_.video);
+    CheckOutputFile(settings_.video, "--video");
   }
   if (!settings_.frames_dir.empty()) {
     if (fs::exists(settings_.frames_dir) && !fs::is_directory(settings_.frames_dir))

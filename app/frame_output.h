@@ -10,6 +10,7 @@
 #include <string>
 
 #include "sticky/game/session.h"
+#include "sticky/io/outputs.h"
 #include "sticky/scene/builder.h"
 #include "sticky/scene/camera.h"
 #include "sticky/scene/scene.h"
@@ -71,14 +72,14 @@ class FrameSink {
   int frames_ = 0;
 };
 
-class FrameOutput {
+class FrameOutput : public io::Output {
  public:
   /// Starts EGL and the renderer and prepares the outputs (checked now: a bad path or a
   /// missing ffmpeg fails before the run). Throws UsageError (bad input) or
   /// render::RenderError (no EGL).
   FrameOutput(const sim::RobotModel& model, const FrameSettings& settings,
               const std::string& title);
-  ~FrameOutput();
+  ~FrameOutput() override;
   FrameOutput(const FrameOutput&) = delete;
   FrameOutput& operator=(const FrameOutput&) = delete;
 
@@ -90,8 +91,8 @@ class FrameOutput {
   /// UsageError when that fails (a PNG's failure names the file).
   void Commit();
   /// The two halves of Commit, for a run that finishes all its outputs before any rename.
-  void Finish();
-  void Rename();
+  void Finish() override;
+  void Rename() override;
 
   int Frames() const { return sink_->Frames(); }
   double RenderSeconds() const { return render_seconds_; }

@@ -59,11 +59,7 @@ int RunLearn(const LearnOptions& opt) {
     if (!opt.predictions.empty()) plan.Add(opt.predictions, "--predictions");
     if (!opt.generated.empty()) plan.Add(opt.generated, "--generated");
     if (!opt.save_memory.empty()) plan.Add(opt.save_memory, "--save-memory");
-    try {
-      plan.Check();
-    } catch (const io::InputError& e) {
-      throw UsageError(e.what());
-    }
+    CheckOutputs(plan);
   }
   // the learner: a saved one, or fresh, with the parameters given
   std::optional<Learner> learner;
@@ -161,13 +157,8 @@ int RunLearn(const LearnOptions& opt) {
     gen_file->Write(text);
   }
   if (mem_file) mem_file->Write(learner->Serialize());
-  // every output finished (a full disk shows here), then all renamed, an interrupt waiting
   try {
-    for (auto* f : {mem_file.get(), gen_file.get(), pred_file.get()})
-      if (f) f->Finish();
-    const auto lock = io::LockTemporaries();
-    for (auto* f : {mem_file.get(), gen_file.get(), pred_file.get()})
-      if (f) f->Rename();
+    io::CommitAll({mem_file.get(), gen_file.get(), pred_file.get()});
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }

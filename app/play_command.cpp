@@ -46,7 +46,7 @@ void AddPlayCommand(CLI::App& app, PlayOptions& opt) {
   cmd->add_option("--scenario", opt.scenario,
                   "a scenario name (" + ScenarioList() + ") or a TOML file")
       ->required();
-  // (0 is refused, not taken for "the scenario's": CliPlay.ZeroSecondsIsRefused)
+  // (0 is refused, not taken for "the scenario's": Outputs.ZeroSecondsIsRefusedNotTakenFor...)
   cmd->add_option("--seconds", opt.seconds, "simulated seconds (default: the scenario's)")
       ->check(FiniteRange(0.002, 86400.0));
   cmd->add_option("--out", opt.out, "folder for log.csv and summary.json")->capture_default_str();
@@ -102,11 +102,7 @@ int RunPlay(const PlayOptions& opt) {
     if (!opt.save_memory.empty()) plan.Add(opt.save_memory, "--save-memory");
     if (opt.frames > 0) plan.Add(opt.out + "/frames", "--frames", Kind::kReplaced);
     if (!opt.video.empty()) plan.Add(opt.video, "--video");
-    try {
-      plan.Check();
-    } catch (const io::InputError& e) {
-      throw UsageError(e.what());
-    }
+    CheckOutputs(plan);
   }
   // the folder is made once the pictures' checks below have passed too
   const bool out_existed = fs::exists(opt.out);
@@ -204,15 +200,8 @@ int RunPlay(const PlayOptions& opt) {
   const std::string text = j.dump(2) + "\n";
   if (mem_file) mem_file->Write(session->Controller().GetLearner().Serialize());
   summary_file->Write(text);
-  // every output finished (a full disk shows here), then all renamed, an interrupt waiting
   try {
-    if (frames) frames->Finish();
-    for (auto* f : {mem_file.get(), log.get(), summary_file.get()})
-      if (f) f->Finish();
-    const auto lock = io::LockTemporaries();
-    if (frames) frames->Rename();
-    for (auto* f : {mem_file.get(), log.get(), summary_file.get()})
-      if (f) f->Rename();
+    io::CommitAll({frames.get(), mem_file.get(), log.get(), summary_file.get()});
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }

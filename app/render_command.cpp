@@ -130,7 +130,7 @@ int RunRender(const RenderOptions& opt) {
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
-  CheckOutputFile(opt.out);
+  CheckOutputFile(opt.out, "--out");
 
   const bool both = opt.view == "both";
   int width = both ? 1600 : 800, height = 800;

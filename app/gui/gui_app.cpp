@@ -320,9 +320,12 @@ GuiApp::Prepared GuiApp::Prepare(const GuiOptions& opt) {
   if (!opt.screenshot.empty()) {
     if (opt.smoke_frames <= 0 && opt.seconds <= 0)
       throw UsageError("--screenshot: needs --smoke-frames N or --seconds S");
-    app::CheckOutputFile(opt.screenshot);
   }
-  if (!opt.log.empty()) app::CheckOutputFile(opt.log);
+  // the two files a timed run writes, checked together (one file for both is refused)
+  io::OutputPlan outputs;
+  if (!opt.screenshot.empty()) outputs.Add(opt.screenshot, "--screenshot");
+  if (!opt.log.empty()) outputs.Add(opt.log, "--log");
+  app::CheckOutputs(outputs);
   return p;
 }
 

@@ -118,6 +118,14 @@ std::unique_lock<std::recursive_mutex> LockTemporaries() {
   return std::unique_lock(TempMutex());
 }
 
+void CommitAll(std::initializer_list<Output*> outputs) {
+  for (Output* o : outputs)
+    if (o) o->Finish();
+  const auto lock = LockTemporaries();
+  for (Output* o : outputs)
+    if (o) o->Rename();
+}
+
 void HandleInterrupts(const std::string& program) {
   // the signals go to one thread of ours, which may then take locks and remove folders (a
   // handler could not); every thread started later inherits the blocked mask

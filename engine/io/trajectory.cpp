@@ -1,9 +1,5 @@
 #include "sticky/io/trajectory.h"
 
-#include "sticky/io/outputs.h"
-
-#include "sticky/io/files.h"
-
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -16,6 +12,13 @@
 
 namespace sticky::io {
 namespace {
+
+// a number as %g writes it (1e+05)
+std::string Number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -91,7 +94,7 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& name) 
         fail(lineno, std::string("column ") + names[k] + ": value is not finite");
       if (k > 0 && std::abs(v[k]) > kMaxCsvCoordinate)
         fail(lineno, std::string("column ") + names[k] + ": " + Excerpt(cell) +
-                         " m is beyond the workspace bound of 1e5 m");
+                         " m is beyond the workspace bound of " + Number(kMaxCsvCoordinate) + " m");
     }
     if (!tr.t.empty() && !(v[0] > tr.t.back()))
       fail(lineno, "time " + Excerpt(cells[static_cast<size_t>(col[0])]) + " does not increase");
@@ -140,10 +143,11 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   tmp_ = TemporaryName(path_);
   RegisterTemporary(tmp_);
   f_ = std::fopen(tmp_.c_str(), "wb");
-  if (!f_) ForgetTemporary(tmp_);
-  if (!f_)
-    throw std::runtime_error(path_ + ": cannot write its temporary " + tmp_ + " (" +
-                             std::strerror(errno) + ")");
+  if (!f_) {
+    const std::string why = std::strerror(errno);
+    ForgetTemporary(tmp_);
+    throw std::runtime_error(path_ + ": cannot write its temporary " + tmp_ + " (" + why + ")");
+  }
 }
 
 AtomicFile::~AtomicFile() {

@@ -7,7 +7,6 @@
 #include <toml++/toml.h>
 
 #include "sticky/io/files.h"
-#include "sticky/io/trajectory.h"
 #include "sticky/learning/param_fields.h"
 
 namespace sticky::learning {

@@ -16,7 +16,6 @@
 #include <Eigen/Eigenvalues>
 
 #include "sticky/io/files.h"
-#include "sticky/io/trajectory.h"
 
 namespace sticky::sim {
 namespace {
@@ -72,10 +71,10 @@ bool ReadDouble(const TiXmlElement* e, const char* attr, double* out, const std:
 }
 
 // the bounds of every number a URDF holds, by attribute: a robot a few metres across, of
-// finite masses, inertias and limits (RobotModelTest.NumbersThatMakeNoRobotAreRefused)
+// finite masses, inertias and limits (MalformedUrdf.NumbersThatMakeNoRobotAreRefused)
 struct NumberBound {
-  const char* element;  // nullptr: any
-  const char* attr;
+  const char* element;
+  const char* attr;  // nullptr: every attribute of the element
   double lo, hi;
   const char* unit;
 };

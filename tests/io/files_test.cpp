@@ -12,26 +12,20 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_dir.h"
+
 namespace sticky::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-class Files : public ::testing::Test {
+class Files : public sticky_test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sticky_files_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
-    const std::string p = (dir_ / name).string();
+    const std::string p = P(name);
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }
-  fs::path dir_;
 };
 
 // the message ReadInputFile throws for path, or "" when it reads

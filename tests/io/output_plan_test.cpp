@@ -16,25 +16,16 @@
 #include <gtest/gtest.h>
 
 #include "sticky/io/files.h"
+#include "temp_dir.h"
 
 namespace sticky::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-class OutputPlanTest : public ::testing::Test {
+class OutputPlanTest : public sticky_test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sticky_io_outputs_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string P(const std::string& name) const { return (dir_ / name).string(); }
   void Touch(const std::string& name) const { std::ofstream(P(name)) << "x"; }
-  fs::path dir_;
 };
 
 std::string Refusal(const OutputPlan& plan) {

@@ -3,6 +3,7 @@
 // half-made by an interrupt or a killed run.
 #pragma once
 
+#include <initializer_list>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -17,6 +18,20 @@ void RegisterTemporary(const std::string& path);
 void ForgetTemporary(const std::string& path);
 /// Held across a group of renames, so that an interrupt comes before the group or after it.
 std::unique_lock<std::recursive_mutex> LockTemporaries();
+
+/// One output of a run's transaction: Finish() checks every write went through (throwing
+/// std::runtime_error, the path untouched), Rename() moves it into place.
+class Output {
+ public:
+  virtual ~Output() = default;
+  virtual void Finish() = 0;
+  virtual void Rename() = 0;
+};
+
+/// The transaction's end: every output finished (a full disk shows here, before anything is
+/// replaced), then all renamed under LockTemporaries(), so an interrupt comes before the
+/// renames or after them. Null entries are skipped.
+void CommitAll(std::initializer_list<Output*> outputs);
 
 /// From now on SIGINT, SIGTERM and SIGHUP remove this process's temporaries and end it with
 /// one line on stderr and exit code 130, 143 or 129. Call once, before any other thread.

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "sticky/io/files.h"
+#include "sticky/io/outputs.h"
 
 namespace sticky::io {
 
@@ -42,10 +43,10 @@ Trajectory Resample(const Trajectory& in, double rate, const std::string& name =
 /// remove) and renamed into place by Commit(); destroyed before its rename (an error on the
 /// way) it removes the temporary and leaves path untouched. A run with several outputs
 /// finishes them all, then renames them all (the outputs' transaction).
-class AtomicFile {
+class AtomicFile : public Output {
  public:
   explicit AtomicFile(std::string path);
-  ~AtomicFile();
+  ~AtomicFile() override;
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   void Write(std::string_view data);
@@ -53,9 +54,9 @@ class AtomicFile {
   void Commit();
   /// Flushes and closes the temporary; throws std::runtime_error (with the reason) if any
   /// write failed. The path is not touched yet.
-  void Finish();
+  void Finish() override;
   /// Renames the finished temporary into place; throws std::runtime_error on failure.
-  void Rename();
+  void Rename() override;
 
  private:
   std::string path_, tmp_;
