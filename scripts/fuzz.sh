@@ -23,9 +23,9 @@ if ! cmake --build "$build" -j2 --target "${targets[@]/#/fuzz_}" >"$build/build.
   exit 1
 fi
 
-status=0
-for t in "${targets[@]}"; do
-  work="$build/fuzz-run/$t"
+# one target per core: two at a time, each its full SECONDS
+run_target() {
+  local t=$1 work="$build/fuzz-run/$1"
   rm -rf "$work"
   mkdir -p "$work/corpus" "$work/artifacts"
   cp tests/fuzz/corpus/"$t"/* "$work/corpus/"
@@ -35,11 +35,25 @@ for t in "${targets[@]}"; do
       -rss_limit_mb=2048 -max_len=131072 -print_final_stats=1 \
       -artifact_prefix="$work/artifacts/" >"$work/log.txt" 2>&1; then
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$')
-    echo "fuzz $t: ${runs:-?} executions in $seconds s, no defect"
+    echo "fuzz $t: ${runs:-?} executions in $seconds s, no defect" >"$work/result.txt"
   else
-    status=1
-    echo "fuzz $t: DEFECT; the input is in $work/artifacts/ (add it to tests/fuzz/regressions/$t/):"
-    grep -E "ERROR|fuzz $t:|SUMMARY|Test unit written" "$work/log.txt" | head -8
+    {
+      echo "fuzz $t: DEFECT; the input is in $work/artifacts/ (add it to tests/fuzz/regressions/$t/):"
+      grep -E "ERROR|fuzz $t:|SUMMARY|Test unit written" "$work/log.txt" | head -8
+    } >"$work/result.txt"
   fi
+}
+
+for t in "${targets[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge 2 ]; do wait -n || true; done
+  run_target "$t" &
+done
+wait
+# the verdict from each target's result (a reaped job's exit status is not kept)
+status=0
+for t in "${targets[@]}"; do
+  result="$build/fuzz-run/$t/result.txt"
+  if [ -f "$result" ]; then cat "$result"; else echo "fuzz $t: DEFECT; it ended without a result"; fi
+  grep -q "no defect" "$result" 2>/dev/null || status=1
 done
 exit $status
