@@ -285,6 +285,14 @@ void Learner::Learn(const Prototype& proto) {
   }
 }
 
+double Learner::Retention(double blends) const {
+  // eq 14, at most retention_cap x max_prototypes samples: a full memory keeps what was played
+  // of late, not a loop left minutes ago (Learner.AFullMemoryMovesToTheLoopPlayedNow)
+  const double r = RetentionPeriod(params_, blends);
+  return params_.retention_cap > 0 ? std::min(r, params_.retention_cap * params_.max_prototypes)
+                                   : r;
+}
+
 void Learner::Store(const Prototype& proto) {
   if (!memory_.Inside(proto.p)) {
     ++stats_.outside;
@@ -305,14 +313,14 @@ void Learner::Store(const Prototype& proto) {
     if (merged && memory_.Inside(merged->p)) {
       const uint32_t blends = old.blends + 1;
       // eq 14: reinforcement extends the retention
-      const auto retention = static_cast<uint64_t>(std::llround(RetentionPeriod(params_, blends)));
+      const auto retention = static_cast<uint64_t>(std::llround(Retention(blends)));
       memory_.Update(r.slot, *merged, blends, clock + retention);
       ++stats_.blended;
       return;
     }
   }
   // R(0) = 0: a new prototype is the first to go when memory is full
-  memory_.Insert(proto, clock + static_cast<uint64_t>(std::llround(RetentionPeriod(params_, 0))));
+  memory_.Insert(proto, clock + static_cast<uint64_t>(std::llround(Retention(0))));
   ++stats_.inserted;
 }
 

@@ -34,6 +34,9 @@ const std::vector<Entry>& Entries() {
       {"dm", "real", 0, 1e9, false, "retention asymptote D_M, samples (eq 14)", &P::dm},
       {"dg", "real", 0, 100, false, "retention rate D_G (eq 14)", &P::dg},
       {"dp", "real", 0, 10, false, "retention power D_P (eq 14)", &P::dp},
+      {"retention_cap", "real", 0, 1e6, false,
+       "retention at most this x max_prototypes samples (0: eq 14 alone, the paper)",
+       &P::retention_cap},
       {"voxel", "real", 0.005, 1, false, "voxel side, m", &P::voxel},
       {"grid", "int", 1, 256, false, "voxels per side of the cube", nullptr, &P::grid},
       {"center_x", "real", -10, 10, false, "cube centre x, m (robot frame)", &P::center_x},
@@ -91,6 +94,7 @@ void LearnerParams::ApplyVariant(Variant v) {
   gd = improved ? 0.1 : 0.0;
   gs = improved ? 0.04 : 0.0;
   gn = improved ? 0.02 : 0.0;
+  retention_cap = improved ? 10.0 : 0.0;
 }
 
 void LearnerParams::Set(std::string_view name, std::string_view value) {

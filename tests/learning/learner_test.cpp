@@ -622,5 +622,38 @@ TEST(Learner, AHeldAxisHoldsThePredictionToTheMemoryAlongItOnly) {
   EXPECT_EQ(paper.gn, 0.0);
 }
 
+TEST(Learner, AFullMemoryMovesToTheLoopPlayedNow) {
+  // a bound of 30 (a circle takes 20): 3 minutes of one circle, then 3 minutes of the same
+  // circle 8 cm to the side. With eq 14 alone the first circle's prototypes, blended dozens
+  // of times, stay 28 minutes past their last blend and the new circle churns through what
+  // is left; with the cap (10 x 30 samples past the last blend) the memory moves to the
+  // circle played now
+  auto run = [](double cap) {
+    LearnerParams p;
+    p.max_prototypes = 30;
+    p.retention_cap = cap;
+    Learner L(p);
+    for (const Vec3& x : FlatCircle(1800)) L.Observe(x);
+    const Vec3 moved(0.08, 0.4, 0.6);
+    for (const Vec3& x : FlatCircle(1800, moved)) L.Observe(x);
+    // the prototypes within 2 cm of the new circle's rim
+    int near_new = 0;
+    for (uint32_t s = 0; s < L.memory().SlotCount(); ++s) {
+      if (!L.memory().Alive(s)) continue;
+      const Vec3 q = L.memory().Get(s).proto.p - moved;
+      if (std::abs(std::hypot(q.x(), q.y()) - 0.1) < 0.02 && std::abs(q.z()) < 0.02) ++near_new;
+    }
+    return near_new;
+  };
+  // alone, the circle takes 20 (Learner.AHeldAxis...: 15 or more)
+  const int paper = run(0.0), capped = run(10.0);
+  std::printf("prototypes on the circle played now: eq 14 alone %d, capped %d of 30\n", paper,
+              capped);
+  EXPECT_GE(capped, 19);
+  EXPECT_LE(paper, 14);
+  EXPECT_EQ(Paper().retention_cap, 0.0);
+  EXPECT_EQ(LearnerParams{}.retention_cap, 10.0);
+}
+
 }  // namespace
 }  // namespace sticky::learning

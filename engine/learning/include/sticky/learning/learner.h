@@ -132,6 +132,8 @@ class Learner {
   Vec3 Capped(const Vec3& step) const;
   void Learn(const Prototype& proto);
   void Store(const Prototype& proto);
+  // eq 14 with the improved variant's cap (LearnerParams::retention_cap)
+  double Retention(double blends) const;
   std::optional<Prototype> Smoothed() const;
 
   LearnerParams params_;

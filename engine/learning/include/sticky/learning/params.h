@@ -38,6 +38,9 @@ struct LearnerParams {
   double dm = 20000.0;
   double dg = 0.05;
   double dp = 2.0;
+  /// Retention at most retention_cap x max_prototypes samples past the last blend (0: eq 14
+  /// alone, the paper). Binds only when the bound is small: 10 x 20000 exceeds D_M.
+  double retention_cap = 10.0;
   // voxel array: grid^3 cubes of side voxel, centred at (center_x, center_y, center_z)
   double voxel = 0.04;
   int grid = 50;
