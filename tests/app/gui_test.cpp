@@ -56,6 +56,13 @@ TEST_F(GuiNoDisplay, BadInputIsRefusedBeforeAnyWindow) {
   ExpectOneLineError(
       sticky_test::RunProgram(io_, {"gui", "--screenshot", P("x.png")}, {"DISPLAY="}),
       {"--screenshot", "--smoke-frames"});
+  // a timed run's two files on one path, before any window
+  ExpectOneLineError(
+      sticky_test::RunProgram(
+          io_, {"gui", "--seconds", "1", "--screenshot", P("x.png"), "--log", P("x.png")},
+          {"DISPLAY="}),
+      {"--screenshot and --log name the same file"});
+  EXPECT_FALSE(fs::exists(P("x.png")));
 }
 
 // an Xvfb of our own on a display it picks (-displayfd), stopped at the end
