@@ -92,7 +92,8 @@ CLI::Validator FiniteRange(double lo, double hi) {
         } catch (const std::exception&) {
           return "\"" + text + "\" is not a number";
         }
-        if (used != text.size() || !std::isfinite(v)) return "\"" + text + "\" is not a finite number";
+        if (used != text.size() || !std::isfinite(v))
+          return "\"" + text + "\" is not a finite number";
         if (v < lo || v > hi) {
           std::ostringstream os;
           os << "Value " << text << " not in range " << lo << " to " << hi;

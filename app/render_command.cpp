@@ -177,8 +177,10 @@ int RunRender(const RenderOptions& opt) {
     const Panel side{scene::ViewPreset::kSide, 2, -1.0, "side view, from the robot's left",
                      "z (mm), forward to the left"};
     std::vector<render::Image> panels;
-    if (opt.view != "side") panels.push_back(DrawPanel(renderer, frame, box, front, panel_w, height, n));
-    if (opt.view != "front") panels.push_back(DrawPanel(renderer, frame, box, side, panel_w, height, n));
+    if (opt.view != "side")
+      panels.push_back(DrawPanel(renderer, frame, box, front, panel_w, height, n));
+    if (opt.view != "front")
+      panels.push_back(DrawPanel(renderer, frame, box, side, panel_w, height, n));
     // side by side
     out.width = panel_w * static_cast<int>(panels.size());
     out.height = height;
