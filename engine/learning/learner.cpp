@@ -194,8 +194,10 @@ void Learner::Shift(const Vec3& d) {
 
 void Learner::HoldAxis(const Vec3& axis) {
   const double n = axis.norm();
-  held_axis_ = n > 0 && std::isfinite(n) ? Vec3(axis / n) : Vec3::Zero();
-  next_.reset();
+  const Vec3 held = n > 0 && std::isfinite(n) ? Vec3(axis / n) : Vec3::Zero();
+  if (held == held_axis_) return;  // the controller sets it every step
+  held_axis_ = held;
+  next_.reset();  // the cached prediction was made with the other axis
 }
 
 bool Learner::Observe(const Vec3& z) {

@@ -54,9 +54,11 @@ TEST_P(Soak, HalfAnHourHoldsTheContactInFlatMemory) {
   Session s(model, cfg);
   size_t bytes_half = 0, protos_half = 0;
   double rss_half = 0;
+  bool halfway = false;
   while (s.Time() < kSeconds - 1e-9) {
     s.Step();
-    if (bytes_half == 0 && s.Time() >= kHalf - 1e-9) {
+    if (!halfway && s.Time() >= kHalf - 1e-9) {
+      halfway = true;
       bytes_half = s.Controller().GetLearner().MemoryBytes();
       protos_half = s.Controller().GetLearner().memory().Size();
       rss_half = ResidentBytes();
