@@ -252,9 +252,6 @@ void Controller::Learn(double t) {
   if (status_.mode != Mode::kPlaying) return;
   // the wall time of the learner's step (shown, never used: the game stays deterministic)
   const auto learn0 = std::chrono::steady_clock::now();
-  // what the learner sees along the normal is the robot's own suggestion while the depth is
-  // kept: there the prediction is held to the memory
-  learner_.HoldAxis(Kept() > 0.5 ? Forward() : Eigen::Vector3d::Zero());
   if (!learner_.Observe(mean)) return;
   // how far the last one-step prediction was from the sample it predicted
   if (has_next_) {

@@ -102,15 +102,9 @@ Learner::Candidates Learner::Proposed(const TrajectoryState& s, bool* searched, 
   // eq 6, plus the direction damping of 9.5: toward the stored direction at the current
   // speed, so that a path performed faster or slower keeps its own speed
   const Vec3 toward = vi >= kMinStep ? Vec3(P.v * (s_j / vi)) : nominal;
-  // the held axis: the offset from the prototype across its direction, along the axis
-  Vec3 held = Vec3::Zero();
-  if (params_.gn > 0 && vi >= kMinStep && !held_axis_.isZero()) {
-    const Vec3 e = P.p - s.p0, dir = P.v / vi;
-    held = params_.gn * (e - e.dot(dir) * dir).dot(held_axis_) * held_axis_;
-  }
   c.from_memory = true;
   c.remembered.p =
-      s.p0 + Capped(nominal + params_.gp * (P.p - s.p0) + params_.gd * (toward - nominal) + held);
+      s.p0 + Capped(nominal + params_.gp * (P.p - s.p0) + params_.gd * (toward - nominal));
   c.remembered.matched = true;
   c.remembered.slot = r.slot;
   c.remembered.d = r.d;
@@ -190,14 +184,6 @@ void Learner::Shift(const Vec3& d) {
   for (Prototype& p : smoothing_) p.p += d;
   for (Prototype& p : delay_) p.p += d;
   next_.reset();
-}
-
-void Learner::HoldAxis(const Vec3& axis) {
-  const double n = axis.norm();
-  const Vec3 held = n > 0 && std::isfinite(n) ? Vec3(axis / n) : Vec3::Zero();
-  if (held == held_axis_) return;  // the controller sets it every step
-  held_axis_ = held;
-  next_.reset();  // the cached prediction was made with the other axis
 }
 
 bool Learner::Observe(const Vec3& z) {
@@ -333,10 +319,9 @@ size_t Learner::MemoryBytes() const {
 }
 
 bool Learner::operator==(const Learner& o) const {
-  return params_ == o.params_ && held_axis_ == o.held_axis_ && stats_ == o.stats_ &&
-         raw_ == o.raw_ && x_ == o.x_ && v_ == o.v_ && v_prev_ == o.v_prev_ &&
-         tracked_ == o.tracked_ && memory_err_ == o.memory_err_ && extrap_err_ == o.extrap_err_ &&
-         veto_ == o.veto_ && next_ == o.next_ &&
+  return params_ == o.params_ && stats_ == o.stats_ && raw_ == o.raw_ && x_ == o.x_ && v_ == o.v_ &&
+         v_prev_ == o.v_prev_ && tracked_ == o.tracked_ && memory_err_ == o.memory_err_ &&
+         extrap_err_ == o.extrap_err_ && veto_ == o.veto_ && next_ == o.next_ &&
          std::equal(smoothing_.begin(), smoothing_.end(), o.smoothing_.begin(),
                     o.smoothing_.end()) &&
          std::equal(delay_.begin(), delay_.end(), o.delay_.begin(), o.delay_.end()) &&

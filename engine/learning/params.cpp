@@ -23,8 +23,6 @@ const std::vector<Entry>& Entries() {
       {"gv", "real", 0, 1, false, "speed blending g_v (eq 7)", &P::gv},
       {"gd", "real", 0, 1, false, "direction damping g_d (section 9.5; paper 0)", &P::gd},
       {"gs", "real", 0, 1, false, "speed damping g_s (section 9.5; paper 0)", &P::gs},
-      {"gn", "real", 0, 1, false, "held-axis gravity g_n, while the depth is kept (paper 0)",
-       &P::gn},
       {"mp", "real", 0, 2, true, "prediction match bound M_p, m", &P::mp},
       {"ma", "real", 0, kPi, true, "prediction match bound M_a, rad", &P::ma},
       {"mp_merge", "real", 0, 2, true, "merge bound M*_p, m", &P::mp_merge},
@@ -93,7 +91,6 @@ void LearnerParams::ApplyVariant(Variant v) {
   arbiter = improved;
   gd = improved ? 0.1 : 0.0;
   gs = improved ? 0.04 : 0.0;
-  gn = improved ? 0.02 : 0.0;
   retention_cap = improved ? 10.0 : 0.0;
 }
 

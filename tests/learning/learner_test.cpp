@@ -583,45 +583,6 @@ std::vector<Vec3> FlatCircle(int samples, const Vec3& centre = Vec3(0.0, 0.4, 0.
   return out;
 }
 
-TEST(Learner, AHeldAxisHoldsThePredictionToTheMemoryAlongItOnly) {
-  // taught the circle, the rollout starts 1 cm off its plane (along z) or off its rim (in
-  // the plane); held along z, the rollout comes back along z by about g_n a step and keeps
-  // its offset in the plane as the free one does (to rounding)
-  LearnerParams params;
-  params.arbiter = false;  // memory's prediction, as in the game
-  Learner taught(params);
-  for (const Vec3& x : FlatCircle(600)) taught.Observe(x);
-  ASSERT_GE(taught.memory().Size(), 15u);
-  auto rollout = [&](const Vec3& shift, bool held) {
-    Learner L = taught;
-    L.Shift(shift);
-    if (held) L.HoldAxis(Vec3(0, 0, 2));  // any length: the unit axis is kept
-    return L.Rollout(30);
-  };
-  const Vec3 up(0, 0, 0.01);
-  const auto free_up = rollout(up, false), held_up = rollout(up, true);
-  ASSERT_EQ(held_up.size(), 30u);
-  ASSERT_TRUE(held_up.back().matched);
-  const double z_free = free_up.back().p.z() - 0.6, z_held = held_up.back().p.z() - 0.6;
-  std::printf("1 cm off the plane, 30 steps on: free %.2f mm, held %.2f mm\n", 1e3 * z_free,
-              1e3 * z_held);
-  EXPECT_GT(z_free, 0.004);  // g_p (0.0025 a step) and the tracker alone
-  EXPECT_LT(std::abs(z_held), 0.002);
-  // in the plane (radially out) the held rollout is the free one
-  const Vec3 out = 0.01 * (taught.Start().p0 - Vec3(0.0, 0.4, 0.6)).normalized();
-  const auto free_out = rollout(out, false), held_out = rollout(out, true);
-  for (size_t h = 0; h < free_out.size(); ++h)
-    EXPECT_LT((free_out[h].p - held_out[h].p).norm(), 1e-6) << h;
-  // zero, or a non-finite axis, releases it
-  Learner L = taught;
-  L.HoldAxis(Vec3(0, 0, 1));
-  L.HoldAxis(Vec3(std::nan(""), 0, 0));
-  EXPECT_TRUE(L.HeldAxis().isZero());
-  // the paper's variant holds nothing
-  LearnerParams paper = Paper();
-  EXPECT_EQ(paper.gn, 0.0);
-}
-
 TEST(Learner, AFullMemoryMovesToTheLoopPlayedNow) {
   // a bound of 30 (a circle takes 20): 3 minutes of one circle, then 3 minutes of the same
   // circle 8 cm to the side. With eq 14 alone the first circle's prototypes, blended dozens
@@ -645,7 +606,7 @@ TEST(Learner, AFullMemoryMovesToTheLoopPlayedNow) {
     }
     return near_new;
   };
-  // alone, the circle takes 20 (Learner.AHeldAxis...: 15 or more)
+  // alone, the circle takes 20
   const int paper = run(0.0), capped = run(10.0);
   std::printf("prototypes on the circle played now: eq 14 alone %d, capped %d of 30\n", paper,
               capped);

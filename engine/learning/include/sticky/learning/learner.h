@@ -75,14 +75,6 @@ class Learner {
   /// buffers), as if it had been observed there: a run the controller takes back. Memory and
   /// the velocities are kept; a non-finite d changes nothing.
   void Shift(const Vec3& d);
-  /// While the controller keeps the depth along a unit axis (it leads, and what the learner
-  /// sees along the axis is its own suggestion), predictions from memory are held to the
-  /// memory there: the prediction's offset from the matched prototype, across that
-  /// prototype's direction and along the axis, is pulled in at g_n a sample. Without it the
-  /// loop walks along the axis in long sessions (Soak.HalfAnHourHoldsTheContactInFlatMemory).
-  /// Zero releases it. Not saved: the controller sets it before every Observe.
-  void HoldAxis(const Vec3& axis);
-  const Vec3& HeldAxis() const { return held_axis_; }
 
   /// True while the arbiter prefers extrapolation because memory has predicted worse.
   bool MemoryVetoed() const { return veto_; }
@@ -137,7 +129,6 @@ class Learner {
   std::optional<Prototype> Smoothed() const;
 
   LearnerParams params_;
-  Vec3 held_axis_ = Vec3::Zero();  // unit, or zero: nothing held
   PrototypeMemory memory_;
   std::vector<double> smoothing_weights_;
   LearnerStats stats_;

@@ -26,7 +26,6 @@ struct LearnerParams {
   double gv = 0.0025;  ///< speed blending g_v
   double gd = 0.1;     ///< direction damping g_d (section 9.5; 0 in the paper variant)
   double gs = 0.04;    ///< speed damping g_s toward the stored speed (9.5; 0 in the paper)
-  double gn = 0.02;    ///< held-axis gravity g_n (Learner::HoldAxis; 0 in the paper)
   // metric bounds (eqs 8-11)
   double mp = 0.15;                          ///< prediction match bound M_p (m)
   double ma = 0.78539816339744830962;        ///< prediction match bound M_a (rad)
