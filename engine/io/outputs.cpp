@@ -25,6 +25,11 @@ std::recursive_mutex& TempMutex() {
   return m;
 }
 
+std::function<void()>& Hook() {
+  static std::function<void()> h;
+  return h;
+}
+
 std::vector<std::string>& Temps() {
   static std::vector<std::string> t;
   return t;
@@ -139,6 +144,12 @@ void HandleInterrupts(const std::string& program) {
     int sig = 0;
     while (sigwait(&set, &sig) != 0) {
     }
+    std::function<void()> hook;
+    {
+      const std::lock_guard lock(TempMutex());
+      hook = Hook();
+    }
+    if (hook) hook();
     // holding the lock to the end: no rename of a group starts, none is left half-done
     const std::lock_guard lock(TempMutex());
     for (const std::string& p : Temps()) RemoveAll(p);
@@ -147,6 +158,11 @@ void HandleInterrupts(const std::string& program) {
     std::fflush(stderr);
     std::_Exit(128 + sig);
   }).detach();
+}
+
+void OnInterrupt(std::function<void()> hook) {
+  const std::lock_guard lock(TempMutex());
+  Hook() = std::move(hook);
 }
 
 int RemoveStaleTemporaries(const std::string& path) {

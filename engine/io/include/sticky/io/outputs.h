@@ -3,6 +3,7 @@
 // half-made by an interrupt or a killed run.
 #pragma once
 
+#include <functional>
 #include <initializer_list>
 #include <mutex>
 #include <string>
@@ -36,6 +37,10 @@ void CommitAll(std::initializer_list<Output*> outputs);
 /// From now on SIGINT, SIGTERM and SIGHUP remove this process's temporaries and end it with
 /// one line on stderr and exit code 130, 143 or 129. Call once, before any other thread.
 void HandleInterrupts(const std::string& program);
+
+/// Called on the interrupt's thread, before the temporaries go, once a signal has come (a
+/// sweep ends its runs there); null clears it. Set it before the processes it stops exist.
+void OnInterrupt(std::function<void()> hook);
 
 /// Removes what runs no longer alive left of `path` (path.tmp-PID and path.tmp.PID, files or
 /// folders, whose PID is no live process); returns how many.
