@@ -22,10 +22,13 @@
 namespace {
 
 namespace fs = std::filesystem;
+using sticky_test::Background;
 using sticky_test::Describe;
 using sticky_test::ExpectOneLineError;
 using sticky_test::ReadFile;
 using sticky_test::RunResult;
+using sticky_test::Start;
+using sticky_test::Wait;
 using sticky_test::WriteFile;
 
 class Outputs : public sticky_test::ProgramTest {
@@ -135,34 +138,6 @@ TEST_F(Outputs, AFailedWriteRenamesNoOutput) {
   EXPECT_EQ(Temporaries(), std::vector<std::string>{});
 }
 
-// a run started in the background: its pid and where its stderr goes
-struct Background {
-  pid_t pid = -1;
-  std::string err;
-};
-
-Background Start(const fs::path& io, const std::vector<std::string>& args) {
-  Background b;
-  b.err = (io / "bg.err").string();
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, b.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> all = {sticky_test::Program().string()};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> vars = sticky_test::Environment({});
-  std::vector<char*> envp;
-  for (auto& v : vars) envp.push_back(v.data());
-  envp.push_back(nullptr);
-  EXPECT_EQ(posix_spawn(&b.pid, argv[0], &fa, nullptr, argv.data(), envp.data()), 0);
-  posix_spawn_file_actions_destroy(&fa);
-  return b;
-}
-
 // waits (at most 60 s) until every path exists
 bool AppearWithin60s(const std::vector<std::string>& paths) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -173,12 +148,6 @@ bool AppearWithin60s(const std::vector<std::string>& paths) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return false;
-}
-
-int Wait(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 TEST_F(Outputs, AnInterruptRemovesTheRunsTemporariesAndEndsInOneLine) {

@@ -180,4 +180,40 @@ inline void ExpectOneLineError(const RunResult& r, const std::vector<std::string
                                                 << Describe(r);
 }
 
+// a run started in the background: its pid and where its stderr goes
+struct Background {
+  pid_t pid = -1;
+  std::string err;
+};
+
+inline Background Start(const std::filesystem::path& io, const std::vector<std::string>& args) {
+  Background b;
+  static int counter = 0;
+  b.err = (io / ("bg" + std::to_string(++counter) + ".err")).string();
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, b.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> all = {Program().string()};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> vars = Environment({});
+  std::vector<char*> envp;
+  for (auto& v : vars) envp.push_back(v.data());
+  envp.push_back(nullptr);
+  EXPECT_EQ(posix_spawn(&b.pid, argv[0], &fa, nullptr, argv.data(), envp.data()), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return b;
+}
+
+/// The exit code of a run started with Start (128 + the signal that ended it).
+inline int Wait(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
 }  // namespace sticky_test
