@@ -14,10 +14,16 @@ target_include_directories(sticky_gui_core PRIVATE $<TARGET_PROPERTY:glfw,INTERF
 target_link_libraries(sticky_gui_core PUBLIC sticky_game sticky_scene sticky_io PkgConfig::IMGUI
   PRIVATE sticky_warnings)
 
-add_executable(sticky-hands main.cpp cli_common.cpp game_setup.cpp learn_command.cpp demo_command.cpp
+# the sweep's plan, runs and reports (no game, no GL: the command and its charts add those)
+add_library(sticky_sweep sweep/plan.cpp sweep/runner.cpp sweep/report.cpp sweep/slurm.cpp)
+target_include_directories(sticky_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sticky_sweep PUBLIC nlohmann_json::nlohmann_json PRIVATE sticky_io
+  sticky_warnings)
+
+add_executable(sticky-hands main.cpp sweep_command.cpp sweep_charts.cpp cli_common.cpp game_setup.cpp learn_command.cpp demo_command.cpp
   trajectory_command.cpp play_command.cpp frame_output.cpp render_command.cpp
   gui/gui_app.cpp gui/gui_command.cpp gui/frame_recorder.cpp)
-target_link_libraries(sticky-hands PRIVATE sticky_learning sticky_io sticky_scenarios sticky_game
+target_link_libraries(sticky-hands PRIVATE sticky_sweep sticky_learning sticky_io sticky_scenarios sticky_game
   sticky_scene sticky_render sticky_gui_core glfw CLI11::CLI11 nlohmann_json::nlohmann_json
   sticky_warnings)
 # where the shipped scenarios and robots are (STICKY_ASSETS in the environment overrides it)

@@ -12,6 +12,7 @@
 #include "render_command.h"
 #include "sticky/io/files.h"
 #include "sticky/io/outputs.h"
+#include "sweep_command.h"
 #include "trajectory_command.h"
 
 namespace {
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
   AddRenderCommand(app, render);
   auto* params = app.add_subcommand(
       "params", "List the learner's and the controller's parameters, ranges and defaults");
+  SweepOptions sweep;
+  AddSweepCommand(app, sweep);
   TrajectoryOptions traj;
   AddTrajectoryCommand(app, traj);
   sticky::gui::GuiOptions gui_opt;
@@ -61,6 +64,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("trajectory")) return RunTrajectory(traj);
     if (app.got_subcommand("play")) return RunPlay(play);
     if (app.got_subcommand("render")) return RunRender(render);
+    if (app.got_subcommand("sweep")) return RunSweep(sweep);
     if (params->parsed()) {
       std::cout << ParamHelp() << "\n" << ControlParamHelp();
       return 0;

@@ -38,3 +38,14 @@ sticky_add_test(demo_test SOURCES demo_test.cpp LIBS sticky_gui_core sticky_scen
 # (label gl: its interrupted runs write frames)
 sticky_add_test(outputs_test SOURCES outputs_test.cpp LABELS gl)
 add_dependencies(outputs_test sticky-hands)
+# the sweep's plan, results, summary, charts' data and batch scripts (nothing run)
+sticky_add_test(sweep_plan_test SOURCES sweep_plan_test.cpp LIBS sticky_sweep LABELS app)
+# the sweep end to end: its rows against play's and learn's, resuming, shards, crashes,
+# interrupts, bad input and the charts (label gl: the charts need a context)
+sticky_add_test(sweep_test SOURCES sweep_test.cpp
+  LIBS sticky_render nlohmann_json::nlohmann_json LABELS gl)
+add_dependencies(sweep_test sticky-hands)
+# the sweep as a Slurm job array on a one-node cluster the test starts (label slurm; it
+# skips, saying why, where the daemons cannot start)
+sticky_add_test(sweep_slurm_test SOURCES sweep_slurm_test.cpp LABELS slurm)
+add_dependencies(sweep_slurm_test sticky-hands)
