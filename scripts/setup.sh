@@ -11,7 +11,8 @@ packages=(cmake g++ make pkg-config python3
   liborocos-kdl-dev libpng-dev
   libepoxy-dev libegl-dev libegl1-mesa-dev libgl-dev libgl1-mesa-dri libstb-dev libimgui-dev
   libglfw3-dev xvfb xdotool
-  ffmpeg)
+  ffmpeg
+  slurm-wlm munge)
 
 . scripts/install_packages.sh
 install_packages "${packages[@]}"

@@ -4,8 +4,8 @@ sticky_add_test(session_test SOURCES session_test.cpp LIBS sticky_game LABELS ga
 sticky_add_test(user_partner_test SOURCES user_partner_test.cpp LIBS sticky_game LABELS game)
 sticky_add_test(controller_data_test SOURCES controller_data_test.cpp LIBS sticky_game LABELS game)
 # the partner zoo: loops x presses x stances x delays x handovers, the robot carrying them on;
-# label sweep: the ASan pass of .ci/run leaves it out (session_test runs the same code)
-sticky_add_test(partner_zoo_test SOURCES partner_zoo_test.cpp LIBS sticky_game LABELS sweep)
+# label zoo: the ASan pass of .ci/run leaves it out (session_test runs the same code)
+sticky_add_test(partner_zoo_test SOURCES partner_zoo_test.cpp LIBS sticky_game LABELS zoo)
 # half-hour sessions with small memory bounds: label soak, left out of scripts/test.sh and run
 # by .ci/run on the Release build
 sticky_add_test(soak_test SOURCES soak_test.cpp LIBS sticky_game LABELS soak)
