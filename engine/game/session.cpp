@@ -47,7 +47,7 @@ Session::Session(const sim::RobotModel& model, const SessionConfig& config)
     throw learning::ParamError("tremor = " + std::to_string(config_.tremor) +
                                " m is out of range [0, 0.05)");
   if (config_.log_every < 1) throw learning::ParamError("log_every must be at least 1");
-  world_ = std::make_unique<sim::World>(model_);
+  world_ = std::make_unique<sim::World>(model_, config_.world);
   script_ = std::make_unique<scenarios::PartnerScript>(
       config_.scenario, config_.partner.radius, config_.partner.stiffness, config_.partner_csv);
 

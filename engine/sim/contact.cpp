@@ -1,5 +1,7 @@
 #include "sticky/sim/contact.h"
 
+#include <stdexcept>
+
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
@@ -56,9 +58,10 @@ ContactReading MeasureContact(World& world, const btCollisionObject& a,
 }
 
 const btCollisionObject& LinkCollider(const World& world, int link) {
-  const btMultiBody& body = world.Body();
-  const btMultiBodyLinkCollider* col =
-      link == 0 ? body.getBaseCollider() : body.getLink(World::BulletLink(link)).m_collider;
+  const btCollisionObject* col = world.Collider(link);
+  if (!col)
+    throw std::invalid_argument("link " + world.Model().GetLink(link).name +
+                                " has no collider (it is welded and has no shape)");
   return *col;
 }
 

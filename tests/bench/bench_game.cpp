@@ -521,6 +521,10 @@ int main(int argc, char** argv) {
   Row game_off{"(a') game, no friction anchors", {}}, replay_off{"(b') replay of (a')", {}};
   Row hold_on{"hold, anchors", {}}, hold_off{"hold, no anchors", {}};
   Row hold_free{"hold, anchors, no joint limits", {}};
+  Row game_branches{"(c)  game, branch bodies", {}};
+  game::SessionConfig branches = su.on;
+  branches.world.branch_bodies = true;
+  EndState game_end_branches;
   Recording rec_on, rec_off;
   Breakdown br;
   EndState game_end_on, game_end_off, copy_end, end;
@@ -544,6 +548,7 @@ int main(int argc, char** argv) {
     }
     replay_off.runs.push_back(RunReplay(su, su.off, rec_off, &end));
     replay_ok = replay_ok && end == game_end_off;
+    game_branches.runs.push_back(RunGame(su, branches, &game_end_branches));
     hold_on.runs.push_back(RunHold(su, q_rest, true, true, &drift_on));
     hold_off.runs.push_back(RunHold(su, q_rest, false, true, &drift_off));
     hold_free.runs.push_back(RunHold(su, q_rest, true, false, &drift_free));
@@ -553,8 +558,8 @@ int main(int argc, char** argv) {
   }
 
   PrintHeader();
-  for (const Row* r :
-       {&game_on, &replay_on, &game_off, &replay_off, &hold_on, &hold_off, &hold_free})
+  for (const Row* r : {&game_on, &replay_on, &game_off, &replay_off, &game_branches, &hold_on,
+                       &hold_off, &hold_free})
     PrintRow(*r, su);
   const double a = Median(game_on.Walls()), b = Median(replay_on.Walls());
   const double a_min = Min(game_on.Walls()), b_min = Min(replay_on.Walls());
@@ -586,6 +591,8 @@ int main(int argc, char** argv) {
   std::printf("overhead (a')/(b') - 1: %5.1f%% of medians\n", 100.0 * (a2 / b2 - 1.0));
   std::printf("friction anchors cost:  game %.2fx, replay %.2fx, hold %.2fx (medians)\n", a / a2,
               b / b2, Median(hold_on.Walls()) / Median(hold_off.Walls()));
+  std::printf("branch bodies:          game %.2fx the time (medians)\n",
+              Median(game_branches.Walls()) / a);
   std::printf("joint limits cost:      hold %.2fx\n",
               Median(hold_on.Walls()) / Median(hold_free.Walls()));
   std::printf("construction:           game %.0f ms, replay %.0f ms (first rep)\n",

@@ -58,19 +58,24 @@ class WorldTest : public ::testing::Test {
 
 TEST_F(WorldTest, SetUpAsThePlatformNotesSay) {
   World world(model_);
-  const btMultiBody& body = world.Body();
-  EXPECT_EQ(body.getNumLinks(), model_.NumLinks() - 1);
-  EXPECT_EQ(body.getNumDofs(), model_.NumDofs());
-  EXPECT_TRUE(body.hasFixedBase());
-  EXPECT_EQ(body.getLinearDamping(), 0.0);
-  EXPECT_EQ(body.getAngularDamping(), 0.0);
-  EXPECT_FALSE(body.hasSelfCollision());
-  EXPECT_FALSE(body.getCanSleep());
   EXPECT_EQ(world.Params().dt, 1.0 / 500.0);
-  // every link has a collider; only the palm's collides with anything
+  for (int t = 0; t < model_.NumLinks(); ++t) {
+    const btMultiBody* body = world.TreeOf(t);
+    if (!body) continue;
+    EXPECT_TRUE(body->hasFixedBase());
+    EXPECT_EQ(body->getLinearDamping(), 0.0);
+    EXPECT_EQ(body->getAngularDamping(), 0.0);
+    EXPECT_FALSE(body->hasSelfCollision());
+    EXPECT_FALSE(body->getCanSleep());
+  }
+  // every moving link has a collider; only the palm's collides with anything
   for (int i = 0; i < model_.NumLinks(); ++i) {
-    const btMultiBodyLinkCollider* col =
-        i == 0 ? body.getBaseCollider() : body.getLink(World::BulletLink(i)).m_collider;
+    const btCollisionObject* col = world.Collider(i);
+    if (!world.TreeOf(i)) {
+      // a welded link without shapes needs none
+      EXPECT_EQ(col, nullptr) << model_.GetLink(i).name;
+      continue;
+    }
     ASSERT_NE(col, nullptr) << model_.GetLink(i).name;
     const int mask = col->getBroadphaseHandle()->m_collisionFilterMask;
     if (model_.GetLink(i).name == "l_palm") {
@@ -81,74 +86,154 @@ TEST_F(WorldTest, SetUpAsThePlatformNotesSay) {
   }
   // moving links are heavy enough to rotate for a PD loop at 500 Hz
   for (int k = 0; k < model_.NumDofs(); ++k) {
-    const btVector3 I = body.getLinkInertia(World::BulletLink(model_.DofLinkIndex(k)));
+    int b = -1;
+    const btMultiBody* body = world.TreeOf(model_.DofLinkIndex(k), &b);
+    ASSERT_NE(body, nullptr);
+    const btVector3 I = body->getLinkInertia(b);
     EXPECT_GE(I.x(), 1e-3);
     EXPECT_GE(I.y(), 1e-3);
     EXPECT_GE(I.z(), 1e-3);
-    EXPECT_EQ(body.getLinkMass(World::BulletLink(model_.DofLinkIndex(k))), model_.DofLink(k).mass);
+    EXPECT_EQ(body->getLinkMass(b), model_.DofLink(k).mass);
   }
 }
 
-TEST_F(WorldTest, FramesMatchKinematicsBulletAndKdl) {
-  World world(model_);
-  const btMultiBody& body = world.Body();
-  auto urdf = urdf::parseURDFFile(kHumanoid);
-  std::vector<testing::KdlChain> chains;
-  for (const Link& l : model_.Links()) chains.push_back(testing::BuildKdlChain(*urdf, l.name));
+// with branch_bodies the links welded to the base are no multibody's; the arm and the head
+// are one each, so a contact row on the palm spans the arm's 8 links rather than all 18
+TEST_F(WorldTest, EachMovingBranchIsAMultibodyOfItsOwn) {
+  WorldParams branches;
+  branches.branch_bodies = true;
+  World world(model_, branches);
+  ASSERT_EQ(world.NumTrees(), 2);
+  for (const char* welded : {"torso", "r_upper_arm", "r_forearm", "r_hand"})
+    EXPECT_EQ(world.TreeOf(model_.LinkIndex(welded)), nullptr) << welded;
+  EXPECT_EQ(world.TreeOf(0), nullptr);
+  int palm = -1, neck = -1;
+  const btMultiBody* arm = world.TreeOf(model_.LinkIndex("l_palm_center"), &palm);
+  const btMultiBody* head = world.TreeOf(model_.LinkIndex("neck"), &neck);
+  ASSERT_NE(arm, nullptr);
+  ASSERT_NE(head, nullptr);
+  EXPECT_NE(arm, head);
+  EXPECT_EQ(arm->getNumLinks(), 8);  // 7 joints and the palm's centre
+  EXPECT_EQ(arm->getNumDofs(), 7);
+  EXPECT_EQ(palm, 7);
+  EXPECT_EQ(head->getNumLinks(), 6);  // the neck's 2 joints and the eyes' 4
+  EXPECT_EQ(head->getNumDofs(), 6);
+  EXPECT_EQ(neck, 0);
+  for (const char* l : {"head", "l_eye", "r_eye_gimbal"})
+    EXPECT_EQ(world.TreeOf(model_.LinkIndex(l)), head) << l;
+  for (const char* l : {"l_shoulder_flex_link", "l_forearm", "l_palm"})
+    EXPECT_EQ(world.TreeOf(model_.LinkIndex(l)), arm) << l;
+  // the welded links sit where the kinematics puts them, whatever the joints do
+  const LinkFrames X = world.Frames();
+  const LinkFrames K = kin_.Forward(Eigen::VectorXd::Zero(model_.NumDofs()));
+  EXPECT_LT((X[static_cast<size_t>(model_.LinkIndex("r_hand"))].matrix() -
+             K[static_cast<size_t>(model_.LinkIndex("r_hand"))].matrix())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
+}
 
-  std::mt19937_64 rng(4);
-  double worst_kin = 0.0, worst_bullet = 0.0, worst_kdl = 0.0, worst_collider = 0.0;
-  for (int trial = 0; trial < 100; ++trial) {
-    const Eigen::VectorXd q = RandomConfig(model_, rng);
-    world.SetJointState(q, Eigen::VectorXd::Zero(model_.NumDofs()));
-    EXPECT_EQ((world.JointPositions() - q).cwiseAbs().maxCoeff(), 0.0);
-    const LinkFrames X_WL = world.Frames();
-    const LinkFrames X_kin = kin_.Forward(q);
-    for (int i = 0; i < model_.NumLinks(); ++i) {
-      const Eigen::Isometry3d& X = X_WL[static_cast<size_t>(i)];
-      worst_kin = std::max(
-          worst_kin, (X.matrix() - X_kin[static_cast<size_t>(i)].matrix()).cwiseAbs().maxCoeff());
-
-      // Bullet's own calls on its COM frame
-      const int b = World::BulletLink(i);
-      const Eigen::Isometry3d X_WC = X * world.X_LC(i);
-      Eigen::Matrix4d bt = Eigen::Matrix4d::Identity();
-      bt.block<3, 1>(0, 3) = Eig(body.localPosToWorld(b, btVector3(0, 0, 0)));
-      for (int c = 0; c < 3; ++c) {
-        btVector3 e(0, 0, 0);
-        e[c] = 1.0;
-        bt.block<3, 1>(0, c) = Eig(body.localDirToWorld(b, e));
-      }
-      worst_bullet = std::max(worst_bullet, (X_WC.matrix() - bt).cwiseAbs().maxCoeff());
-
-      // the collider is where the link is
-      const btMultiBodyLinkCollider* col =
-          i == 0 ? body.getBaseCollider() : body.getLink(b).m_collider;
-      const btTransform& T = col->getWorldTransform();
-      Eigen::Matrix4d ct = Eigen::Matrix4d::Identity();
-      ct.block<3, 1>(0, 3) = Eig(T.getOrigin());
-      for (int c = 0; c < 3; ++c) ct.block<3, 1>(0, c) = Eig(T.getBasis().getColumn(c));
-      worst_collider = std::max(worst_collider, (X_WC.matrix() - ct).cwiseAbs().maxCoeff());
-
-      // KDL from the same URDF
-      const auto& ch = chains[static_cast<size_t>(i)];
-      KDL::JntArray qk(static_cast<unsigned>(ch.joints.size()));
-      for (size_t j = 0; j < ch.joints.size(); ++j)
-        qk(static_cast<unsigned>(j)) = q(model_.DofIndex(ch.joints[j]));
-      KDL::Frame F;
-      KDL::ChainFkSolverPos_recursive(ch.chain).JntToCart(qk, F);
-      worst_kdl =
-          std::max(worst_kdl, (X.matrix() - testing::ToEigen(F).matrix()).cwiseAbs().maxCoeff());
-    }
+// the branches move as the whole body does: the same torques from the same state give the
+// same joint motion to rounding, and the same frames
+TEST_F(WorldTest, TheBranchesMoveAsTheWholeBodyDoes) {
+  WorldParams branches;
+  branches.branch_bodies = true;
+  World whole(model_), split(model_, branches);
+  std::mt19937_64 rng(7);
+  const Eigen::VectorXd q0 = RandomConfig(model_, rng);
+  const Eigen::VectorXd v0 = Eigen::VectorXd::Constant(model_.NumDofs(), 0.3);
+  whole.SetJointState(q0, v0);
+  split.SetJointState(q0, v0);
+  LinkFrames X;
+  double worst_q = 0, worst_frame = 0;
+  for (int s = 0; s < 500; ++s) {
+    whole.Frames(&X);
+    // gravity compensation and a PD toward q0 with a swing in time: every joint moves
+    Eigen::VectorXd tau = kin_.GravityCompensation(X, whole.Params().gravity) -
+                          2.0 * (whole.JointPositions() - q0) - 0.1 * whole.JointVelocities();
+    tau.array() += 0.05 * std::sin(0.02 * s);
+    whole.SetJointTorques(tau);
+    split.SetJointTorques(tau);
+    whole.Step();
+    split.Step();
+    worst_q =
+        std::max(worst_q, (whole.JointPositions() - split.JointPositions()).cwiseAbs().maxCoeff());
   }
-  EXPECT_LT(worst_kin, 1e-12);
-  EXPECT_LT(worst_bullet, 1e-12);
-  EXPECT_LT(worst_collider, 1e-12);
-  EXPECT_LT(worst_kdl, 1e-9);
-  std::printf(
-      "Bullet frames vs kinematics %.2e, vs localPosToWorld/localDirToWorld %.2e, "
-      "vs KDL %.2e, colliders %.2e\n",
-      worst_kin, worst_bullet, worst_kdl, worst_collider);
+  const LinkFrames A = whole.Frames(), B = split.Frames();
+  for (size_t i = 0; i < A.size(); ++i)
+    worst_frame = std::max(worst_frame, (A[i].matrix() - B[i].matrix()).cwiseAbs().maxCoeff());
+  std::printf("1 s apart: joints %.2e rad, frames %.2e\n", worst_q, worst_frame);
+  EXPECT_GT((whole.JointPositions() - q0).cwiseAbs().maxCoeff(), 0.01);  // it moved
+  EXPECT_LT(worst_q, 1e-9);
+  EXPECT_LT(worst_frame, 1e-9);
+}
+
+TEST_F(WorldTest, FramesMatchKinematicsBulletAndKdl) {
+  for (const bool branches : {false, true}) {
+    SCOPED_TRACE(branches ? "branch bodies" : "one body");
+    WorldParams wp;
+    wp.branch_bodies = branches;
+    World world(model_, wp);
+    auto urdf = urdf::parseURDFFile(kHumanoid);
+    std::vector<testing::KdlChain> chains;
+    for (const Link& l : model_.Links()) chains.push_back(testing::BuildKdlChain(*urdf, l.name));
+
+    std::mt19937_64 rng(4);
+    double worst_kin = 0.0, worst_bullet = 0.0, worst_kdl = 0.0, worst_collider = 0.0;
+    for (int trial = 0; trial < 100; ++trial) {
+      const Eigen::VectorXd q = RandomConfig(model_, rng);
+      world.SetJointState(q, Eigen::VectorXd::Zero(model_.NumDofs()));
+      EXPECT_EQ((world.JointPositions() - q).cwiseAbs().maxCoeff(), 0.0);
+      const LinkFrames X_WL = world.Frames();
+      const LinkFrames X_kin = kin_.Forward(q);
+      for (int i = 0; i < model_.NumLinks(); ++i) {
+        const Eigen::Isometry3d& X = X_WL[static_cast<size_t>(i)];
+        worst_kin = std::max(
+            worst_kin, (X.matrix() - X_kin[static_cast<size_t>(i)].matrix()).cwiseAbs().maxCoeff());
+
+        // Bullet's own calls on its COM frame (a moving link's)
+        const Eigen::Isometry3d X_WC = X * world.X_LC(i);
+        int b = -1;
+        if (const btMultiBody* body = world.TreeOf(i, &b)) {
+          Eigen::Matrix4d bt = Eigen::Matrix4d::Identity();
+          bt.block<3, 1>(0, 3) = Eig(body->localPosToWorld(b, btVector3(0, 0, 0)));
+          for (int c = 0; c < 3; ++c) {
+            btVector3 e(0, 0, 0);
+            e[c] = 1.0;
+            bt.block<3, 1>(0, c) = Eig(body->localDirToWorld(b, e));
+          }
+          worst_bullet = std::max(worst_bullet, (X_WC.matrix() - bt).cwiseAbs().maxCoeff());
+        }
+
+        // the collider is where the link is
+        if (const btCollisionObject* col = world.Collider(i)) {
+          const btTransform& T = col->getWorldTransform();
+          Eigen::Matrix4d ct = Eigen::Matrix4d::Identity();
+          ct.block<3, 1>(0, 3) = Eig(T.getOrigin());
+          for (int c = 0; c < 3; ++c) ct.block<3, 1>(0, c) = Eig(T.getBasis().getColumn(c));
+          worst_collider = std::max(worst_collider, (X_WC.matrix() - ct).cwiseAbs().maxCoeff());
+        }
+
+        // KDL from the same URDF
+        const auto& ch = chains[static_cast<size_t>(i)];
+        KDL::JntArray qk(static_cast<unsigned>(ch.joints.size()));
+        for (size_t j = 0; j < ch.joints.size(); ++j)
+          qk(static_cast<unsigned>(j)) = q(model_.DofIndex(ch.joints[j]));
+        KDL::Frame F;
+        KDL::ChainFkSolverPos_recursive(ch.chain).JntToCart(qk, F);
+        worst_kdl =
+            std::max(worst_kdl, (X.matrix() - testing::ToEigen(F).matrix()).cwiseAbs().maxCoeff());
+      }
+    }
+    EXPECT_LT(worst_kin, 1e-12);
+    EXPECT_LT(worst_bullet, 1e-12);
+    EXPECT_LT(worst_collider, 1e-12);
+    EXPECT_LT(worst_kdl, 1e-9);
+    std::printf(
+        "Bullet frames vs kinematics %.2e, vs localPosToWorld/localDirToWorld %.2e, "
+        "vs KDL %.2e, colliders %.2e\n",
+        worst_kin, worst_bullet, worst_kdl, worst_collider);
+  }
 }
 
 // runs 2 s at 500 Hz from rest at q0 with gravity compensation from Bullet's frames (or
@@ -298,8 +383,7 @@ TEST_F(WorldTest, ThePalmTouchesABodyAndNothingElseDoes) {
     ball->setLinearVelocity(btVector3(0, 0, -0.1));
     balls.push_back(std::move(ball));
   }
-  const btCollisionObject* palm =
-      world.Body().getLink(World::BulletLink(model_.LinkIndex("l_palm"))).m_collider;
+  const btCollisionObject* palm = world.Collider(model_.LinkIndex("l_palm"));
   bool palm_touched = false;
   int other_contacts = 0;
   for (int s = 0; s < 50; ++s) {

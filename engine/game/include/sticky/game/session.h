@@ -31,6 +31,7 @@ struct SessionConfig {
   control::ControlParams control;
   learning::LearnerParams learner = GameLearnerParams();
   sim::PartnerParams partner;
+  sim::WorldParams world;   ///< the physics (the game's: one multibody, 500 Hz)
   std::string partner_csv;  ///< stands in for a scenario's empty csv field
   uint64_t seed = 1;
   /// The partner's tremor (m, per axis, standard deviation): a first-order low-passed

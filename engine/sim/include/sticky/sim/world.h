@@ -1,5 +1,7 @@
-// The physics world: the robot as a fixed-base btMultiBody (Bullet, double precision) in a
-// btMultiBodyDynamicsWorld, stepped at a fixed rate, one internal step per call.
+// The physics world: the robot in a btMultiBodyDynamicsWorld (Bullet, double precision),
+// stepped at a fixed rate, one internal step per call: one fixed-base btMultiBody of every
+// link, or (WorldParams::branch_bodies) one per moving branch off the links welded to the
+// base.
 //
 // W, the world frame, is the robot frame (x left, y up, z forward, origin at the sacrum);
 // the base link sits at the identity and gravity points along -y.
@@ -12,6 +14,7 @@
 #include "sticky/sim/kinematics.h"
 #include "sticky/sim/robot_model.h"
 
+class btCollisionObject;
 class btMultiBody;
 class btMultiBodyDynamicsWorld;
 
@@ -24,6 +27,11 @@ struct WorldParams {
   double min_inertia = kMinLinkInertia;
   bool joint_limits = true;           ///< a btMultiBodyJointLimitConstraint per revolute joint
   double placeholder_radius = 0.005;  ///< m, the non-colliding sphere on links without one
+  /// The links welded to the base left out of the dynamics and each moving branch (the arm,
+  /// the head) a multibody of its own: the same physics, a contact row spanning the arm's
+  /// links alone (tests/bench/RESULTS.md section 6 has what it buys; off in the game, whose
+  /// long sessions it resamples: docs/game.md). Off: one multibody of every link.
+  bool branch_bodies = false;
 };
 
 /// Owns the Bullet world and the robot in it. Holds a reference: the model must outlive it.
@@ -59,13 +67,17 @@ class World {
 
   /// Pose in link L of Bullet's frame for it: the centre of mass with principal axes.
   const Eigen::Isometry3d& X_LC(int link) const;
-  /// Bullet's index for model link i: i - 1 (the root is the base, -1).
-  static int BulletLink(int link) { return link - 1; }
 
   /// For adding bodies (the partner's hand) and reading contacts.
   btMultiBodyDynamicsWorld& BulletWorld();
-  btMultiBody& Body();
-  const btMultiBody& Body() const;
+  /// The multibodies: one, or one per moving branch off the welded links.
+  int NumTrees() const;
+  /// The multibody a model link moves in, and its index there (*index); null for the root
+  /// and, with branch_bodies, a link welded to it.
+  const btMultiBody* TreeOf(int link, int* index = nullptr) const;
+  /// The link's collision object: every moving link has one (a placeholder that touches
+  /// nothing where the URDF gives no shape); a welded link only if it has shapes.
+  const btCollisionObject* Collider(int link) const;
 
  private:
   struct Impl;
