@@ -78,7 +78,7 @@ struct World::Impl {
   // per model link: its tree (-1: welded to the base) and its index there, its collider
   std::vector<int> tree_of, index_of;
   std::vector<const btCollisionObject*> collider_of;
-  std::vector<Eigen::Isometry3d> X_LC, X_CL;  // per model link, and the inverses
+  std::vector<Eigen::Isometry3d> X_LC, X_CL;   // per model link, and the inverses
   std::vector<Eigen::Isometry3d> X_WC_static;  // the COM frames of the welded links
   // per degree of freedom: its tree and its index there
   std::vector<btMultiBody*> dof_tree;
