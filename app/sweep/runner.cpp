@@ -8,7 +8,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -218,6 +217,17 @@ ShardOutcome RunShard(const Spec& spec, const std::vector<Run>& runs, const Shar
     ++out.mine;
     todo.push_back(&r);
   }
+  // the temporaries in runs/, listed once (a listing per run would cost the square of the
+  // runs): each is removed once its run's lock is ours, when it can only be a dead run's
+  std::map<std::string, std::vector<fs::path>> temps;
+  {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(opt.dir + "/runs", ec)) {
+      const std::string name = e.path().filename().string();
+      const size_t at = name.find(".tmp-");
+      if (at != std::string::npos) temps[name.substr(0, at)].push_back(e.path());
+    }
+  }
   io::OnInterrupt(StopChildren);
   std::map<pid_t, Child> running;
   size_t next = 0;
@@ -246,11 +256,9 @@ ShardOutcome RunShard(const Spec& spec, const std::vector<Run>& runs, const Shar
         continue;
       }
       const std::string folder = RunFolder(opt.dir, r);
-      // holding the run's lock: any temporary of it is a dead run's
-      io::RemoveStaleTemporaries(folder);
       std::error_code ec;
-      for (const auto& e : fs::directory_iterator(opt.dir + "/runs", ec))
-        if (e.path().filename().string().rfind(r.id + ".tmp-", 0) == 0) fs::remove_all(e, ec);
+      if (const auto it = temps.find(r.id); it != temps.end())
+        for (const fs::path& t : it->second) fs::remove_all(t, ec);
       const RunRecord rec = ReadRun(opt.dir, r);
       if (rec.recorded && (rec.ok || !opt.retry_failed)) {
         ++out.recorded;
