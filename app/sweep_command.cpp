@@ -130,7 +130,7 @@ void KeepPlan(const std::string& dir, const nlohmann::ordered_json& plan) {
   if (fs::exists(path, ec)) {
     nlohmann::json old;
     try {
-      old = nlohmann::json::parse(io::ReadInputFile(path, io::kMaxTomlBytes * 64, "plan.json"));
+      old = nlohmann::json::parse(io::ReadInputFile(path, sweep::kMaxPlanBytes, "plan.json"));
     } catch (const std::exception&) {
       throw UsageError("--out " + dir +
                        ": its plan.json is not a sweep's plan; use another folder");
@@ -147,7 +147,7 @@ sweep::Spec LoadPlan(const std::string& dir) {
   const std::string path = dir + "/plan.json";
   try {
     const auto j =
-        nlohmann::json::parse(io::ReadInputFile(path, io::kMaxTomlBytes * 64, "plan.json"));
+        nlohmann::json::parse(io::ReadInputFile(path, sweep::kMaxPlanBytes, "plan.json"));
     return sweep::SpecFromPlan(j);
   } catch (const io::InputError& e) {
     throw UsageError("--collect " + dir + ": " + e.what());
@@ -178,7 +178,7 @@ bool Collect(const sweep::Spec& spec, const std::vector<sweep::Run>& runs, const
   const std::string rank = rank_by.empty() ? DefaultRank(spec, table) : rank_by;
   // the rank's name checked before anything is written
   try {
-    sweep::SummaryMarkdown(spec, table, rank, {});
+    sweep::CheckMetric(rank, sweep::Metrics(spec, table));
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -260,6 +260,14 @@ int RunSweep(const SweepOptions& opt) {
   const sweep::Spec spec = SpecOf(opt);
   const std::vector<sweep::Run> runs = sweep::Expand(spec);
   CheckSettings(spec, runs);
+  // a misspelt --rank-by said now, not once every run has played
+  if (!opt.rank_by.empty()) {
+    try {
+      sweep::CheckMetric(opt.rank_by, sweep::SpecMetrics(spec));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
   const std::string dir = Absolute(opt.out);
   {
     io::OutputPlan plan;

@@ -241,6 +241,18 @@ std::vector<std::string> MetricColumns(Mode mode, const std::vector<int>& horizo
   return c;
 }
 
+std::vector<std::string> SpecMetrics(const Spec& spec) {
+  return MetricColumns(spec.mode, {1, 5, 10}, spec.generate > 0);
+}
+
+void CheckMetric(const std::string& metric, const std::vector<std::string>& metrics) {
+  if (std::find(metrics.begin(), metrics.end(), metric) != metrics.end()) return;
+  std::string names;
+  for (const auto& m : metrics) names += (names.empty() ? "" : ", ") + m;
+  throw std::invalid_argument("--rank-by " + metric + ": not a metric of this sweep (" + names +
+                              ")");
+}
+
 int Better(const std::string& m) {
   if (m == "contact_fraction" || m == "matched_fraction" || m == "finite" || m == "realtime_factor")
     return 1;

@@ -74,6 +74,16 @@ std::vector<std::string> SweepArgs(const Spec& spec, const std::string& dir);
 /// one per horizon, named error_m_H).
 std::vector<std::string> MetricColumns(Mode mode, const std::vector<int>& horizons, bool generated);
 
+/// The metric columns a sweep of the spec will have (learn scores 1, 5 and 10 samples ahead,
+/// its default horizon's).
+std::vector<std::string> SpecMetrics(const Spec& spec);
+
+/// Throws std::invalid_argument naming the metrics when `metric` is not one of them.
+void CheckMetric(const std::string& metric, const std::vector<std::string>& metrics);
+
+/// The largest plan.json read back (100,000 runs of a few grids fit many times over).
+inline constexpr size_t kMaxPlanBytes = size_t{64} << 20;
+
 /// +1 when more of the metric is better, -1 when less is, 0 when neither (seeds, counts).
 int Better(const std::string& metric);
 

@@ -182,14 +182,8 @@ std::vector<std::string> Metrics(const Spec& spec, const Table& table) {
 std::string SummaryMarkdown(const Spec& spec, const Table& table, const std::string& rank_by,
                             const std::vector<std::string>& charts) {
   const std::vector<std::string> metrics = Metrics(spec, table);
+  CheckMetric(rank_by, metrics);
   const size_t rank_col = Column(table, rank_by);
-  if (rank_col == std::string::npos ||
-      std::find(metrics.begin(), metrics.end(), rank_by) == metrics.end()) {
-    std::string names;
-    for (const auto& m : metrics) names += (names.empty() ? "" : ", ") + m;
-    throw std::invalid_argument("--rank-by " + rank_by + ": not a metric of this sweep (" + names +
-                                ")");
-  }
   std::vector<Point> points = Points(spec, table);
   const int better = Better(rank_by);
   std::vector<Stats> rank(points.size());

@@ -86,6 +86,16 @@ std::vector<pid_t> ProcessesWith(const std::string& part) {
   return out;
 }
 
+// waits (at most 15 s) until `count` processes hold `part` in their command line
+std::vector<pid_t> AwaitProcesses(const std::string& part, size_t count) {
+  std::vector<pid_t> found;
+  for (int i = 0; i < 3000 && found.size() < count; ++i) {
+    found = ProcessesWith(part);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return found;
+}
+
 std::vector<std::string> Temporaries(const std::string& runs) {
   std::vector<std::string> t;
   std::error_code ec;
@@ -172,11 +182,7 @@ TEST_F(Sweep, ACrashedRunIsRecordedAndTheSweepGoesOn) {
       "sweep", "--scenario", "paper-session", "--seconds", "100", "--seeds",
       "1-2",   "--out",      P("s"),          "--jobs",    "1"};
   const auto b = Start(io_, args);
-  std::vector<pid_t> child;
-  for (int i = 0; i < 3000 && child.empty(); ++i) {
-    child = ProcessesWith(P("s/runs/0000.tmp-"));
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  const std::vector<pid_t> child = AwaitProcesses(P("s/runs/0000.tmp-"), 1);
   ASSERT_EQ(child.size(), 1u) << "run 0000 never started";
   ::kill(child[0], SIGKILL);
   ASSERT_EQ(Wait(b.pid), 0) << ReadFile(b.err);
@@ -236,12 +242,7 @@ TEST_F(Sweep, AnInterruptStopsTheRunsAndLeavesNoTemporaries) {
       "sweep", "--scenario", "paper-session", "--seconds", "100", "--seeds",
       "1-3",   "--out",      P("s"),          "--jobs",    "2"};
   const auto b = Start(io_, args);
-  std::vector<pid_t> children;
-  for (int i = 0; i < 3000 && children.size() < 2; ++i) {
-    children = ProcessesWith(P("s/runs/"));
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_EQ(children.size(), 2u) << "the two runs never started";
+  ASSERT_EQ(AwaitProcesses(P("s/runs/"), 2).size(), 2u) << "the two runs never started";
   ::kill(b.pid, SIGINT);
   EXPECT_EQ(Wait(b.pid), 130);
   EXPECT_NE(ReadFile(b.err).find("stopped by SIGINT"), std::string::npos) << ReadFile(b.err);
@@ -295,6 +296,8 @@ TEST_F(Sweep, BadInputIsOneLineAndMakesNoFolder) {
       {{"sweep", "--scenario", "nosuch", "--out", out}, "unknown scenario 'nosuch'"},
       {{"sweep", "--scenario", "circle"}, "--out"},
       {{"sweep", "--scenario", "circle", "--out", out, "--wait"}, "go with --slurm"},
+      {{"sweep", "--scenario", "circle", "--out", out, "--rank-by", "force"},
+       "--rank-by force: not a metric"},
       {{"sweep", "--learn", "--input", P("none.csv"), "--out", out}, "none.csv"},
       {{"sweep", "--learn", "--input", P("none.csv"), "--out", out, "--seeds", "1"},
        "learn has no seed"},
