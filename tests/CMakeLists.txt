@@ -11,7 +11,14 @@ if(STICKY_BUILD_TESTS)
     if(T_SERIAL)
       set(serial RUN_SERIAL TRUE)
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" ${serial})
+    # under ASan, LeakSanitizer skips dynamic TLS: GCC 12's runtime misreads glibc 2.36's DTLS
+    # and its tracer crashes at exit now and then (google/sanitizers#1322; CI stop 23, gui_test)
+    set(sanitizer_env "")
+    if(STICKY_SANITIZE)
+      set(sanitizer_env ENVIRONMENT "ASAN_OPTIONS=intercept_tls_get_addr=0")
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" ${serial}
+                         ${sanitizer_env})
   endfunction()
 
   add_library(sticky_test_support INTERFACE)
