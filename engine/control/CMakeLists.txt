@@ -5,6 +5,7 @@ add_library(sticky_control
   knots.cpp
   gaze.cpp
   controller.cpp)
-target_include_directories(sticky_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(sticky_control PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sticky_control PUBLIC sticky_learning sticky_sim Eigen3::Eigen
-  PRIVATE sticky_warnings)
+  PRIVATE $<BUILD_INTERFACE:sticky_warnings>)

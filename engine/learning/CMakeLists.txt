@@ -5,5 +5,6 @@ add_library(sticky_learning
   learner.cpp
   learner_io.cpp
   evaluate.cpp)
-target_include_directories(sticky_learning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sticky_learning PUBLIC Eigen3::Eigen PRIVATE sticky_io PkgConfig::TOMLPP sticky_warnings)
+target_include_directories(sticky_learning PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(sticky_learning PUBLIC Eigen3::Eigen PRIVATE sticky_io PkgConfig::TOMLPP $<BUILD_INTERFACE:sticky_warnings>)
