@@ -66,7 +66,9 @@ Program::Program(const std::string& name, const char* vertex, const char* fragme
   }
 }
 
-Program::~Program() { glDeleteProgram(id_); }
+Program::~Program() {
+  glDeleteProgram(id_);
+}
 
 std::string TakeGlErrors() {
   std::string out;

@@ -49,8 +49,7 @@ void Sphere(std::vector<float>* out, int slices) {
   };
   for (int i = 0; i < stacks; ++i) {
     for (int j = 0; j < slices; ++j) {
-      const Eigen::Vector3f a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1),
-                            d = at(i, j + 1);
+      const Eigen::Vector3f a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
       // the poles' quads are triangles: skip the one that would have no area
       if (i != stacks - 1) {
         Put(out, 0.5f * a, a);

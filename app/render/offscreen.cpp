@@ -23,17 +23,28 @@ namespace {
 
 std::string EglErrorName(EGLint e) {
   switch (e) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    default: break;
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    default:
+      break;
   }
   char text[32];
   std::snprintf(text, sizeof(text), "EGL error 0x%04x", static_cast<unsigned>(e));
@@ -56,8 +67,8 @@ bool EncodePng(std::FILE* file, const Image& image, int level, int filter) {
   }
   png_init_io(png, file);
   png_set_compression_level(png, std::clamp(level, 0, 9));
-  static constexpr int kFilters[] = {PNG_FILTER_NONE, PNG_FILTER_SUB, PNG_FILTER_UP,
-                                     PNG_FILTER_AVG, PNG_FILTER_PAETH};
+  static constexpr int kFilters[] = {PNG_FILTER_NONE, PNG_FILTER_SUB, PNG_FILTER_UP, PNG_FILTER_AVG,
+                                     PNG_FILTER_PAETH};
   png_set_filter(png, 0, filter >= 0 && filter <= 4 ? kFilters[filter] : PNG_ALL_FILTERS);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
@@ -77,16 +88,16 @@ bool EncodePng(std::FILE* file, const Image& image, int level, int filter) {
 void WritePng(const std::string& path, const Image& image, const PngEncoding& encoding) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgba.size() != 4 * static_cast<size_t>(image.width) * image.height) {
-    throw RenderError("WritePng " + path + ": the image is " + std::to_string(image.width) +
-                      " x " + std::to_string(image.height) + " with " +
-                      std::to_string(image.rgba.size()) + " bytes, not RGBA8 of that size");
+    throw RenderError("WritePng " + path + ": the image is " + std::to_string(image.width) + " x " +
+                      std::to_string(image.height) + " with " + std::to_string(image.rgba.size()) +
+                      " bytes, not RGBA8 of that size");
   }
   // a temporary beside the target, renamed over it only once it is complete
   std::string tmp = path + ".tmp-XXXXXX";
   const int fd = mkstemp(tmp.data());
   if (fd < 0) {
-    throw RenderError("WritePng " + path + ": cannot create " + tmp + ": " +
-                      std::strerror(errno) + " (does the folder exist and can it be written?)");
+    throw RenderError("WritePng " + path + ": cannot create " + tmp + ": " + std::strerror(errno) +
+                      " (does the folder exist and can it be written?)");
   }
   std::FILE* file = fdopen(fd, "wb");
   if (file == nullptr) {
@@ -174,8 +185,15 @@ std::unique_ptr<EglContext> EglContext::Create() {
   }
   // a config able to render desktop GL; with none (or no configs at all on this platform),
   // EGL_KHR_no_config_context lets the context go without one
-  const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_RED_SIZE, 8,
-                                   EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_NONE};
+  const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE,
+                                   EGL_OPENGL_BIT,
+                                   EGL_RED_SIZE,
+                                   8,
+                                   EGL_GREEN_SIZE,
+                                   8,
+                                   EGL_BLUE_SIZE,
+                                   8,
+                                   EGL_NONE};
   EGLConfig config = nullptr;
   EGLint count = 0;
   if (eglChooseConfig(e.display, config_attribs, &config, 1, &count) != EGL_TRUE || count < 1) {
@@ -185,9 +203,13 @@ std::unique_ptr<EglContext> EglContext::Create() {
     }
     config = EGL_NO_CONFIG_KHR;
   }
-  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
+  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                    3,
+                                    EGL_CONTEXT_MINOR_VERSION,
+                                    3,
                                     EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                    EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+                                    EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                    EGL_NONE};
   e.context = eglCreateContext(e.display, config, EGL_NO_CONTEXT, context_attribs);
   if (e.context == EGL_NO_CONTEXT) {
     EglFail("no OpenGL 3.3 core context", "the driver needs GL 3.3 (Mesa's llvmpipe gives 4.5)");
@@ -206,8 +228,7 @@ EglContext::~EglContext() {
 }
 
 void EglContext::MakeCurrent() {
-  if (eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context) !=
-      EGL_TRUE) {
+  if (eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context) != EGL_TRUE) {
     EglFail("eglMakeCurrent with no surface failed",
             "the driver needs EGL_KHR_surfaceless_context (Mesa has it)");
   }
@@ -232,8 +253,8 @@ OffscreenTarget::OffscreenTarget(int width, int height, int samples)
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   if (width <= 0 || height <= 0 || width > max_size || height > max_size) {
-    throw RenderError("OffscreenTarget: " + std::to_string(width) + " x " +
-                      std::to_string(height) + " pixels is not a size this driver can draw (1 to " +
+    throw RenderError("OffscreenTarget: " + std::to_string(width) + " x " + std::to_string(height) +
+                      " pixels is not a size this driver can draw (1 to " +
                       std::to_string(max_size) + " on a side)");
   }
   samples_ = std::clamp(samples, 0, static_cast<int>(max_samples));
@@ -293,8 +314,7 @@ void OffscreenTarget::Bind() {
 Image OffscreenTarget::Read() {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_);
-  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
-                    GL_NEAREST);
+  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   Image image;
   image.width = width_;

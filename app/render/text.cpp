@@ -15,8 +15,8 @@ ImWchar CharOf(char c) {
 
 }  // namespace
 
-void AppendRect(const Eigen::Vector2f& min, const Eigen::Vector2f& max,
-                const scene::Colour& colour, std::vector<OverlayVertex>* out) {
+void AppendRect(const Eigen::Vector2f& min, const Eigen::Vector2f& max, const scene::Colour& colour,
+                std::vector<OverlayVertex>* out) {
   const float r = colour.x(), g = colour.y(), b = colour.z(), a = colour.w();
   const OverlayVertex v00{min.x(), min.y(), -1, -1, r, g, b, a};
   const OverlayVertex v10{max.x(), min.y(), -1, -1, r, g, b, a};
@@ -49,7 +49,9 @@ Font::Font() : atlas_(std::make_unique<ImFontAtlas>()) {
   atlas_->ClearTexData();
 }
 
-Font::~Font() { glDeleteTextures(1, &texture_); }
+Font::~Font() {
+  glDeleteTextures(1, &texture_);
+}
 
 float Font::Width(const std::string& text, float height_px) const {
   const float scale = height_px / font_->FontSize;

@@ -21,8 +21,8 @@ struct OverlayVertex {
 };
 
 /// Appends two triangles of one colour covering [min, max] (pixels).
-void AppendRect(const Eigen::Vector2f& min, const Eigen::Vector2f& max,
-                const scene::Colour& colour, std::vector<OverlayVertex>* out);
+void AppendRect(const Eigen::Vector2f& min, const Eigen::Vector2f& max, const scene::Colour& colour,
+                std::vector<OverlayVertex>* out);
 
 class Font {
  public:

@@ -121,11 +121,16 @@ bool PrototypeMemory::Inside(const Vec3& p) const {
 SearchResult PrototypeMemory::Search(const Vec3& p, const Vec3& u, Bounds bounds,
                                      int budget) const {
   switch ((bounds == Bounds::kPredict ? predict_metric_ : merge_metric_).doublings()) {
-    case 0: return SearchImpl<0>(p, u, bounds, budget);
-    case 1: return SearchImpl<1>(p, u, bounds, budget);
-    case 2: return SearchImpl<2>(p, u, bounds, budget);
-    case 3: return SearchImpl<3>(p, u, bounds, budget);
-    default: return SearchImpl<-1>(p, u, bounds, budget);
+    case 0:
+      return SearchImpl<0>(p, u, bounds, budget);
+    case 1:
+      return SearchImpl<1>(p, u, bounds, budget);
+    case 2:
+      return SearchImpl<2>(p, u, bounds, budget);
+    case 3:
+      return SearchImpl<3>(p, u, bounds, budget);
+    default:
+      return SearchImpl<-1>(p, u, bounds, budget);
   }
 }
 
@@ -170,7 +175,8 @@ SearchResult PrototypeMemory::SearchImpl(const Vec3& p, const Vec3& u, Bounds bo
   // projection never exceed those from the query, so the voxel bounds stay valid
   int c[3];
   VoxelCoords(p, c);
-  const int64_t base = c[0] + static_cast<int64_t>(grid_) * (c[1] + static_cast<int64_t>(grid_) * c[2]);
+  const int64_t base =
+      c[0] + static_cast<int64_t>(grid_) * (c[1] + static_cast<int64_t>(grid_) * c[2]);
   const float qp[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
                        static_cast<float>(p.z())};
   const float qu[3] = {static_cast<float>(u.x()), static_cast<float>(u.y()),
@@ -201,8 +207,8 @@ SearchResult PrototypeMemory::SearchImpl(const Vec3& p, const Vec3& u, Bounds bo
 #endif
   const Chunk* const chunks = chunks_.data();
   const uint32_t* const next = next_.data();
-  const size_t limit = budget > 0 ? std::min(steps.size(), static_cast<size_t>(budget))
-                                  : steps.size();
+  const size_t limit =
+      budget > 0 ? std::min(steps.size(), static_cast<size_t>(budget)) : steps.size();
   for (size_t k = 0; k < steps.size(); ++k) {
     const Step& s = steps[k];
     // every prototype in this voxel or a later one scores at least d_k / M_p
@@ -791,7 +797,8 @@ bool PrototypeMemory::Import(const std::vector<RawSlot>& slots, const std::vecto
     ++alive;
     for (float x : r.f)
       if (!std::isfinite(x)) return fail("a stored prototype holds a non-finite value");
-    if (!Inside(Vec3(r.f[0], r.f[1], r.f[2]))) return fail("a stored prototype lies outside the cube");
+    if (!Inside(Vec3(r.f[0], r.f[1], r.f[2])))
+      return fail("a stored prototype lies outside the cube");
     if (!(r.f[9] > 0.0f)) return fail("a stored prototype has a non-positive speed ratio");
   }
   if (alive > max_) return fail("more prototypes than max_prototypes");

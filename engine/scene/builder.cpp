@@ -87,8 +87,8 @@ bool Along(Primitive shape, const Eigen::Vector3d& a, const Eigen::Vector3d& b, 
   return true;
 }
 
-void AddAlong(Primitive shape, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-              double radius, const Colour& colour, SceneFrame* f) {
+void AddAlong(Primitive shape, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+              const Colour& colour, SceneFrame* f) {
   Solid s;
   if (Along(shape, a, b, radius, colour, &s)) f->solids.push_back(s);
 }
@@ -243,26 +243,23 @@ void SceneBuilder::AddPartner(const game::Session& s, const Eigen::Vector3d& han
   Solid torso;
   torso.shape = Primitive::kBox;
   torso.X_WS = Eigen::Isometry3d::Identity();
-  torso.X_WS.translation() = Eigen::Vector3d(stance.face.x(), stance.shoulder.y(),
-                                             stance.shoulder.z()) +
-                             Eigen::Vector3d(0.0, -0.5 * torso_height + 0.03, 0.0) +
-                             (0.5 * torso_depth - 0.04) * forward;
+  torso.X_WS.translation() =
+      Eigen::Vector3d(stance.face.x(), stance.shoulder.y(), stance.shoulder.z()) +
+      Eigen::Vector3d(0.0, -0.5 * torso_height + 0.03, 0.0) + (0.5 * torso_depth - 0.04) * forward;
   torso.scale = Eigen::Vector3d(2.0 * half_width, torso_height, torso_depth);
   torso.colour = palette_.partner_body;
   f->solids.push_back(torso);
-  f->solids.push_back(
-      Sphere(stance.face + marks_.head_radius * 0.85 * forward, marks_.head_radius,
-             palette_.partner));
+  f->solids.push_back(Sphere(stance.face + marks_.head_radius * 0.85 * forward, marks_.head_radius,
+                             palette_.partner));
 
   const Eigen::Vector3d outward =
       Eigen::Vector3d(stance.shoulder.x() >= stance.face.x() ? 1.0 : -1.0, 0.0, 0.0);
-  const ArmPose arm = PartnerArm(stance.shoulder, hand_W, outward, marks_.upper_arm,
-                                 marks_.forearm);
-  AddAlong(Primitive::kCylinder, arm.shoulder, arm.elbow, marks_.upper_arm_radius,
-           palette_.partner, f);
-  // out of reach the forearm still ends at the hand: the drawing stretches, the pose is true
-  AddAlong(Primitive::kCylinder, arm.elbow, arm.hand, marks_.forearm_radius, palette_.partner,
+  const ArmPose arm =
+      PartnerArm(stance.shoulder, hand_W, outward, marks_.upper_arm, marks_.forearm);
+  AddAlong(Primitive::kCylinder, arm.shoulder, arm.elbow, marks_.upper_arm_radius, palette_.partner,
            f);
+  // out of reach the forearm still ends at the hand: the drawing stretches, the pose is true
+  AddAlong(Primitive::kCylinder, arm.elbow, arm.hand, marks_.forearm_radius, palette_.partner, f);
 }
 
 void SceneBuilder::AddContact(const sim::ContactReading& c, double force_scale,
@@ -275,8 +272,8 @@ void SceneBuilder::AddContact(const sim::ContactReading& c, double force_scale,
   const double head = std::min(marks_.arrow_head_length, len / 3.0);
   const Eigen::Vector3d neck = c.point_W + (len - head) * n;
   AddAlong(Primitive::kCylinder, c.point_W, neck, marks_.arrow_radius, palette_.contact, f);
-  AddAlong(Primitive::kCone, neck, c.point_W + len * n, 2.5 * marks_.arrow_radius,
-           palette_.contact, f);
+  AddAlong(Primitive::kCone, neck, c.point_W + len * n, 2.5 * marks_.arrow_radius, palette_.contact,
+           f);
 }
 
 void SceneBuilder::AddKnots(const control::Controller& c, SceneFrame* f) {

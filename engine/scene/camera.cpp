@@ -131,13 +131,11 @@ void Camera::Zoom(double factor) {
     distance = std::clamp(distance * factor, kMinDistance, kMaxDistance);
 }
 
-bool Camera::Project(const Eigen::Vector3d& p_W, int width, int height,
-                     Eigen::Vector3d* px) const {
+bool Camera::Project(const Eigen::Vector3d& p_W, int width, int height, Eigen::Vector3d* px) const {
   if (width <= 0 || height <= 0) return false;
   const Eigen::Vector4d e = View().cast<double>() * p_W.homogeneous();
   if (!orthographic && e.z() >= 0.0) return false;
-  const Eigen::Vector4d c =
-      Projection(static_cast<double>(width) / height).cast<double>() * e;
+  const Eigen::Vector4d c = Projection(static_cast<double>(width) / height).cast<double>() * e;
   const Eigen::Vector3d ndc = c.head<3>() / c.w();
   px->x() = 0.5 * (ndc.x() + 1.0) * width;
   px->y() = 0.5 * (1.0 - ndc.y()) * height;
@@ -149,9 +147,9 @@ bool Camera::Ray(double x_px, double y_px, int width, int height, Eigen::Vector3
                  Eigen::Vector3d* dir) const {
   if (width <= 0 || height <= 0 || !std::isfinite(x_px) || !std::isfinite(y_px)) return false;
   // the pixel's points on the near and far planes, back through the projection and the view
-  const Eigen::Matrix4d inv = (Projection(static_cast<double>(width) / height).cast<double>() *
-                               View().cast<double>())
-                                  .inverse();
+  const Eigen::Matrix4d inv =
+      (Projection(static_cast<double>(width) / height).cast<double>() * View().cast<double>())
+          .inverse();
   const double nx = 2.0 * x_px / width - 1.0, ny = 1.0 - 2.0 * y_px / height;
   const Eigen::Vector4d a = inv * Eigen::Vector4d(nx, ny, -1.0, 1.0);
   const Eigen::Vector4d b = inv * Eigen::Vector4d(nx, ny, 1.0, 1.0);

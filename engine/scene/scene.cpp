@@ -29,15 +29,16 @@ uint32_t PackRgba(const Colour& c) {
 }
 
 Colour BlendColour(uint32_t blends, uint32_t max_blends) {
-  const float u =
-      max_blends == 0 ? 1.0f
-                      : static_cast<float>(std::min(blends, max_blends)) / static_cast<float>(max_blends);
+  const float u = max_blends == 0 ? 1.0f
+                                  : static_cast<float>(std::min(blends, max_blends)) /
+                                        static_cast<float>(max_blends);
   const float x = u * static_cast<float>(kRamp.size() - 1);
   const size_t i = std::min(static_cast<size_t>(x), kRamp.size() - 2);
   const float w = x - static_cast<float>(i);
   Colour out;
   for (int k = 0; k < 3; ++k)
-    out[k] = (1.0f - w) * kRamp[i][static_cast<size_t>(k)] + w * kRamp[i + 1][static_cast<size_t>(k)];
+    out[k] =
+        (1.0f - w) * kRamp[i][static_cast<size_t>(k)] + w * kRamp[i + 1][static_cast<size_t>(k)];
   out[3] = 1.0f;
   return out;
 }

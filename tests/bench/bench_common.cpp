@@ -21,7 +21,9 @@ namespace sticky::bench {
 
 namespace {
 constexpr double kTwoPi = 6.28318530717958647692;
-double Wave(double t, double period, double phase) { return std::sin(kTwoPi * t / period + phase); }
+double Wave(double t, double period, double phase) {
+  return std::sin(kTwoPi * t / period + phase);
+}
 }  // namespace
 
 // A partner circling the hand as in Fig. 5 / Fig. 6 of the paper, but never in quite the same
@@ -56,8 +58,8 @@ std::vector<Eigen::Vector3d> DriftingSession(size_t count, uint32_t seed, double
   return out;
 }
 
-bool FillTo(learning::Learner& learner, const std::vector<Eigen::Vector3d>& session,
-            size_t target, size_t* next) {
+bool FillTo(learning::Learner& learner, const std::vector<Eigen::Vector3d>& session, size_t target,
+            size_t* next) {
   while (learner.memory().Size() < target) {
     if (*next >= session.size()) return false;
     learner.Observe(session[(*next)++]);

@@ -42,8 +42,8 @@ using Clock = std::chrono::steady_clock;
 
 constexpr size_t kSessionSamples = 200000;  // 5.6 hours at 10 Hz; filling 20k takes 33k-52k
 constexpr uint32_t kSeed = 7;
-constexpr int kBlock = 1000;   // samples per benchmark iteration
-constexpr int kBlocks = 40;    // iterations: 40,000 timed samples per configuration
+constexpr int kBlock = 1000;  // samples per benchmark iteration
+constexpr int kBlocks = 40;   // iterations: 40,000 timed samples per configuration
 
 // spread 1: a compact workspace (about 65 x 55 x 40 cm), 2: twice the drift (bench_common.cpp)
 const std::vector<Eigen::Vector3d>& Session(int spread) {
@@ -198,9 +198,9 @@ void CountBytes(benchmark::State& state, const PrototypeMemory& m, const Learner
       (static_cast<double>(m.MemoryBytes()) - static_cast<double>(empty.MemoryBytes())) / size;
   // a copy (as after Load, or the learner copied for BM_Sample) allocates exactly what it holds
   const PrototypeMemory copy = m;
-  state.counters["real_B_copy"] =
-      (static_cast<double>(copy.MemoryBytes()) - heads - bitmap) / size;
-  state.counters["offsets_kB"] = (static_cast<double>(empty.MemoryBytes()) - heads - bitmap) / 1024.0;
+  state.counters["real_B_copy"] = (static_cast<double>(copy.MemoryBytes()) - heads - bitmap) / size;
+  state.counters["offsets_kB"] =
+      (static_cast<double>(empty.MemoryBytes()) - heads - bitmap) / 1024.0;
   state.counters["heads_kB"] = heads / 1024.0;
   state.counters["bitmap_kB"] = bitmap / 1024.0;
   state.counters["slots"] = static_cast<double>(m.SlotCount());
@@ -272,8 +272,13 @@ BENCHMARK(BM_Sample)
     ->UseManualTime()
     ->Iterations(kBlocks)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Bytes)->ArgNames({"N", "spread"})
-    ->Args({1000, 1})->Args({5000, 1})->Args({20000, 1})->Args({20000, 2})->Args({20000, 0})
+BENCHMARK(BM_Bytes)
+    ->ArgNames({"N", "spread"})
+    ->Args({1000, 1})
+    ->Args({5000, 1})
+    ->Args({20000, 1})
+    ->Args({20000, 2})
+    ->Args({20000, 0})
     ->Iterations(1);
 
 }  // namespace

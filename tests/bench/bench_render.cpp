@@ -34,8 +34,8 @@
 #include "sticky/game/session.h"
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"
-#include "sticky/scene/builder.h"
 #include "sticky/scenarios/scenario.h"
+#include "sticky/scene/builder.h"
 
 namespace {
 
@@ -63,17 +63,29 @@ int main(int argc, char** argv) {
   size_t prototypes = 20000;
   std::string save_memory;  // the filled memory saved here, and nothing drawn (bench_gui.sh)
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--prototypes")) prototypes = std::strtoul(argv[i + 1], nullptr, 10);
-    else if (!std::strcmp(argv[i], "--size")) std::sscanf(argv[i + 1], "%dx%d", &width, &height);
-    else if (!std::strcmp(argv[i], "--samples")) samples = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--ticks")) ticks = std::atoi(argv[i + 1]) != 0;
-    else if (!std::strcmp(argv[i], "--changing")) changing = std::atoi(argv[i + 1]) != 0;
-    else if (!std::strcmp(argv[i], "--learning")) learning = std::atoi(argv[i + 1]) != 0;
-    else if (!std::strcmp(argv[i], "--cache")) cache = std::atoi(argv[i + 1]) != 0;
-    else if (!std::strcmp(argv[i], "--save-memory")) save_memory = argv[i + 1];
+    if (!std::strcmp(argv[i], "--frames"))
+      frames = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--prototypes"))
+      prototypes = std::strtoul(argv[i + 1], nullptr, 10);
+    else if (!std::strcmp(argv[i], "--size"))
+      std::sscanf(argv[i + 1], "%dx%d", &width, &height);
+    else if (!std::strcmp(argv[i], "--samples"))
+      samples = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--ticks"))
+      ticks = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--changing"))
+      changing = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--learning"))
+      learning = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--cache"))
+      cache = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--save-memory"))
+      save_memory = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: bench_render [--frames N] [--prototypes N] [--size WxH] [--samples N] [--ticks 0|1] [--changing 0|1] [--learning 0|1] [--cache 0|1] [--save-memory F]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_render [--frames N] [--prototypes N] [--size WxH] [--samples N] [--ticks "
+          "0|1] [--changing 0|1] [--learning 0|1] [--cache 0|1] [--save-memory F]\n");
       return 2;
     }
   }
@@ -110,9 +122,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_render: %s\n", e.what());
     return 1;
   }
-  std::printf("%s\n%dx%d, %d samples, %zu prototypes%s, %d frames%s%s%s\n",
-              egl->Describe().c_str(), width, height, samples, cloud.prototypes.points.size(),
-              ticks ? " with ticks" : "", frames, changing ? ", one point moved a frame" : "",
+  std::printf("%s\n%dx%d, %d samples, %zu prototypes%s, %d frames%s%s%s\n", egl->Describe().c_str(),
+              width, height, samples, cloud.prototypes.points.size(), ticks ? " with ticks" : "",
+              frames, changing ? ", one point moved a frame" : "",
               learning ? ", learning a sample every third frame" : "",
               cache ? "" : ", no cloud cache");
   {
@@ -175,8 +187,9 @@ int main(int argc, char** argv) {
     std::printf("               the cloud's layer reused in %d of %d frames, patched in %d\n",
                 cached, frames, patched);
     if (!draw_changed.v.empty()) {
-      std::printf("draw, changed  %8.2f %8.2f   (those %zu frames; points drawn again: median %.0f)\n",
-                  draw_changed.Q(0.5), draw_changed.Q(0.9), draw_changed.v.size(), drawn.Q(0.5));
+      std::printf(
+          "draw, changed  %8.2f %8.2f   (those %zu frames; points drawn again: median %.0f)\n",
+          draw_changed.Q(0.5), draw_changed.Q(0.9), draw_changed.v.size(), drawn.Q(0.5));
     }
     std::printf("read           %8.2f %8.2f\n", read.Q(0.5), read.Q(0.9));
     std::printf("png            %8.2f %8.2f   (%s)\n", png.Q(0.5), png.Q(0.9), png_path.c_str());

@@ -55,7 +55,7 @@ using sticky::learning::Vec3;
 using Clock = std::chrono::steady_clock;
 
 constexpr size_t kSessionSamples = 200000;  // as bench_learner
-constexpr uint32_t kSeed = 7;  // the same session as bench_learner
+constexpr uint32_t kSeed = 7;               // the same session as bench_learner
 constexpr size_t kPrototypes = 20000;
 constexpr size_t kQueries = 5000;
 constexpr double kBestLambda = 0.5;  // the k-d tree's embedding weight used in the comparisons
@@ -134,8 +134,7 @@ class KdSearch {
         : k(ks),
           qp{static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())},
           qu{static_cast<float>(u.x()), static_cast<float>(u.y()), static_cast<float>(u.z())},
-          r2(ks.shrink_ ? Padded(std::max(1.0, double(ks.lambda_) * ks.lambda_))
-                        : ks.fixed_r2_) {}
+          r2(ks.shrink_ ? Padded(std::max(1.0, double(ks.lambda_) * ks.lambda_)) : ks.fixed_r2_) {}
     size_t size() const { return best_slot == kNone ? 0 : 1; }
     bool full() const { return true; }
     float worstDist() const { return r2; }
@@ -217,7 +216,8 @@ class WhatIfGrid {
         voxel_(p.voxel),
         inv_voxel_(1.0 / p.voxel),
         predict_{Metric(p.mp, p.ma), p.mp, static_cast<float>(1.0 / p.mp), {}},
-        merge_{Metric(p.mp_merge, p.ma_merge), p.mp_merge, static_cast<float>(1.0 / p.mp_merge), {}} {
+        merge_{
+            Metric(p.mp_merge, p.ma_merge), p.mp_merge, static_cast<float>(1.0 / p.mp_merge), {}} {
     const double half = 0.5 * grid_ * voxel_;
     lo_ = Vec3(p.center_x, p.center_y, p.center_z) - Vec3::Constant(half);
     for (Bounded* b : {&predict_, &merge_})
@@ -269,9 +269,8 @@ class WhatIfGrid {
   // kSimd: 4 prototypes at a time (SSE, structure of arrays; implies contiguous, branch-free)
   template <int kMetric, bool kPrune, bool kContiguous, bool kSimd>
   SearchResult Search(const Vec3& p, const Vec3& u, Bounds bounds) const {
-    return bounds == Bounds::kPredict
-               ? Run<kMetric, kPrune, kContiguous, kSimd, 1>(p, u, predict_)
-               : Run<kMetric, kPrune, kContiguous, kSimd, 2>(p, u, merge_);
+    return bounds == Bounds::kPredict ? Run<kMetric, kPrune, kContiguous, kSimd, 1>(p, u, predict_)
+                                      : Run<kMetric, kPrune, kContiguous, kSimd, 2>(p, u, merge_);
   }
 
   // brute force over the contiguous copy with the branch-free metric (prediction bounds):
@@ -390,9 +389,12 @@ class WhatIfGrid {
       const float cosv = h[3] * qu[0] + h[4] * qu[1] + h[5] * qu[2];
       const float dsq = dx * dx + dy * dy + dz * dz;
       float d;
-      if constexpr (kMetric == 2) d = BranchFreeMetric<K>(dsq, cosv, b.inv_mp);
-      else if constexpr (kMetric == 1) d = InlineMetric<K>(dsq, cosv, b.inv_mp);
-      else d = b.metric(dsq, cosv);
+      if constexpr (kMetric == 2)
+        d = BranchFreeMetric<K>(dsq, cosv, b.inv_mp);
+      else if constexpr (kMetric == 1)
+        d = InlineMetric<K>(dsq, cosv, b.inv_mp);
+      else
+        d = b.metric(dsq, cosv);
       ++compared;
       if (d < best || (d == best && slot < best_slot)) {
         best = d;
@@ -419,9 +421,10 @@ class WhatIfGrid {
           const __m128 dx = _mm_sub_ps(_mm_loadu_ps(&soa_[0][i]), _mm_set1_ps(qp[0]));
           const __m128 dy = _mm_sub_ps(_mm_loadu_ps(&soa_[1][i]), _mm_set1_ps(qp[1]));
           const __m128 dz = _mm_sub_ps(_mm_loadu_ps(&soa_[2][i]), _mm_set1_ps(qp[2]));
-          __m128 c = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(&soa_[3][i]), _mm_set1_ps(qu[0])),
-                                           _mm_mul_ps(_mm_loadu_ps(&soa_[4][i]), _mm_set1_ps(qu[1]))),
-                                _mm_mul_ps(_mm_loadu_ps(&soa_[5][i]), _mm_set1_ps(qu[2])));
+          __m128 c =
+              _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(&soa_[3][i]), _mm_set1_ps(qu[0])),
+                                    _mm_mul_ps(_mm_loadu_ps(&soa_[4][i]), _mm_set1_ps(qu[1]))),
+                         _mm_mul_ps(_mm_loadu_ps(&soa_[5][i]), _mm_set1_ps(qu[2])));
           const __m128 dsq =
               _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
           const __m128 one = _mm_set1_ps(1.0f);
@@ -430,11 +433,11 @@ class WhatIfGrid {
             c = _mm_sub_ps(_mm_mul_ps(_mm_mul_ps(_mm_set1_ps(2.0f), m), m), one);
           }
           c = _mm_min_ps(_mm_max_ps(c, _mm_set1_ps(-1.0f)), one);
-          __m128 d = _mm_add_ps(_mm_sub_ps(one, c),
-                                _mm_mul_ps(_mm_sqrt_ps(dsq), _mm_set1_ps(b.inv_mp)));
+          __m128 d =
+              _mm_add_ps(_mm_sub_ps(one, c), _mm_mul_ps(_mm_sqrt_ps(dsq), _mm_set1_ps(b.inv_mp)));
           // lanes past this voxel's run never win
-          const __m128 valid = _mm_castsi128_ps(
-              _mm_cmplt_epi32(_mm_add_epi32(_mm_set1_epi32(int(i)), _mm_set_epi32(3, 2, 1, 0)), end));
+          const __m128 valid = _mm_castsi128_ps(_mm_cmplt_epi32(
+              _mm_add_epi32(_mm_set1_epi32(int(i)), _mm_set_epi32(3, 2, 1, 0)), end));
           d = _mm_or_ps(_mm_and_ps(valid, d), _mm_andnot_ps(valid, _mm_set1_ps(2.0f)));
           compared += int(std::min<uint32_t>(4, e - i));
           int hits = _mm_movemask_ps(_mm_cmple_ps(d, _mm_set1_ps(best)));
@@ -453,7 +456,8 @@ class WhatIfGrid {
           }
         }
       } else if constexpr (kContiguous) {
-        for (uint32_t i = begin_[v], e = begin_[v + 1]; i < e; ++i) consider(csr_[i].pu, csr_[i].slot);
+        for (uint32_t i = begin_[v], e = begin_[v + 1]; i < e; ++i)
+          consider(csr_[i].pu, csr_[i].slot);
       } else {
         for (uint32_t i = heads_[v]; i != kNone; i = hot_[i].next) consider(hot_[i].pu, i);
       }
@@ -542,7 +546,9 @@ double ThreadCpuNs() {
   return 1e9 * double(ts.tv_sec) + double(ts.tv_nsec);
 }
 
-bool Same(const SearchResult& a, const SearchResult& b) { return a.slot == b.slot && a.d == b.d; }
+bool Same(const SearchResult& a, const SearchResult& b) {
+  return a.slot == b.slot && a.d == b.d;
+}
 
 double Mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
@@ -646,25 +652,38 @@ void BM_KdTree(benchmark::State& state) {
 template <int kVariant>
 SearchResult WhatIf(const WhatIfGrid& g, const Query& q, Bounds b) {
   constexpr int metric = (kVariant & 8) ? 2 : (kVariant & 1) ? 1 : 0;
-  return g.Search<metric, (kVariant & 2) != 0, (kVariant & 4) != 0, (kVariant & 16) != 0>(q.p, q.u, b);
+  return g.Search<metric, (kVariant & 2) != 0, (kVariant & 4) != 0, (kVariant & 16) != 0>(q.p, q.u,
+                                                                                          b);
 }
 using WhatIfFn = SearchResult (*)(const WhatIfGrid&, const Query&, Bounds);
 WhatIfFn WhatIfVariant(int v) {
   switch (v) {
-    case 0: return WhatIf<0>;
-    case 1: return WhatIf<1>;
-    case 3: return WhatIf<3>;
-    case 9: return WhatIf<9>;
-    case 11: return WhatIf<11>;
-    case 13: return WhatIf<13>;
-    case 15: return WhatIf<15>;
-    case 29: return WhatIf<29>;
-    case 31: return WhatIf<31>;
-    default: return nullptr;
+    case 0:
+      return WhatIf<0>;
+    case 1:
+      return WhatIf<1>;
+    case 3:
+      return WhatIf<3>;
+    case 9:
+      return WhatIf<9>;
+    case 11:
+      return WhatIf<11>;
+    case 13:
+      return WhatIf<13>;
+    case 15:
+      return WhatIf<15>;
+    case 29:
+      return WhatIf<29>;
+    case 31:
+      return WhatIf<31>;
+    default:
+      return nullptr;
   }
 }
 std::string WhatIfName(int v) {
-  std::string n = (v & 8) ? "branch-free inline metric" : (v & 1) ? "inline metric" : "library metric";
+  std::string n = (v & 8)   ? "branch-free inline metric"
+                  : (v & 1) ? "inline metric"
+                            : "library metric";
   n += (v & 2) ? " + point pruning" : "";
   n += (v & 4) ? " + contiguous" : " (linked lists)";
   n += (v & 16) ? " + SSE x4" : "";
@@ -727,11 +746,14 @@ void BM_Speedup(benchmark::State& state) {
     return (ThreadCpuNs() - t0) / double(qs.size());
   };
   for (auto _ : state) {
-    voxel.push_back(pass([&](const Query& q) { return s.memory->Search(q.p, q.u, Bounds::kPredict, 0); }));
-    brute.push_back(pass([&](const Query& q) { return s.memory->BruteForce(q.p, q.u, Bounds::kPredict); }));
+    voxel.push_back(
+        pass([&](const Query& q) { return s.memory->Search(q.p, q.u, Bounds::kPredict, 0); }));
+    brute.push_back(
+        pass([&](const Query& q) { return s.memory->BruteForce(q.p, q.u, Bounds::kPredict); }));
     tree.push_back(pass([&](const Query& q) { return kd.Search(q.p, q.u); }));
     whatif.push_back(pass([&](const Query& q) { return best(*s.whatif, q, Bounds::kPredict); }));
-    whatif_simd.push_back(pass([&](const Query& q) { return simd(*s.whatif, q, Bounds::kPredict); }));
+    whatif_simd.push_back(
+        pass([&](const Query& q) { return simd(*s.whatif, q, Bounds::kPredict); }));
     brute_bf.push_back(pass([&](const Query& q) { return s.whatif->Brute<false>(q.p, q.u); }));
     brute_simd.push_back(pass([&](const Query& q) { return s.whatif->Brute<true>(q.p, q.u); }));
   }
@@ -818,11 +840,16 @@ void BM_Cold(benchmark::State& state) {
     const Query& q = s.queries[1][(i++ * 25) % s.queries[1].size()];
     const auto t0 = Clock::now();
     SearchResult r;
-    if (method == 0) r = s.memory->Search(q.p, q.u, Bounds::kPredict, 0);
-    else if (method == 1) r = kd.Search(q.p, q.u);
-    else if (method == 2) r = s.memory->BruteForce(q.p, q.u, Bounds::kPredict);
-    else if (method == 3) r = best(*s.whatif, q, Bounds::kPredict);
-    else r = simd(*s.whatif, q, Bounds::kPredict);
+    if (method == 0)
+      r = s.memory->Search(q.p, q.u, Bounds::kPredict, 0);
+    else if (method == 1)
+      r = kd.Search(q.p, q.u);
+    else if (method == 2)
+      r = s.memory->BruteForce(q.p, q.u, Bounds::kPredict);
+    else if (method == 3)
+      r = best(*s.whatif, q, Bounds::kPredict);
+    else
+      r = simd(*s.whatif, q, Bounds::kPredict);
     benchmark::DoNotOptimize(r);
     const double t = std::chrono::duration<double>(Clock::now() - t0).count();
     state.SetIterationTime(t);
@@ -839,33 +866,60 @@ void BM_Cold(benchmark::State& state) {
 constexpr double kMin = 0.25;  // seconds per benchmark (keeps the whole run near a minute)
 
 // spread, query set, bounds
-BENCHMARK(BM_Voxel)->ArgNames({"spread", "set", "merge"})
-    ->Args({1, 1, 0})->Args({1, 0, 0})->Args({1, 2, 0})->Args({1, 1, 1})
-    ->Args({2, 1, 0})->Args({2, 0, 0})->Args({2, 1, 1})
-    ->MinTime(kMin)->Unit(benchmark::kNanosecond);
-BENCHMARK(BM_Brute)->ArgName("spread")->Arg(1)->Arg(2)->MinTime(kMin)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Voxel)
+    ->ArgNames({"spread", "set", "merge"})
+    ->Args({1, 1, 0})
+    ->Args({1, 0, 0})
+    ->Args({1, 2, 0})
+    ->Args({1, 1, 1})
+    ->Args({2, 1, 0})
+    ->Args({2, 0, 0})
+    ->Args({2, 1, 1})
+    ->MinTime(kMin)
+    ->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Brute)->ArgName("spread")->Arg(1)->Arg(2)->MinTime(kMin)->Unit(
+    benchmark::kMicrosecond);
 // spread, query set, lambda x 100, shrink, leaf
-BENCHMARK(BM_KdTree)->ArgNames({"spread", "set", "lambda100", "shrink", "leaf"})
+BENCHMARK(BM_KdTree)
+    ->ArgNames({"spread", "set", "lambda100", "shrink", "leaf"})
     ->ArgsProduct({{1}, {1}, {25, 50, 100, 200}, {0, 1}, {10}})
-    ->Args({1, 1, 50, 1, 4})->Args({1, 1, 50, 1, 16})
-    ->Args({1, 0, 50, 1, 10})->Args({1, 2, 50, 1, 10})
-    ->Args({2, 1, 50, 1, 10})->Args({2, 0, 50, 1, 10})
-    ->MinTime(kMin)->Unit(benchmark::kNanosecond);
+    ->Args({1, 1, 50, 1, 4})
+    ->Args({1, 1, 50, 1, 16})
+    ->Args({1, 0, 50, 1, 10})
+    ->Args({1, 2, 50, 1, 10})
+    ->Args({2, 1, 50, 1, 10})
+    ->Args({2, 0, 50, 1, 10})
+    ->MinTime(kMin)
+    ->Unit(benchmark::kNanosecond);
 // spread, query set, variant, bounds
-BENCHMARK(BM_WhatIf)->ArgNames({"spread", "set", "variant", "merge"})
+BENCHMARK(BM_WhatIf)
+    ->ArgNames({"spread", "set", "variant", "merge"})
     ->ArgsProduct({{1}, {1}, {0, 1, 9, 3, 11, 13, 15, 29, 31}, {0, 1}})
-    ->Args({1, 0, 15, 0})->Args({1, 2, 15, 0})->Args({2, 1, 15, 0})->Args({2, 1, 15, 1})
-    ->Args({1, 0, 31, 0})->Args({2, 1, 31, 0})->Args({2, 1, 31, 1})
-    ->MinTime(kMin)->Unit(benchmark::kNanosecond);
-BENCHMARK(BM_Speedup)->ArgNames({"spread", "set"})
-    ->Args({1, 1})->Args({1, 0})->Args({1, 2})->Args({2, 1})
-    ->Iterations(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Budget)->ArgNames({"spread", "set", "budget"})
+    ->Args({1, 0, 15, 0})
+    ->Args({1, 2, 15, 0})
+    ->Args({2, 1, 15, 0})
+    ->Args({2, 1, 15, 1})
+    ->Args({1, 0, 31, 0})
+    ->Args({2, 1, 31, 0})
+    ->Args({2, 1, 31, 1})
+    ->MinTime(kMin)
+    ->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Speedup)
+    ->ArgNames({"spread", "set"})
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({1, 2})
+    ->Args({2, 1})
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Budget)
+    ->ArgNames({"spread", "set", "budget"})
     ->ArgsProduct({{1}, {1, 0}, {1, 8, 16, 27, 64, 128, 0}})
     ->ArgsProduct({{2}, {1}, {1, 8, 16, 27, 64, 128, 0}})
-    ->MinTime(0.1)->Unit(benchmark::kNanosecond);
-BENCHMARK(BM_Cold)->ArgName("method")->DenseRange(0, 4)->UseManualTime()
-    ->Iterations(100)->Unit(benchmark::kMicrosecond);
+    ->MinTime(0.1)
+    ->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Cold)->ArgName("method")->DenseRange(0, 4)->UseManualTime()->Iterations(100)->Unit(
+    benchmark::kMicrosecond);
 
 }  // namespace
 

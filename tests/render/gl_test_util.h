@@ -128,8 +128,8 @@ inline void ExpectMatchesGolden(const std::string& name, const Image& actual) {
     std::cout << "updated " << golden << "\n";
     return;
   }
-  ASSERT_TRUE(std::filesystem::exists(golden)) << golden
-                                  << " is missing: run with STICKY_UPDATE_GOLDENS=1 to make it";
+  ASSERT_TRUE(std::filesystem::exists(golden))
+      << golden << " is missing: run with STICKY_UPDATE_GOLDENS=1 to make it";
   const Image expected = ReadPng(golden.string());
   ASSERT_EQ(expected.width, actual.width);
   ASSERT_EQ(expected.height, actual.height);

@@ -75,9 +75,9 @@ TEST_F(GoldenTest, MovingOneSolidChangesOnlyWhereItWasAndIs) {
   AddProjectedBox(before.solids[0], camera, &expected);
   AddProjectedBox(after.solids[0], camera, &expected);
   ASSERT_FALSE(changed.Empty()) << "moving the box changed nothing";
-  std::cout << "changed x " << changed.x0 << ".." << changed.x1 << ", y " << changed.y0
-            << ".." << changed.y1 << "; projected x " << expected.x0 << ".." << expected.x1
-            << ", y " << expected.y0 << ".." << expected.y1 << "\n";
+  std::cout << "changed x " << changed.x0 << ".." << changed.x1 << ", y " << changed.y0 << ".."
+            << changed.y1 << "; projected x " << expected.x0 << ".." << expected.x1 << ", y "
+            << expected.y0 << ".." << expected.y1 << "\n";
   // the changed pixels are the two outlines' bounding box, give or take the edge's
   // antialiasing
   constexpr int kSlack = 2;

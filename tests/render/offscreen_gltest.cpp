@@ -35,8 +35,7 @@ TEST(PngTest, RoundTripIsExact) {
   EXPECT_EQ(back.rgba, image.rgba);
   // nothing but the file itself is left beside it
   for (const auto& entry : fs::directory_iterator(path.parent_path())) {
-    EXPECT_EQ(entry.path().string().find("round_trip.png.tmp"), std::string::npos)
-        << entry.path();
+    EXPECT_EQ(entry.path().string().find("round_trip.png.tmp"), std::string::npos) << entry.path();
   }
 }
 

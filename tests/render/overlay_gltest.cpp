@@ -10,8 +10,12 @@ using testing::GlTest;
 
 constexpr int kWidth = 320, kHeight = 240;
 
-bool Dark(const uint8_t* p) { return p[0] < 110 && p[1] < 110 && p[2] < 110; }
-bool Red(const uint8_t* p) { return p[0] > 150 && p[1] < 70 && p[2] < 70; }
+bool Dark(const uint8_t* p) {
+  return p[0] < 110 && p[1] < 110 && p[2] < 110;
+}
+bool Red(const uint8_t* p) {
+  return p[0] > 150 && p[1] < 70 && p[2] < 70;
+}
 
 using OverlayTest = GlTest;
 
@@ -23,8 +27,7 @@ TEST_F(OverlayTest, TextInksItsBoxAndNothingElse) {
   text.height_px = 20.0f;
   text.align = 0.5f;
   overlay.texts.push_back(text);
-  const Image image = Render(scene::SceneFrame{}, testing::TestCamera(), kWidth, kHeight,
-                             &overlay);
+  const Image image = Render(scene::SceneFrame{}, testing::TestCamera(), kWidth, kHeight, &overlay);
   WritePng((testing::OutputDir() / "overlay_text.png").string(), image);
   // ProggyClean advances ~0.54 of its height a character: the box, a few pixels generous
   const float half_w = 0.5f * 0.56f * text.height_px * static_cast<float>(text.text.size());
@@ -64,8 +67,7 @@ TEST_F(OverlayTest, RectanglesAndLinesFillTheirPlace) {
   line.width_px = 4.0f;
   line.colour = {1.0f, 0.0f, 0.0f, 1.0f};
   overlay.lines.push_back(line);
-  const Image image = Render(scene::SceneFrame{}, testing::TestCamera(), kWidth, kHeight,
-                             &overlay);
+  const Image image = Render(scene::SceneFrame{}, testing::TestCamera(), kWidth, kHeight, &overlay);
   EXPECT_EQ(testing::Distance(image.At(21, 31), 0, 0, 255), 0);
   EXPECT_EQ(testing::Distance(image.At(59, 49), 0, 0, 255), 0);
   EXPECT_GT(testing::Distance(image.At(61, 40), 0, 0, 255), 100);

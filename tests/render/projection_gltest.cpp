@@ -22,9 +22,9 @@ void ExpectMarkersWhereProjected(const scene::Camera& camera, const std::string&
                                        {{0.2, -0.2, 0.25}, 255, 0, 255}};
   scene::SceneFrame frame;
   for (const Marker& m : markers) {
-    frame.solids.push_back(testing::MakeSolid(
-        scene::Primitive::kSphere, m.p_W, Eigen::Vector3d::Constant(0.05),
-        {m.r / 255.0f, m.g / 255.0f, m.b / 255.0f, 1.0f}));
+    frame.solids.push_back(testing::MakeSolid(scene::Primitive::kSphere, m.p_W,
+                                              Eigen::Vector3d::Constant(0.05),
+                                              {m.r / 255.0f, m.g / 255.0f, m.b / 255.0f, 1.0f}));
   }
   const Image image = GlTest::Render(frame, camera, kWidth, kHeight);
   WritePng((testing::OutputDir() / ("projection_" + label + ".png")).string(), image);
@@ -41,11 +41,11 @@ void ExpectMarkersWhereProjected(const scene::Camera& camera, const std::string&
         for (int ch = 0; ch < 3; ++ch) {
           const int want = ch == 0 ? m.r : ch == 1 ? m.g : m.b;
           if (want > 0) {
-            EXPECT_GT(c[ch], 120) << label << " marker at " << m.p_W.transpose() << " pixel "
-                                  << x << "," << y << " channel " << ch;
+            EXPECT_GT(c[ch], 120) << label << " marker at " << m.p_W.transpose() << " pixel " << x
+                                  << "," << y << " channel " << ch;
           } else {
-            EXPECT_LT(c[ch], 60) << label << " marker at " << m.p_W.transpose() << " pixel "
-                                 << x << "," << y << " channel " << ch;
+            EXPECT_LT(c[ch], 60) << label << " marker at " << m.p_W.transpose() << " pixel " << x
+                                 << "," << y << " channel " << ch;
           }
         }
       }

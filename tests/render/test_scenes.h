@@ -2,8 +2,8 @@
 // fixed seed, seen by a fixed camera.
 #pragma once
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <random>
@@ -48,8 +48,8 @@ inline scene::SceneFrame TestScene(int cloud_points = 300) {
   f.solids.push_back(MakeSolid(Primitive::kBox, {-0.35, 0.05, 0.15}, {0.16, 0.12, 0.2},
                                {0.85, 0.45, 0.2, 1.0f},
                                Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY())));
-  f.solids.push_back(MakeSolid(Primitive::kSphere, {0.0, 0.15, 0.0}, {0.22, 0.22, 0.22},
-                               {0.25, 0.5, 0.9, 1.0f}));
+  f.solids.push_back(
+      MakeSolid(Primitive::kSphere, {0.0, 0.15, 0.0}, {0.22, 0.22, 0.22}, {0.25, 0.5, 0.9, 1.0f}));
   f.solids.push_back(MakeSolid(Primitive::kCylinder, {0.32, 0.1, -0.05}, {0.1, 0.1, 0.3},
                                {0.3, 0.75, 0.35, 1.0f},
                                Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitX())));
@@ -57,8 +57,8 @@ inline scene::SceneFrame TestScene(int cloud_points = 300) {
                                {0.8, 0.25, 0.6, 1.0f},
                                Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitX())));
   // a see-through one, drawn after the rest
-  f.solids.push_back(MakeSolid(Primitive::kBox, {0.15, -0.2, -0.15}, {0.5, 0.02, 0.3},
-                               {0.2, 0.2, 0.25, 0.35f}));
+  f.solids.push_back(
+      MakeSolid(Primitive::kBox, {0.15, -0.2, -0.15}, {0.5, 0.02, 0.3}, {0.2, 0.2, 0.25, 0.35f}));
   scene::Polyline helix;
   for (int i = 0; i <= 60; ++i) {
     const float t = static_cast<float>(i) / 60.0f;

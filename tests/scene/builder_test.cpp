@@ -72,8 +72,8 @@ bool Same(const SceneFrame& a, const SceneFrame& b) {
 class BuilderTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    model_ = std::make_unique<sim::RobotModel>(
-        sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf"));
+    model_ =
+        std::make_unique<sim::RobotModel>(sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf"));
     session_ = std::make_unique<game::Session>(*model_, Config("circle"));
     while (session_->Time() < 14.0) session_->Step();
     while (!session_->Contact().in_contact && session_->Time() < 17.0) session_->Step();
@@ -349,11 +349,10 @@ TEST_F(BuilderTest, EachSwitchRemovesItsItems) {
     for (const Polyline& l : f.lines) n += 1 + l.points.size();
     return n;
   };
-  bool SceneOptions::*switches[] = {&SceneOptions::robot,     &SceneOptions::partner,
-                                    &SceneOptions::prototypes, &SceneOptions::knots,
-                                    &SceneOptions::predicted, &SceneOptions::gaze,
-                                    &SceneOptions::force,     &SceneOptions::workspace,
-                                    &SceneOptions::grid};
+  bool SceneOptions::*switches[] = {
+      &SceneOptions::robot, &SceneOptions::partner,   &SceneOptions::prototypes,
+      &SceneOptions::knots, &SceneOptions::predicted, &SceneOptions::gaze,
+      &SceneOptions::force, &SceneOptions::workspace, &SceneOptions::grid};
   size_t removed = 0;
   for (bool SceneOptions::*sw : switches) {
     SceneOptions o;

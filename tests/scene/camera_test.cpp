@@ -94,8 +94,8 @@ TEST(Camera, OrbitClampsThePitchAndWrapsTheYaw) {
 
 TEST(Camera, PanMovesTheSceneWithThePointer) {
   for (Camera c : AllPresets()) {
-    for (const Eigen::Vector2d& drag : {Eigen::Vector2d(40, 0), Eigen::Vector2d(0, -25),
-                                       Eigen::Vector2d(-60, 30)}) {
+    for (const Eigen::Vector2d& drag :
+         {Eigen::Vector2d(40, 0), Eigen::Vector2d(0, -25), Eigen::Vector2d(-60, 30)}) {
       const Eigen::Vector3d p = c.target;
       const Eigen::Vector3d before = Px(c, p);
       c.Pan(drag.x(), drag.y(), kH);
@@ -179,13 +179,13 @@ TEST(Camera, OrthographicShowsItsHeightAtAnyDepth) {
 // is drawn under it), in perspective and orthographic, at the presets and a turned camera
 TEST(Camera, ARaysPointsProjectToItsPixel) {
   for (bool ortho : {false, true}) {
-    for (ViewPreset v : {ViewPreset::kFront, ViewPreset::kSide, ViewPreset::kTop,
-                         ViewPreset::kThreeQuarter}) {
+    for (ViewPreset v :
+         {ViewPreset::kFront, ViewPreset::kSide, ViewPreset::kTop, ViewPreset::kThreeQuarter}) {
       Camera c = Camera::Preset(v);
       c.orthographic = ortho;
       c.Orbit(0.3, -0.2);
-      for (const Eigen::Vector2d& px : {Eigen::Vector2d(400, 300), Eigen::Vector2d(13, 590),
-                                       Eigen::Vector2d(790.5, 40.25)}) {
+      for (const Eigen::Vector2d& px :
+           {Eigen::Vector2d(400, 300), Eigen::Vector2d(13, 590), Eigen::Vector2d(790.5, 40.25)}) {
         Eigen::Vector3d o, d;
         ASSERT_TRUE(c.Ray(px.x(), px.y(), kW, kH, &o, &d));
         EXPECT_NEAR(d.norm(), 1.0, 1e-12);

@@ -72,11 +72,16 @@ class Metric {
   /// d for a position difference squared and the cosine of the angle between unit directions.
   float operator()(float dist_sq, float cos_theta) const {
     switch (doublings_) {
-      case 0: return Eval<0>(dist_sq, cos_theta);
-      case 1: return Eval<1>(dist_sq, cos_theta);
-      case 2: return Eval<2>(dist_sq, cos_theta);
-      case 3: return Eval<3>(dist_sq, cos_theta);
-      default: return General(dist_sq, cos_theta);
+      case 0:
+        return Eval<0>(dist_sq, cos_theta);
+      case 1:
+        return Eval<1>(dist_sq, cos_theta);
+      case 2:
+        return Eval<2>(dist_sq, cos_theta);
+      case 3:
+        return Eval<3>(dist_sq, cos_theta);
+      default:
+        return General(dist_sq, cos_theta);
     }
   }
   /// The same for a fixed number of doublings K (K = doublings()), for inner loops.
@@ -100,17 +105,17 @@ class Metric {
 struct SearchResult {
   uint32_t slot = kNone;  ///< best prototype with d <= 1, or kNone
   float d = 0.0f;
-  int voxels = 0;         ///< offset-list entries visited
-  int compared = 0;       ///< prototypes whose distance was computed
-  bool cut = false;       ///< the budget ended the search before it terminated by itself
+  int voxels = 0;    ///< offset-list entries visited
+  int compared = 0;  ///< prototypes whose distance was computed
+  bool cut = false;  ///< the budget ended the search before it terminated by itself
   bool found() const { return slot != kNone; }
 };
 
 /// A stored prototype, widened to double (the memory keeps it in single precision).
 struct StoredPrototype {
   Prototype proto;
-  uint32_t blends = 0;     ///< blend count n (a fresh prototype: 0)
-  uint64_t deletion = 0;   ///< deletion index (clock units)
+  uint32_t blends = 0;    ///< blend count n (a fresh prototype: 0)
+  uint64_t deletion = 0;  ///< deletion index (clock units)
 };
 
 /// Which search: the prediction bounds (M_p, M_a) or the merge bounds (M*_p, M*_a).

@@ -29,7 +29,7 @@ struct Palette {
   /// Multiplies the URDF's own colours (LinkShape::colour): its grey body comes out a light
   /// grey-blue.
   Colour robot_tint{0.92f, 0.96f, 1.10f, 1.0f};
-  Colour partner{0.87f, 0.68f, 0.55f, 1.0f};       ///< skin, the arm and the head
+  Colour partner{0.87f, 0.68f, 0.55f, 1.0f};  ///< skin, the arm and the head
   /// the hand, see-through: the contact marker and the force arrow are inside it
   Colour partner_hand{0.87f, 0.68f, 0.55f, 0.55f};
   Colour partner_body{0.45f, 0.52f, 0.60f, 1.0f};  ///< the torso (clothed)
@@ -47,8 +47,8 @@ struct Marks {
   double knot_radius = 0.007;
   double suggested_radius = 0.012;
   double contact_radius = 0.006;
-  double arrow_radius = 0.004;      ///< the force arrow's shaft
-  double arrow_head_length = 0.03;  ///< at most, and at most a third of the arrow
+  double arrow_radius = 0.004;              ///< the force arrow's shaft
+  double arrow_head_length = 0.03;          ///< at most, and at most a third of the arrow
   double upper_arm = 0.30, forearm = 0.28;  ///< the partner's arm segments
   double upper_arm_radius = 0.045, forearm_radius = 0.038;
   double head_radius = 0.09;

@@ -14,10 +14,11 @@
 namespace sticky::scene {
 
 enum class ViewPreset {
-  kFront,  ///< facing the robot: its left (+x) on the image's right
-  kSide,   ///< from the robot's left (+x): forward (+z) to the image's left
-  kTop,    ///< from above, forward (+z) up the image, the robot's left on the image's left
-  kThreeQuarter,  ///< from the robot's left, a little in front and above: both players side by side (the default of the app and the frames)
+  kFront,         ///< facing the robot: its left (+x) on the image's right
+  kSide,          ///< from the robot's left (+x): forward (+z) to the image's left
+  kTop,           ///< from above, forward (+z) up the image, the robot's left on the image's left
+  kThreeQuarter,  ///< from the robot's left, a little in front and above: both players side by side
+                  ///< (the default of the app and the frames)
 };
 
 /// "front", "side", "top", "three-quarter"; nullopt for anything else.

@@ -92,12 +92,12 @@ struct SceneOptions {
   bool robot = true;
   bool partner = true;
   bool prototypes = true;
-  bool knots = true;       ///< the spline knots and the suggested point
-  bool predicted = true;   ///< the learner's predicted path ahead
-  bool gaze = true;        ///< the eyes' rays to what they look at
-  bool force = true;       ///< the contact point and the force arrow
-  bool workspace = true;   ///< the learner's voxel cube
-  bool grid = true;        ///< the floor grid under the robot
+  bool knots = true;          ///< the spline knots and the suggested point
+  bool predicted = true;      ///< the learner's predicted path ahead
+  bool gaze = true;           ///< the eyes' rays to what they look at
+  bool force = true;          ///< the contact point and the force arrow
+  bool workspace = true;      ///< the learner's voxel cube
+  bool grid = true;           ///< the floor grid under the robot
   int predicted_steps = 20;   ///< learner steps (100 ms each) of the predicted path
   double force_scale = 0.01;  ///< m of arrow per N
 };
