@@ -9,3 +9,5 @@ sticky_add_test(partner_zoo_test SOURCES partner_zoo_test.cpp LIBS sticky_game L
 # half-hour sessions with small memory bounds: label soak, left out of scripts/test.sh and run
 # by .ci/run on the Release build
 sticky_add_test(soak_test SOURCES soak_test.cpp LIBS sticky_game LABELS soak)
+# the golden run's hashes (tests/game/golden_test.cpp says how to change them)
+sticky_add_test(golden_test SOURCES golden_test.cpp LIBS sticky_game LABELS game)
