@@ -266,7 +266,7 @@ void FrameSink::Rename() {
   }
 }
 
-FrameOutput::FrameOutput(const sim::RobotModel& model, const FrameSettings& settings,
+FrameOutput::FrameOutput(const robot::RobotModel& model, const FrameSettings& settings,
                          const std::string& title)
     : settings_(settings),
       title_(title),

@@ -77,7 +77,7 @@ class FrameOutput : public io::Output {
   /// Starts EGL and the renderer and prepares the outputs (checked now: a bad path or a
   /// missing ffmpeg fails before the run). Throws UsageError (bad input) or
   /// render::RenderError (no EGL).
-  FrameOutput(const sim::RobotModel& model, const FrameSettings& settings,
+  FrameOutput(const robot::RobotModel& model, const FrameSettings& settings,
               const std::string& title);
   ~FrameOutput() override;
   FrameOutput(const FrameOutput&) = delete;

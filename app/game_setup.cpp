@@ -52,8 +52,8 @@ GameSetup PrepareGame(const GameOptions& opt) {
   }
   const std::string urdf = opt.urdf.empty() ? assets + "/robots/humanoid.urdf" : opt.urdf;
   try {
-    g.model = std::make_unique<sim::RobotModel>(sim::RobotModel::Load(urdf));
-  } catch (const sim::RobotModelError& e) {
+    g.model = std::make_unique<robot::RobotModel>(robot::RobotModel::Load(urdf));
+  } catch (const robot::RobotModelError& e) {
     throw UsageError(e.what());
   }
 
@@ -79,7 +79,7 @@ GameSetup PrepareGame(const GameOptions& opt) {
   return g;
 }
 
-std::unique_ptr<game::Session> StartSession(const sim::RobotModel& model,
+std::unique_ptr<game::Session> StartSession(const robot::RobotModel& model,
                                             const game::SessionConfig& config,
                                             const std::string& load_memory) {
   std::unique_ptr<game::Session> session;
@@ -91,7 +91,7 @@ std::unique_ptr<game::Session> StartSession(const sim::RobotModel& model,
     throw UsageError(e.what());
   } catch (const learning::ParamError& e) {
     throw UsageError(e.what());
-  } catch (const sim::RobotModelError& e) {
+  } catch (const robot::RobotModelError& e) {
     throw UsageError(e.what());
   }
   if (!load_memory.empty()) {

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "sticky/game/session.h"
+#include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
-#include "sticky/sim/robot_model.h"
 
 namespace sticky::app {
 
@@ -28,7 +28,7 @@ struct GameOptions {
 /// configuration: the game's defaults, the scenario's [set], then --set, validated.
 struct GameSetup {
   scenarios::Scenario scenario;
-  std::unique_ptr<sim::RobotModel> model;
+  std::unique_ptr<robot::RobotModel> model;
   game::SessionConfig config;
 };
 
@@ -37,7 +37,7 @@ GameSetup PrepareGame(const GameOptions& opt);
 
 /// A session of the configuration; with load_memory not empty, its learner starts from that
 /// saved state (with the configuration's parameters). Throws UsageError for bad input.
-std::unique_ptr<game::Session> StartSession(const sim::RobotModel& model,
+std::unique_ptr<game::Session> StartSession(const robot::RobotModel& model,
                                             const game::SessionConfig& config,
                                             const std::string& load_memory);
 

@@ -20,8 +20,8 @@
 #include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/render/renderer.h"
+#include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
-#include "sticky/sim/robot_model.h"
 
 namespace sticky::app {
 namespace {
@@ -83,7 +83,7 @@ int RunPlay(const PlayOptions& opt) {
   game_opt.urdf = opt.urdf;
   GameSetup setup = PrepareGame(game_opt);
   const scenarios::Scenario& scenario = setup.scenario;
-  const sim::RobotModel* model = setup.model.get();
+  const robot::RobotModel* model = setup.model.get();
   const game::SessionConfig& cfg = setup.config;
   const double seconds = opt.seconds > 0 ? opt.seconds : scenario.seconds;
   const std::unique_ptr<game::Session> session = StartSession(*model, cfg, opt.load_memory);

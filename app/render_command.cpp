@@ -143,7 +143,7 @@ int RunRender(const RenderOptions& opt) {
   scene::SceneFrame frame;
   {
     // the builder knows the robot; the picture draws the memory alone
-    const sim::RobotModel model = sim::RobotModel::Load(AssetsDir() + "/robots/humanoid.urdf");
+    const robot::RobotModel model = robot::RobotModel::Load(AssetsDir() + "/robots/humanoid.urdf");
     scene::SceneBuilder builder(model);
     builder.FillMemory(learner, &frame);
   }

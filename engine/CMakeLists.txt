@@ -2,6 +2,7 @@ include(GNUInstallDirs)
 add_subdirectory(io)
 add_subdirectory(learning)
 add_subdirectory(scenarios)
+add_subdirectory(robot)
 add_subdirectory(sim)
 add_subdirectory(control)
 add_subdirectory(game)
@@ -13,7 +14,7 @@ add_subdirectory(scene)
 # (examples/learner, built against the installed package in .ci/run).
 include(CMakePackageConfigHelpers)
 set(STICKY_CONFIG_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/StickyHands)
-foreach(module io learning scenarios sim control game scene)
+foreach(module io learning scenarios robot sim control game scene)
   set_target_properties(sticky_${module} PROPERTIES EXPORT_NAME ${module})
   install(TARGETS sticky_${module} EXPORT StickyHands_${module}
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

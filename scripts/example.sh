@@ -19,6 +19,11 @@ if grep -qi bullet "$build-examples/learner/CMakeFiles/learner_example.dir/link.
   echo "example: StickyHands::learning links Bullet" >&2
   exit 1
 fi
+# the controller's package links the robot's model, not the Bullet world
+if grep -q "StickyHands::sim\|BULLET" "$prefix/lib/cmake/StickyHands/StickyHands_control.cmake"; then
+  echo "example: StickyHands::control links the Bullet world" >&2
+  exit 1
+fi
 # a component the package does not have is refused by name
 bad="$build-examples/bad"
 mkdir -p "$bad"

@@ -30,6 +30,7 @@ if(STICKY_BUILD_TESTS)
 
   add_subdirectory(learning)
   add_subdirectory(io)
+  add_subdirectory(robot)
   add_subdirectory(sim)
   add_subdirectory(control)
   add_subdirectory(game)

@@ -208,7 +208,7 @@ void SaveSettings(std::optional<IniFile>& ini) {
 // the demo's current stage: a session of its scenario (the options' seed and --set, no
 // memory loaded: each stage learns from nothing) for the robot the window already draws
 std::unique_ptr<game::Session> StageSession(const DemoTour& demo, app::GameOptions opt,
-                                            const sim::RobotModel& model) {
+                                            const robot::RobotModel& model) {
   opt.scenario = demo.Current().scenario;
   const app::GameSetup next = app::PrepareGame(opt);
   return app::StartSession(model, next.config, "");

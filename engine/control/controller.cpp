@@ -112,7 +112,7 @@ std::string FreezeEvent::Plain() const {
   return "The robot stopped.";
 }
 
-Controller::Controller(const sim::RobotModel& model, const ControlParams& params,
+Controller::Controller(const robot::RobotModel& model, const ControlParams& params,
                        const learning::LearnerParams& learner_params, const Eigen::VectorXd& q_rest,
                        double dt, const Eigen::Vector3d& gravity_W)
     : model_(model),
@@ -307,7 +307,7 @@ bool Controller::TripLimit(double t) {
 }
 
 const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
-                                          const Eigen::VectorXd& qd, const sim::LinkFrames& X_WL,
+                                          const Eigen::VectorXd& qd, const robot::LinkFrames& X_WL,
                                           const Eigen::Vector3d& face_W) {
   // the hand as it is; a first cycle (re)starts the game from there
   Sense(t, qd, X_WL);
@@ -329,7 +329,7 @@ const Eigen::VectorXd& Controller::Update(double t, const Eigen::VectorXd& q,
   return tau_;
 }
 
-void Controller::Sense(double t, const Eigen::VectorXd& qd, const sim::LinkFrames& X_WL) {
+void Controller::Sense(double t, const Eigen::VectorXd& qd, const robot::LinkFrames& X_WL) {
   const Eigen::Isometry3d& X_WC = X_WL[static_cast<size_t>(center_link_)];
   kin_.PointJacobian(X_WL, center_link_, Eigen::Vector3d::Zero(), &J_);
   x_ = X_WC.translation();
@@ -447,7 +447,7 @@ void Controller::TakeBack() {
   ++status_.taken_back;
 }
 
-void Controller::AimHand(const Suggestion& s, const sim::LinkFrames& X_WL) {
+void Controller::AimHand(const Suggestion& s, const robot::LinkFrames& X_WL) {
   (void)X_WL;
   const Eigen::Vector3d f = Forward();
   normal_stiffness_ = NormalStiffness();
@@ -595,7 +595,7 @@ void Controller::CheckLimits(double t, const Eigen::VectorXd& q, Suggestion* s) 
   hold_posture_pending_ = false;
 }
 
-void Controller::HandTorques(const sim::LinkFrames& X_WL, const Suggestion& s) {
+void Controller::HandTorques(const robot::LinkFrames& X_WL, const Suggestion& s) {
   const Eigen::Vector3d f = Forward();
   kin_.GravityCompensation(X_WL, gravity_, &tau_);
   // integral action on the sideways tracking error: the palm's orientation servo and the
@@ -618,7 +618,7 @@ void Controller::HandTorques(const sim::LinkFrames& X_WL, const Suggestion& s) {
   tau_ += J_.topRows<3>().transpose() * F;
 }
 
-void Controller::NullSpaceTorques(const sim::LinkFrames& X_WL) {
+void Controller::NullSpaceTorques(const robot::LinkFrames& X_WL) {
   // the palm's orientation, the pull toward the rest (or frozen) posture, damped, and the
   // soft springs near the joint limits, in the null space of the hand's position
   const Eigen::Vector3d M =
@@ -659,7 +659,7 @@ void Controller::NullSpaceTorques(const sim::LinkFrames& X_WL) {
   for (int i = 0; i < na; ++i) tau_(arm_[static_cast<size_t>(i)]) += pull_(i);
 }
 
-void Controller::GazeTorques(const sim::LinkFrames& X_WL, const Eigen::VectorXd& q,
+void Controller::GazeTorques(const robot::LinkFrames& X_WL, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& qd, const Eigen::Vector3d& face_W) {
   // the hand, or the partner's face during a saccade and while the partner is lost
   if (status_.mode != Mode::kFrozen) {

@@ -14,7 +14,7 @@ double AngleAbout(const Eigen::Vector3d& a, const Eigen::Vector3d& f, const Eige
   return std::atan2(fp.cross(dp).dot(a), fp.dot(dp));
 }
 
-PanTilt FindPair(const sim::RobotModel& m, const char* pan, const char* tilt) {
+PanTilt FindPair(const robot::RobotModel& m, const char* pan, const char* tilt) {
   PanTilt p;
   p.pan_dof = m.DofIndex(pan);
   p.tilt_dof = m.DofIndex(tilt);
@@ -25,10 +25,10 @@ PanTilt FindPair(const sim::RobotModel& m, const char* pan, const char* tilt) {
 
 }  // namespace
 
-Eigen::Vector2d PointAt(const sim::RobotModel& model, const sim::LinkFrames& X_WL,
+Eigen::Vector2d PointAt(const robot::RobotModel& model, const robot::LinkFrames& X_WL,
                         const PanTilt& pair, const Eigen::Vector3d& p_W) {
-  const sim::Link& pan = model.GetLink(pair.pan_link);
-  const sim::Link& tilt = model.GetLink(pair.tilt_link);
+  const robot::Link& pan = model.GetLink(pair.pan_link);
+  const robot::Link& tilt = model.GetLink(pair.tilt_link);
   // the pan joint's frame before its rotation, and the direction from the tilt joint
   const Eigen::Isometry3d X_WJ = X_WL[static_cast<size_t>(pan.parent)] * pan.X_PJ;
   const Eigen::Vector3d d_J =
@@ -42,14 +42,14 @@ Eigen::Vector2d PointAt(const sim::RobotModel& model, const sim::LinkFrames& X_W
   return {a_pan, a_tilt};
 }
 
-Gaze::Gaze(const sim::RobotModel& model)
+Gaze::Gaze(const robot::RobotModel& model)
     : model_(model),
       neck_(FindPair(model, "neck_pan", "neck_tilt")),
       eyes_{FindPair(model, "l_eye_pan", "l_eye_tilt"),
             FindPair(model, "r_eye_pan", "r_eye_tilt")} {}
 
 double Gaze::Clamp(int dof, double q) const {
-  const sim::Link& l = model_.DofLink(dof);
+  const robot::Link& l = model_.DofLink(dof);
   const double margin = std::min(0.02, 0.25 * (l.upper - l.lower));
   return std::clamp(q, l.lower + margin, l.upper - margin);
 }
@@ -61,7 +61,7 @@ bool Gaze::IsGazeDof(int k) const {
   return false;
 }
 
-void Gaze::Targets(const sim::LinkFrames& X_WL, const Eigen::Vector3d& p_W, double head_share,
+void Gaze::Targets(const robot::LinkFrames& X_WL, const Eigen::Vector3d& p_W, double head_share,
                    Eigen::VectorXd* q_target) const {
   const Eigen::Vector2d head = PointAt(model_, X_WL, neck_, p_W);
   (*q_target)(neck_.pan_dof) = Clamp(neck_.pan_dof, head_share * head.x());

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "sticky/sim/ik.h"
+#include "sticky/robot/ik.h"
 
 namespace sticky::game {
 namespace {
@@ -33,7 +33,7 @@ learning::LearnerParams SessionConfig::GameLearnerParams() {
   return p;
 }
 
-Session::Session(const sim::RobotModel& model, const SessionConfig& config)
+Session::Session(const robot::RobotModel& model, const SessionConfig& config)
     : model_(model),
       config_(config),
       palm_link_(model.LinkIndex("l_palm")),
@@ -52,15 +52,15 @@ Session::Session(const sim::RobotModel& model, const SessionConfig& config)
       config_.scenario, config_.partner.radius, config_.partner.stiffness, config_.partner_csv);
 
   // the rest posture: the palm at the start point, facing forward, far from the limits
-  sim::IkParams ikp;
+  robot::IkParams ikp;
   ikp.restarts = 0;
-  const sim::Ik ik(model_, ikp);
-  sim::IkTarget target;
+  const robot::Ik ik(model_, ikp);
+  robot::IkTarget target;
   target.link = center_link_;
   target.p_WT = StartPoint(config_.scenario);
   target.normal_weight = 0.3;
   target.n_WT = config_.control.Forward();
-  const sim::IkResult rest = ik.SolveComfortable(target, model_.MidRange(), 64);
+  const robot::IkResult rest = ik.SolveComfortable(target, model_.MidRange(), 64);
   q_rest_ = rest.q;
   world_->SetJointState(q_rest_, Eigen::VectorXd::Zero(model_.NumDofs()));
   world_->Frames(&X_);

@@ -16,21 +16,21 @@ Colour Tinted(const Colour& rgba, const Colour& tint) {
   return c;
 }
 
-LinkShape FromUrdf(int link, const sim::Shape& g) {
+LinkShape FromUrdf(int link, const robot::Shape& g) {
   LinkShape s;
   s.link = link;
   s.X_LS = g.X_LG;
   s.colour = g.rgba.cast<float>();
   switch (g.type) {
-    case sim::Shape::Type::kBox:
+    case robot::Shape::Type::kBox:
       s.shape = Primitive::kBox;
       s.scale = g.size;
       break;
-    case sim::Shape::Type::kSphere:
+    case robot::Shape::Type::kSphere:
       s.shape = Primitive::kSphere;
       s.scale.setConstant(2.0 * g.radius);
       break;
-    case sim::Shape::Type::kCylinder:
+    case robot::Shape::Type::kCylinder:
       // both along z of their frame: the URDF's cylinder is the unit cylinder scaled
       s.shape = Primitive::kCylinder;
       s.scale = Eigen::Vector3d(2.0 * g.radius, 2.0 * g.radius, g.length);
@@ -121,11 +121,11 @@ ArmPose PartnerArm(const Eigen::Vector3d& shoulder_W, const Eigen::Vector3d& han
   return a;
 }
 
-SceneBuilder::SceneBuilder(const sim::RobotModel& model) {
+SceneBuilder::SceneBuilder(const robot::RobotModel& model) {
   for (int i = 0; i < model.NumLinks(); ++i) {
-    const sim::Link& link = model.GetLink(i);
+    const robot::Link& link = model.GetLink(i);
     const auto& shapes = link.visuals.empty() ? link.collisions : link.visuals;
-    for (const sim::Shape& g : shapes) shapes_.push_back(FromUrdf(i, g));
+    for (const robot::Shape& g : shapes) shapes_.push_back(FromUrdf(i, g));
   }
   for (const char* name : kEyeLinks)
     if (const int i = model.FindLink(name); i >= 0) eyes_.push_back(i);

@@ -1,10 +1,7 @@
-# The physics simulation: URDF robot model, Bullet world, kinematics, IK. No GL; the learner
-# does not link it.
+# The physics simulation: the Bullet world built from the robot's model, the partner's hand,
+# the palm's contact. No GL; neither the learner nor the controller links it.
 add_library(sticky_sim
-  robot_model.cpp
-  kinematics.cpp
   world.cpp
-  ik.cpp
   partner.cpp
   contact.cpp)
 target_include_directories(sticky_sim PUBLIC
@@ -12,5 +9,5 @@ target_include_directories(sticky_sim PUBLIC
 # Bullet is public so that whoever includes its headers through World gets
 # BT_USE_DOUBLE_PRECISION (without it the headers describe the float layout)
 target_link_libraries(sticky_sim
-  PUBLIC Eigen3::Eigen PkgConfig::BULLET
-  PRIVATE sticky_io PkgConfig::URDFDOM PkgConfig::TINYXML $<BUILD_INTERFACE:sticky_warnings>)
+  PUBLIC sticky_robot Eigen3::Eigen PkgConfig::BULLET
+  PRIVATE $<BUILD_INTERFACE:sticky_warnings>)

@@ -16,6 +16,13 @@ static_assert(sizeof(btScalar) == sizeof(double),
               "sticky_sim needs Bullet in double precision (pkg-config bullet-float64)");
 
 namespace sticky::sim {
+
+using robot::JointType;
+using robot::Link;
+using robot::LinkFrames;
+using robot::PrincipalInertia;
+using robot::RobotModel;
+using robot::Shape;
 namespace {
 
 using detail::Bt;

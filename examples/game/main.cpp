@@ -6,8 +6,8 @@
 #include <string>
 
 #include "sticky/game/session.h"
+#include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
-#include "sticky/sim/robot_model.h"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   }
   const std::string assets = argv[1];
   try {
-    const auto model = sticky::sim::RobotModel::Load(assets + "/robots/humanoid.urdf");
+    const auto model = sticky::robot::RobotModel::Load(assets + "/robots/humanoid.urdf");
     sticky::game::SessionConfig config;
     config.scenario = sticky::scenarios::LoadScenario(assets + "/scenarios/circle.toml");
     sticky::game::Session session(model, config);

@@ -24,8 +24,8 @@
 #include "sticky/io/outputs.h"
 
 #include "sticky/learning/learner.h"
+#include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
-#include "sticky/sim/robot_model.h"
 
 namespace {
 
@@ -71,8 +71,8 @@ class DataPanels : public ::testing::Test {
   }
   size_t Prototypes() const { return session_->Controller().GetLearner().memory().Size(); }
 
-  sticky::sim::RobotModel model_ =
-      sticky::sim::RobotModel::Load(kSrc + "/assets/robots/humanoid.urdf");
+  sticky::robot::RobotModel model_ =
+      sticky::robot::RobotModel::Load(kSrc + "/assets/robots/humanoid.urdf");
   sticky::game::SessionConfig cfg_;
   std::unique_ptr<sticky::game::Session> session_;
   fs::path dir_;

@@ -22,10 +22,10 @@
 #include "run_program.h"
 #include "sticky/game/session.h"
 #include "sticky/render/offscreen.h"
+#include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
 #include "sticky/scene/builder.h"
 #include "sticky/scene/camera.h"
-#include "sticky/sim/robot_model.h"
 
 extern char** environ;
 
@@ -166,8 +166,8 @@ TEST_F(GuiSmoke, RunsFramesAndTheScreenshotHoldsTheRobotAndThePanels) {
 
   // the robot: the torso (it does not move) where the default camera projects it, in
   // neither the background's colour nor the panels'
-  const auto model = sticky::sim::RobotModel::Load(std::string(STICKY_SOURCE_DIR) +
-                                                   "/assets/robots/humanoid.urdf");
+  const auto model = sticky::robot::RobotModel::Load(std::string(STICKY_SOURCE_DIR) +
+                                                     "/assets/robots/humanoid.urdf");
   sticky::game::SessionConfig cfg;
   cfg.scenario = sticky::scenarios::LoadScenario(std::string(STICKY_SOURCE_DIR) +
                                                  "/assets/scenarios/circle.toml");

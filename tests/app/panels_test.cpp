@@ -14,8 +14,8 @@
 #include "headless_imgui.h"
 
 #include "sticky/learning/params.h"
+#include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
-#include "sticky/sim/robot_model.h"
 
 namespace {
 
@@ -23,8 +23,8 @@ using namespace sticky::gui;
 
 // a session of the circle scenario
 struct Game {
-  sticky::sim::RobotModel model = sticky::sim::RobotModel::Load(std::string(STICKY_SOURCE_DIR) +
-                                                                "/assets/robots/humanoid.urdf");
+  sticky::robot::RobotModel model = sticky::robot::RobotModel::Load(std::string(STICKY_SOURCE_DIR) +
+                                                                    "/assets/robots/humanoid.urdf");
   sticky::game::SessionConfig cfg = [] {
     sticky::game::SessionConfig c;
     c.scenario = sticky::scenarios::LoadScenario(std::string(STICKY_SOURCE_DIR) +

@@ -56,12 +56,12 @@
 #include "sticky/control/controller.h"
 #include "sticky/control/params.h"
 #include "sticky/game/session.h"
+#include "sticky/robot/kinematics.h"
+#include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/partner_script.h"
 #include "sticky/scenarios/scenario.h"
 #include "sticky/sim/contact.h"
-#include "sticky/sim/kinematics.h"
 #include "sticky/sim/partner.h"
-#include "sticky/sim/robot_model.h"
 #include "sticky/sim/world.h"
 
 namespace {
@@ -87,7 +87,7 @@ struct Options {
 };
 
 struct Setup {
-  sim::RobotModel model;
+  robot::RobotModel model;
   game::SessionConfig on, off;  // friction anchors on (the game's) and off
   uint64_t steps = 0;
   double seconds = 0;  // simulated
@@ -110,7 +110,7 @@ Setup MakeSetup(const Options& opt) {
   const std::string assets = env && *env ? env : STICKY_ASSETS_DIR;
   const scenarios::Scenario scenario =
       scenarios::LoadScenario(scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
-  Setup su{sim::RobotModel::Load(assets + "/robots/humanoid.urdf"), {}, {}, 0, 0};
+  Setup su{robot::RobotModel::Load(assets + "/robots/humanoid.urdf"), {}, {}, 0, 0};
   su.on.scenario = scenario;
   su.on.seed = scenario.seed;
   ApplySets(scenario, &su.on);
@@ -228,7 +228,7 @@ Breakdown RunTimedCopy(const Setup& su, const game::SessionConfig& cfg, Recordin
   rec->v.resize(su.steps);
 
   Breakdown b;
-  sim::LinkFrames X;
+  robot::LinkFrames X;
   Eigen::VectorXd q, qd;
   sim::ContactReading contact;
   for (uint64_t k = 0; k < su.steps; ++k) {
@@ -383,7 +383,7 @@ Run RunHold(const Setup& su, const Eigen::VectorXd& q_rest, bool anchors, bool l
   const int n = su.model.NumDofs();
   world.SetJointState(q_rest, Eigen::VectorXd::Zero(n));
   const int palm = su.model.LinkIndex("l_palm"), center = su.model.LinkIndex("l_palm_center");
-  sim::LinkFrames X;
+  robot::LinkFrames X;
   world.Frames(&X);
   const Eigen::Vector3d p_WC = X[static_cast<size_t>(center)].translation();
   const Eigen::Vector3d n_W = X[static_cast<size_t>(center)].linear().col(2);
@@ -392,8 +392,8 @@ Run RunHold(const Setup& su, const Eigen::VectorXd& q_rest, bool anchors, bool l
   sim::PartnerHand hand(world, p_WC + (pp.radius + 1e-4) * n_W, pp);
   const double push = su.on.scenario.push;
   hand.SetTarget(p_WC + (pp.radius - push / pp.stiffness) * n_W);
-  const sim::Kinematics kin(su.model);
-  sim::Jacobian J;
+  const robot::Kinematics kin(su.model);
+  robot::Jacobian J;
   Eigen::VectorXd q, qd, tau(n);
   ContactTally tally;
   double worst = 0;

@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   }
   const char* env = std::getenv("STICKY_ASSETS");
   const std::string assets = env && *env ? env : STICKY_ASSETS_DIR;
-  const sim::RobotModel model = sim::RobotModel::Load(assets + "/robots/humanoid.urdf");
+  const robot::RobotModel model = robot::RobotModel::Load(assets + "/robots/humanoid.urdf");
   game::SessionConfig cfg;
   cfg.scenario = scenarios::LoadScenario(assets + "/scenarios/circle.toml");
   game::Session session(model, cfg);

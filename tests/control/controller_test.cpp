@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/SVD>
 
-#include "sticky/sim/ik.h"
+#include "sticky/robot/ik.h"
 #include "sticky/sim/world.h"
 
 namespace sticky::control {
@@ -23,11 +23,11 @@ constexpr double kDt = 0.002;
 
 class ControllerTest : public ::testing::Test {
  protected:
-  ControllerTest() : model_(sim::RobotModel::Load(kHumanoid)), kin_(model_) {
-    sim::IkParams ikp;
+  ControllerTest() : model_(robot::RobotModel::Load(kHumanoid)), kin_(model_) {
+    robot::IkParams ikp;
     ikp.restarts = 0;
-    const sim::Ik ik(model_, ikp);
-    sim::IkTarget target;
+    const robot::Ik ik(model_, ikp);
+    robot::IkTarget target;
     target.link = model_.LinkIndex("l_palm_center");
     target.p_WT = Eigen::Vector3d(0.18, 0.28, 0.30);
     target.normal_weight = 0.3;
@@ -40,8 +40,8 @@ class ControllerTest : public ::testing::Test {
   }
   Eigen::VectorXd Still() const { return Eigen::VectorXd::Zero(model_.NumDofs()); }
 
-  sim::RobotModel model_;
-  sim::Kinematics kin_;
+  robot::RobotModel model_;
+  robot::Kinematics kin_;
   Eigen::VectorXd rest_;
   Eigen::Vector3d face_{0.05, 0.55, 0.80};
   learning::LearnerParams lp_;
@@ -131,7 +131,7 @@ TEST_F(ControllerTest, AFreezeByHandHoldsThePostureItCameIn) {
   Eigen::VectorXd q1 = rest_;
   q1(model_.DofIndex("l_humeral_rot")) += 0.2;
   q1(model_.DofIndex("l_wrist_rot")) -= 0.2;
-  const sim::LinkFrames X1 = kin_.Forward(q1);
+  const robot::LinkFrames X1 = kin_.Forward(q1);
   Controller by_hand(model_, {}, lp_, rest_, kDt), tripped(model_, {}, lp_, rest_, kDt);
   by_hand.Update(0.0, q1, Still(), X1, face_);
   by_hand.Freeze(0.0);
@@ -178,7 +178,7 @@ TEST_F(ControllerTest, FrozenArmHoldsItsPostureInTheWorld) {
     p.offset = 0;
     p.lost_detection = false;
     Controller c(model_, p, lp_, rest_, kDt);
-    sim::LinkFrames X;
+    robot::LinkFrames X;
     Eigen::Vector3d at_freeze = Eigen::Vector3d::Zero();
     double drift = 0;
     const int at = 100;
@@ -217,7 +217,7 @@ TEST_F(ControllerTest, AHandNobodyPushesIsNotChased) {
     if (!detect) p.press_tau = 0;  // nor the press estimate: its learner sees the hand
     p.safety = false;              // see where the paper's scheme goes
     Controller c(model_, p, lp_, rest_, kDt);
-    sim::LinkFrames X;
+    robot::LinkFrames X;
     world.Frames(&X);
     const Eigen::Vector3d start =
         X[static_cast<size_t>(model_.LinkIndex("l_palm_center"))].translation();
@@ -312,7 +312,7 @@ TEST_F(ControllerTest, TheNullSpaceTorquesLeaveTheHandWhereItIs) {
     Eigen::VectorXd q0 = rest_;
     Eigen::VectorXd swing = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(arm.size()));
     for (int step = 0; step < 60; ++step) {
-      sim::Jacobian J;
+      robot::Jacobian J;
       kin_.PointJacobian(kin_.Forward(q0), palm, Eigen::Vector3d::Zero(), &J);
       Eigen::MatrixXd Ja(6, static_cast<Eigen::Index>(arm.size()));
       for (size_t i = 0; i < arm.size(); ++i) Ja.col(static_cast<Eigen::Index>(i)) = J.col(arm[i]);
@@ -325,7 +325,7 @@ TEST_F(ControllerTest, TheNullSpaceTorquesLeaveTheHandWhereItIs) {
     sim::World world(model_);
     world.SetJointState(q0, Still());
     Controller c(model_, p, lp_, rest_, kDt);
-    sim::LinkFrames X;
+    robot::LinkFrames X;
     world.Frames(&X);
     const Eigen::Vector3d start =
         X[static_cast<size_t>(model_.LinkIndex("l_palm_center"))].translation();

@@ -14,7 +14,7 @@ namespace {
 const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
 
 // the angle between link L's +z and the direction from its origin to p
-double AimError(const sim::LinkFrames& X, int link, const Eigen::Vector3d& p) {
+double AimError(const robot::LinkFrames& X, int link, const Eigen::Vector3d& p) {
   const Eigen::Vector3d z = X[static_cast<size_t>(link)].linear().col(2);
   const Eigen::Vector3d d = (p - X[static_cast<size_t>(link)].translation()).normalized();
   return std::atan2(z.cross(d).norm(), z.dot(d));  // accurate near zero, unlike acos
@@ -22,9 +22,9 @@ double AimError(const sim::LinkFrames& X, int link, const Eigen::Vector3d& p) {
 
 class GazeTest : public ::testing::Test {
  protected:
-  GazeTest() : model_(sim::RobotModel::Load(kHumanoid)), kin_(model_), gaze_(model_) {}
-  sim::RobotModel model_;
-  sim::Kinematics kin_;
+  GazeTest() : model_(robot::RobotModel::Load(kHumanoid)), kin_(model_), gaze_(model_) {}
+  robot::RobotModel model_;
+  robot::Kinematics kin_;
   Gaze gaze_;
 };
 
@@ -34,7 +34,7 @@ TEST_F(GazeTest, PointAtAimsThePairExactly) {
        {Eigen::Vector3d(0.18, 0.28, 0.40), Eigen::Vector3d(-0.1, 0.8, 0.7),
         Eigen::Vector3d(0.05, 0.55, 0.80), Eigen::Vector3d(0.3, 0.2, 0.3)}) {
     Eigen::VectorXd q = Eigen::VectorXd::Zero(model_.NumDofs());
-    sim::LinkFrames X = kin_.Forward(q);
+    robot::LinkFrames X = kin_.Forward(q);
     const Eigen::Vector2d a = PointAt(model_, X, gaze_.Neck(), p);
     q(gaze_.Neck().pan_dof) = a.x();
     q(gaze_.Neck().tilt_dof) = a.y();
@@ -69,7 +69,7 @@ TEST_F(GazeTest, TheNeckTurnsItsShareAndTheEyesTheRest) {
     gaze_.Targets(kin_.Forward(head), p, share, &eyes);
     eyes(gaze_.Neck().pan_dof) = head(gaze_.Neck().pan_dof);
     eyes(gaze_.Neck().tilt_dof) = head(gaze_.Neck().tilt_dof);
-    const sim::LinkFrames X = kin_.Forward(eyes);
+    const robot::LinkFrames X = kin_.Forward(eyes);
     EXPECT_LT(AimError(X, gaze_.LeftEye().tilt_link, p), 1e-9) << share;
     EXPECT_LT(AimError(X, gaze_.RightEye().tilt_link, p), 1e-9) << share;
   }
@@ -85,13 +85,14 @@ TEST_F(GazeTest, TargetsOutOfReachAreClampedInsideTheLimits) {
       EXPECT_EQ(target(k), 0.0);
       continue;
     }
-    const sim::Link& l = model_.DofLink(k);
+    const robot::Link& l = model_.DofLink(k);
     EXPECT_GT(target(k), l.lower) << l.joint;
     EXPECT_LT(target(k), l.upper) << l.joint;
   }
-  EXPECT_EQ(std::count_if(model_.Links().begin(), model_.Links().end(),
-                          [&](const sim::Link& l) { return l.dof >= 0 && gaze_.IsGazeDof(l.dof); }),
-            6);
+  EXPECT_EQ(
+      std::count_if(model_.Links().begin(), model_.Links().end(),
+                    [&](const robot::Link& l) { return l.dof >= 0 && gaze_.IsGazeDof(l.dof); }),
+      6);
 }
 
 }  // namespace

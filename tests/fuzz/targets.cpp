@@ -9,8 +9,8 @@
 #include "sticky/io/trajectory.h"
 #include "sticky/learning/learner.h"
 #include "sticky/learning/params.h"
+#include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
-#include "sticky/sim/robot_model.h"
 
 namespace sticky::fuzz {
 namespace {
@@ -86,8 +86,8 @@ void Memory(const uint8_t* data, size_t size) {
 }
 
 void Urdf(const uint8_t* data, size_t size) {
-  Expect<sim::RobotModelError>("urdf", [&] {
-    const sim::RobotModel m = sim::RobotModel::Parse(Text(data, size), "fuzz.urdf");
+  Expect<robot::RobotModelError>("urdf", [&] {
+    const robot::RobotModel m = robot::RobotModel::Parse(Text(data, size), "fuzz.urdf");
     for (int i = 0; i < m.NumLinks(); ++i)
       if (!std::isfinite(m.GetLink(i).mass)) Defect("urdf", "a mass that is not finite");
   });

@@ -19,7 +19,7 @@ void Csv(const uint8_t* data, size_t size);       // io::ParseTrajectoryCsv, the
 void Scenario(const uint8_t* data, size_t size);  // scenarios::ParseScenario
 void Params(const uint8_t* data, size_t size);    // learning::ParseParams
 void Memory(const uint8_t* data, size_t size);    // learning::Learner::Deserialize, then play on
-void Urdf(const uint8_t* data, size_t size);      // sim::RobotModel::Parse
+void Urdf(const uint8_t* data, size_t size);      // robot::RobotModel::Parse
 
 struct Target {
   const char* name;

@@ -16,10 +16,10 @@ const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
 
 class ControllerData : public ::testing::Test {
  protected:
-  ControllerData() : model_(sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {
+  ControllerData() : model_(robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {
     cfg_.scenario = scenarios::LoadScenario(kAssets + "/scenarios/circle.toml");
   }
-  sim::RobotModel model_;
+  robot::RobotModel model_;
   SessionConfig cfg_;
 };
 

@@ -39,7 +39,7 @@ std::string Hex(uint64_t h) {
 }
 
 TEST(Golden, SixtySecondsOfPaperSessionAreTheCommittedBytes) {
-  const sim::RobotModel model = sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf");
+  const robot::RobotModel model = robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf");
   SessionConfig config;
   config.scenario = scenarios::LoadScenario(kAssets + "/scenarios/paper-session.toml");
   Session s(model, config);

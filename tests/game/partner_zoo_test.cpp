@@ -153,8 +153,8 @@ struct Phase {
 
 class PartnerZooTest : public ::testing::TestWithParam<std::tuple<int, int>> {
  protected:
-  PartnerZooTest() : model_(sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
-  sim::RobotModel model_;
+  PartnerZooTest() : model_(robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  robot::RobotModel model_;
 };
 
 TEST_P(PartnerZooTest, TheRobotCarriesTheLoopLedBeforeOn) {

@@ -22,13 +22,13 @@ const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
 
 class SessionTest : public ::testing::Test {
  protected:
-  SessionTest() : model_(sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  SessionTest() : model_(robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
   SessionConfig Config(const std::string& scenario) const {
     SessionConfig c;
     c.scenario = scenarios::LoadScenario(kAssets + "/scenarios/" + scenario + ".toml");
     return c;
   }
-  sim::RobotModel model_;
+  robot::RobotModel model_;
 };
 
 TEST_F(SessionTest, TheTaughtCircleKeepsALightContact) {

@@ -46,7 +46,7 @@ class Soak : public ::testing::TestWithParam<SoakCase> {};
 
 TEST_P(Soak, HalfAnHourHoldsTheContactInFlatMemory) {
   const SoakCase& c = GetParam();
-  const sim::RobotModel model = sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf");
+  const robot::RobotModel model = robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf");
   SessionConfig cfg;
   cfg.scenario = scenarios::LoadScenario(kAssets + "/scenarios/" + c.scenario + ".toml");
   cfg.seed = c.seed;

@@ -22,7 +22,7 @@ const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
 
 class UserPartnerTest : public ::testing::Test {
  protected:
-  UserPartnerTest() : model_(sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  UserPartnerTest() : model_(robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
   SessionConfig Config(const std::string& scenario) const {
     SessionConfig c;
     c.scenario = scenarios::LoadScenario(kAssets + "/scenarios/" + scenario + ".toml");
@@ -51,7 +51,7 @@ class UserPartnerTest : public ::testing::Test {
     while (s.Time() < t - 1e-9) StepCounted(s, &r);
     return r;
   }
-  sim::RobotModel model_;
+  robot::RobotModel model_;
 };
 
 TEST_F(UserPartnerTest, NotUsingItChangesNothing) {
@@ -223,7 +223,7 @@ double LapsUntil(Session& s, double t_end, const Eigen::Vector3d& centre) {
 // the robot carries the loop on, as it does when the script itself turns to following.
 // the user drags the hand round a scenario's first loop until switch_at, then lets go: the
 // robot carries the loop on, at its speed and near where it was taught
-void ExpectTheUserTaughtLoopCarriedOn(const sim::RobotModel& model, const std::string& scenario,
+void ExpectTheUserTaughtLoopCarriedOn(const robot::RobotModel& model, const std::string& scenario,
                                       double switch_at, double period) {
   SessionConfig cfg;
   cfg.scenario = scenarios::LoadScenario(kAssets + "/scenarios/" + scenario + ".toml");

@@ -204,7 +204,7 @@ TEST_F(CloudCacheTest, APatchedLayerEqualsOneDrawnAfresh) {
 
 class GameGlTest : public GlTest {
  protected:
-  GameGlTest() : model_(sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  GameGlTest() : model_(robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
   game::SessionConfig Config() const {
     game::SessionConfig c;
     c.scenario = scenarios::LoadScenario(kAssets + "/scenarios/circle.toml");
@@ -220,7 +220,7 @@ class GameGlTest : public GlTest {
     ADD_FAILURE() << link << " has no shape";
     return Eigen::Vector3d::Zero();
   }
-  sim::RobotModel model_;
+  robot::RobotModel model_;
 };
 
 scene::SceneOptions Nothing() {

@@ -72,8 +72,8 @@ bool Same(const SceneFrame& a, const SceneFrame& b) {
 class BuilderTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    model_ =
-        std::make_unique<sim::RobotModel>(sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf"));
+    model_ = std::make_unique<robot::RobotModel>(
+        robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf"));
     session_ = std::make_unique<game::Session>(*model_, Config("circle"));
     while (session_->Time() < 14.0) session_->Step();
     while (!session_->Contact().in_contact && session_->Time() < 17.0) session_->Step();
@@ -89,16 +89,16 @@ class BuilderTest : public ::testing::Test {
   }
   static size_t RobotShapes() {
     size_t n = 0;
-    for (const sim::Link& l : model_->Links())
+    for (const robot::Link& l : model_->Links())
       n += l.visuals.empty() ? l.collisions.size() : l.visuals.size();
     return n;
   }
 
-  static std::unique_ptr<sim::RobotModel> model_;
+  static std::unique_ptr<robot::RobotModel> model_;
   static std::unique_ptr<game::Session> session_;
   SceneBuilder builder_{*model_};
 };
-std::unique_ptr<sim::RobotModel> BuilderTest::model_;
+std::unique_ptr<robot::RobotModel> BuilderTest::model_;
 std::unique_ptr<game::Session> BuilderTest::session_;
 
 TEST(Colours, PackAndTheBlendRamp) {
@@ -133,7 +133,7 @@ TEST_F(BuilderTest, OneSolidPerRobotShapePosedByTheWorldsFrames) {
   const SceneFrame f = Fill(o);
   ASSERT_EQ(f.solids.size(), RobotShapes());
   ASSERT_EQ(builder_.Shapes().size(), RobotShapes());
-  const sim::LinkFrames X_WL = session_->World().Frames();
+  const robot::LinkFrames X_WL = session_->World().Frames();
   for (size_t i = 0; i < f.solids.size(); ++i) {
     const LinkShape& ls = builder_.Shapes()[i];
     const Eigen::Isometry3d X_WS = X_WL[static_cast<size_t>(ls.link)] * ls.X_LS;
@@ -304,7 +304,7 @@ TEST_F(BuilderTest, KnotsSuggestionGazeWorkspaceAndGrid) {
   o.gaze = true;
   f = Fill(o);
   ASSERT_EQ(f.lines.size(), 2u);  // one ray per eye
-  const sim::LinkFrames X_WL = session_->World().Frames();
+  const robot::LinkFrames X_WL = session_->World().Frames();
   for (size_t k = 0; k < 2; ++k) {
     const Polyline& ray = f.lines[k];
     EXPECT_TRUE(ray.on_top);
@@ -417,7 +417,7 @@ TEST_F(BuilderTest, AMemoryAloneDrawsItsCloudAndCube) {
 }
 
 TEST(Builder, AShoveFreezesWithABannerNamingTheLimit) {
-  const sim::RobotModel model = sim::RobotModel::Load(kAssets + "/robots/humanoid.urdf");
+  const robot::RobotModel model = robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf");
   const game::SessionConfig cfg = Config("shove");
   const double shove_at = cfg.scenario.segments.at(1).at;
   game::Session s(model, cfg);

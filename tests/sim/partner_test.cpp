@@ -14,18 +14,22 @@
 
 #include "postures.h"
 
+#include "sticky/robot/kinematics.h"
 #include "sticky/sim/contact.h"
-#include "sticky/sim/kinematics.h"
 #include "sticky/sim/world.h"
 
 namespace sticky::sim {
+
+using robot::Kinematics;
+using robot::LinkFrames;
+using robot::RobotModel;
 namespace {
 
 const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
 
 // the sticky-hands posture: palm turned forward
 Eigen::VectorXd Ready(const RobotModel& m) {
-  return ArmForward(m, Eigen::VectorXd::Zero(m.NumDofs()));
+  return testing::ArmForward(m, Eigen::VectorXd::Zero(m.NumDofs()));
 }
 
 // gravity compensation plus a joint PD hold at q0: stiff on the shoulder and elbow, softer

@@ -21,6 +21,11 @@
 #include "kdl_reference.h"
 
 namespace sticky::sim {
+
+using robot::Kinematics;
+using robot::Link;
+using robot::LinkFrames;
+using robot::RobotModel;
 namespace {
 
 const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
@@ -46,7 +51,7 @@ Eigen::VectorXd Ready(const RobotModel& m) {
   q(m.DofIndex("r_eye_pan")) = 0.25;
   q(m.DofIndex("l_eye_tilt")) = 0.2;
   q(m.DofIndex("r_eye_tilt")) = 0.2;
-  return ArmForward(m, q);
+  return testing::ArmForward(m, q);
 }
 
 class WorldTest : public ::testing::Test {

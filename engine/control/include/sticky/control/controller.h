@@ -32,8 +32,8 @@
 #include "sticky/control/knots.h"
 #include "sticky/control/params.h"
 #include "sticky/learning/learner.h"
-#include "sticky/sim/kinematics.h"
-#include "sticky/sim/robot_model.h"
+#include "sticky/robot/kinematics.h"
+#include "sticky/robot/robot_model.h"
 
 namespace sticky::control {
 
@@ -106,7 +106,7 @@ class Controller {
  public:
   /// q_rest: the arm's rest posture (the null-space pull's target; from the posture IK).
   /// The model must outlive the controller. Throws ParamError for bad parameters.
-  Controller(const sim::RobotModel& model, const ControlParams& params,
+  Controller(const robot::RobotModel& model, const ControlParams& params,
              const learning::LearnerParams& learner_params, const Eigen::VectorXd& q_rest,
              double dt, const Eigen::Vector3d& gravity_W = Eigen::Vector3d(0, -9.81, 0));
 
@@ -114,7 +114,7 @@ class Controller {
   /// the joint torques for the next step. face_W: where the partner's face is (saccades).
   /// The first call (re)starts the game from the hand where it is.
   const Eigen::VectorXd& Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                const sim::LinkFrames& X_WL, const Eigen::Vector3d& face_W);
+                                const robot::LinkFrames& X_WL, const Eigen::Vector3d& face_W);
 
   /// Leaves a freeze: the game starts again from the hand where it is (offset ramped in).
   void Resume();
@@ -142,18 +142,18 @@ class Controller {
 
  private:
   // the stages of Update, in order
-  void Sense(double t, const Eigen::VectorXd& qd, const sim::LinkFrames& X_WL);
+  void Sense(double t, const Eigen::VectorXd& qd, const robot::LinkFrames& X_WL);
   void Accumulate(double t);
   Suggestion Suggest(double t);
   void EstimateContact(double t, const Suggestion& s);
-  void AimHand(const Suggestion& s, const sim::LinkFrames& X_WL);
+  void AimHand(const Suggestion& s, const robot::LinkFrames& X_WL);
   void WatchPartner(double t, const Suggestion& s);
   void ArmColumns(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
   void CheckLimits(double t, const Eigen::VectorXd& q, Suggestion* s);
-  void HandTorques(const sim::LinkFrames& X_WL, const Suggestion& s);
-  void NullSpaceTorques(const sim::LinkFrames& X_WL);
-  void GazeTorques(const sim::LinkFrames& X_WL, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                   const Eigen::Vector3d& face_W);
+  void HandTorques(const robot::LinkFrames& X_WL, const Suggestion& s);
+  void NullSpaceTorques(const robot::LinkFrames& X_WL);
+  void GazeTorques(const robot::LinkFrames& X_WL, const Eigen::VectorXd& q,
+                   const Eigen::VectorXd& qd, const Eigen::Vector3d& face_W);
   // helpers
   void Start(double t, const Eigen::Vector3d& hand);
   void Learn(double t);
@@ -168,8 +168,8 @@ class Controller {
   double NormalStiffness() const;
   void TakeBack();
 
-  const sim::RobotModel& model_;
-  sim::Kinematics kin_;
+  const robot::RobotModel& model_;
+  robot::Kinematics kin_;
   Gaze gaze_;
   ControlParams params_;
   learning::Learner learner_;
@@ -224,7 +224,7 @@ class Controller {
   ControlStatus status_;
 
   // scratch, reused every cycle (the arm's columns, the pseudo-inverse, the null space)
-  sim::Jacobian J_;
+  robot::Jacobian J_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jv_;
   Eigen::VectorXd qa_, qda_, qr_, dq_, posture_, pull_, secondary_;
   Eigen::Matrix3d JJt_;

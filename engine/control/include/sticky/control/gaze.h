@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
-#include "sticky/sim/kinematics.h"
-#include "sticky/sim/robot_model.h"
+#include "sticky/robot/kinematics.h"
+#include "sticky/robot/robot_model.h"
 
 namespace sticky::control {
 
@@ -19,18 +19,18 @@ struct PanTilt {
 
 /// Angles (pan, tilt) that turn the pair's +z toward p_W from the pair's base as the frames
 /// place it. Exact for orthogonal axes meeting at the tilt joint (the robot's neck and eyes).
-Eigen::Vector2d PointAt(const sim::RobotModel& model, const sim::LinkFrames& X_WL,
+Eigen::Vector2d PointAt(const robot::RobotModel& model, const robot::LinkFrames& X_WL,
                         const PanTilt& pair, const Eigen::Vector3d& p_W);
 
 /// The robot's neck and eyes, found by their joint names (neck_pan, neck_tilt, l_eye_pan,
-/// l_eye_tilt, r_eye_pan, r_eye_tilt); throws sim::RobotModelError when one is missing.
+/// l_eye_tilt, r_eye_pan, r_eye_tilt); throws robot::RobotModelError when one is missing.
 class Gaze {
  public:
-  explicit Gaze(const sim::RobotModel& model);
+  explicit Gaze(const robot::RobotModel& model);
   /// Joint targets for the gaze joints in q_target (other entries untouched): the neck
   /// head_share of the way toward p_W, the eyes the rest from the head as X_WL has it; all
   /// within the joints' limits minus a small margin.
-  void Targets(const sim::LinkFrames& X_WL, const Eigen::Vector3d& p_W, double head_share,
+  void Targets(const robot::LinkFrames& X_WL, const Eigen::Vector3d& p_W, double head_share,
                Eigen::VectorXd* q_target) const;
   const PanTilt& Neck() const { return neck_; }
   const PanTilt& LeftEye() const { return eyes_[0]; }
@@ -40,7 +40,7 @@ class Gaze {
 
  private:
   double Clamp(int dof, double q) const;
-  const sim::RobotModel& model_;
+  const robot::RobotModel& model_;
   PanTilt neck_;
   PanTilt eyes_[2];
 };

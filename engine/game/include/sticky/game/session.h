@@ -17,11 +17,11 @@
 #include <Eigen/Core>
 
 #include "sticky/control/controller.h"
+#include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/partner_script.h"
 #include "sticky/scenarios/scenario.h"
 #include "sticky/sim/contact.h"
 #include "sticky/sim/partner.h"
-#include "sticky/sim/robot_model.h"
 #include "sticky/sim/world.h"
 
 namespace sticky::game {
@@ -92,7 +92,7 @@ class Session {
   /// first segment's centre, facing forward, far from the joint limits) and the partner's
   /// hand on the palm. Throws ScenarioError / io::InputError for a bad recording,
   /// learning::ParamError for bad parameters. The model must outlive the session.
-  Session(const sim::RobotModel& model, const SessionConfig& config);
+  Session(const robot::RobotModel& model, const SessionConfig& config);
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
@@ -179,7 +179,7 @@ class Session {
   scenarios::PartnerCommand UserCommand(const scenarios::PartnerSense& sense, double dt);
   void TrackUserPoint(const Eigen::Vector3d& goal, double dt);
 
-  const sim::RobotModel& model_;
+  const robot::RobotModel& model_;
   SessionConfig config_;
   std::unique_ptr<sim::World> world_;
   std::unique_ptr<sim::PartnerHand> hand_;
@@ -201,7 +201,7 @@ class Session {
   std::unique_ptr<control::Controller> controller_;
   Eigen::VectorXd q_rest_;
   int palm_link_, center_link_;
-  sim::LinkFrames X_;
+  robot::LinkFrames X_;
   Eigen::VectorXd q_, qd_;  // the joint state each step reads (kept: no allocation per step)
   scenarios::PartnerCommand command_;
   sim::ContactReading contact_;

@@ -18,9 +18,9 @@
 
 #include "sticky/game/session.h"
 #include "sticky/learning/learner.h"
+#include "sticky/robot/kinematics.h"
+#include "sticky/robot/robot_model.h"
 #include "sticky/scene/scene.h"
-#include "sticky/sim/kinematics.h"
-#include "sticky/sim/robot_model.h"
 
 namespace sticky::scene {
 
@@ -80,7 +80,7 @@ class SceneBuilder {
  public:
   /// Precomputes every link's shapes (its visuals, or
   /// its colliders when it has no visuals) and the eyes and the floor's height.
-  explicit SceneBuilder(const sim::RobotModel& model);
+  explicit SceneBuilder(const robot::RobotModel& model);
 
   /// The frame of the session as it is now; *f is refilled in place (its old content gone,
   /// its storage kept).
@@ -121,7 +121,7 @@ class SceneBuilder {
   Marks marks_;
   // per frame, kept: the lines refilled so far, the link frames, the rollout
   size_t lines_used_ = 0;
-  sim::LinkFrames X_WL_;
+  robot::LinkFrames X_WL_;
   std::vector<learning::Prediction> rollout_;
 };
 

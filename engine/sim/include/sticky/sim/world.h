@@ -11,8 +11,8 @@
 
 #include <Eigen/Core>
 
-#include "sticky/sim/kinematics.h"
-#include "sticky/sim/robot_model.h"
+#include "sticky/robot/kinematics.h"
+#include "sticky/robot/robot_model.h"
 
 class btCollisionObject;
 class btMultiBody;
@@ -23,8 +23,8 @@ namespace sticky::sim {
 struct WorldParams {
   double dt = 1.0 / 500.0;                   ///< s, one internal Bullet step
   Eigen::Vector3d gravity{0.0, -9.81, 0.0};  ///< m/s^2 in W
-  /// Floor on each moving link's principal moments (kg m^2): see kMinLinkInertia.
-  double min_inertia = kMinLinkInertia;
+  /// Floor on each moving link's principal moments (kg m^2): see robot::kMinLinkInertia.
+  double min_inertia = robot::kMinLinkInertia;
   bool joint_limits = true;           ///< a btMultiBodyJointLimitConstraint per revolute joint
   double placeholder_radius = 0.005;  ///< m, the non-colliding sphere on links without one
   /// The links welded to the base left out of the dynamics and each moving branch (the arm,
@@ -37,12 +37,12 @@ struct WorldParams {
 /// Owns the Bullet world and the robot in it. Holds a reference: the model must outlive it.
 class World {
  public:
-  explicit World(const RobotModel& model, const WorldParams& params = {});
+  explicit World(const robot::RobotModel& model, const WorldParams& params = {});
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  const RobotModel& Model() const;
+  const robot::RobotModel& Model() const;
   const WorldParams& Params() const;
   double Time() const;  ///< s, dt times the steps taken
 
@@ -62,8 +62,8 @@ class World {
 
   /// X_WL of every link as Bullet has it now (the same frames localPosToWorld and
   /// localDirToWorld give, composed root to leaves), in the model's link order.
-  void Frames(LinkFrames* X_WL) const;
-  LinkFrames Frames() const;
+  void Frames(robot::LinkFrames* X_WL) const;
+  robot::LinkFrames Frames() const;
 
   /// Pose in link L of Bullet's frame for it: the centre of mass with principal axes.
   const Eigen::Isometry3d& X_LC(int link) const;

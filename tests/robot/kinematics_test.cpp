@@ -1,6 +1,6 @@
 // Forward kinematics, the point Jacobian and gravity compensation against KDL (built from
 // urdfdom's model of the same URDF) and finite differences.
-#include "sticky/sim/kinematics.h"
+#include "sticky/robot/kinematics.h"
 
 #include <random>
 #include <string>
@@ -9,7 +9,7 @@
 
 #include "kdl_reference.h"
 
-namespace sticky::sim {
+namespace sticky::robot {
 namespace {
 
 const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
@@ -234,4 +234,4 @@ TEST_F(KinematicsTest, GravityCompensationIsTheSumOfComJacobiansAndMatchesKdl) {
 }
 
 }  // namespace
-}  // namespace sticky::sim
+}  // namespace sticky::robot

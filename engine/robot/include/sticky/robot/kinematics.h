@@ -13,9 +13,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "sticky/sim/robot_model.h"
+#include "sticky/robot/robot_model.h"
 
-namespace sticky::sim {
+namespace sticky::robot {
 
 /// X_WL for every link, in the model's link order.
 using LinkFrames = std::vector<Eigen::Isometry3d>;
@@ -69,4 +69,4 @@ class Kinematics {
   mutable std::vector<Eigen::Vector3d> first_moment_;         // scratch: sum m c_W of each subtree
 };
 
-}  // namespace sticky::sim
+}  // namespace sticky::robot

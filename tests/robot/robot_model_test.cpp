@@ -1,6 +1,6 @@
 // The URDF robot model: the humanoid's joints, limits and masses, and clear messages for
 // malformed files.
-#include "sticky/sim/robot_model.h"
+#include "sticky/robot/robot_model.h"
 
 #include <cmath>
 #include <string>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-namespace sticky::sim {
+namespace sticky::robot {
 namespace {
 
 const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
@@ -251,4 +251,4 @@ TEST(MalformedUrdf, MeshesAreRejected) {
 }
 
 }  // namespace
-}  // namespace sticky::sim
+}  // namespace sticky::robot

@@ -1,7 +1,7 @@
 // URDF -> RobotModel. urdfdom parses the file; a TinyXML pass over the same text first
 // catches what urdfdom would report without a line number (or silently accept: a <limit>
 // without lower/upper defaults both to 0), so most messages can say "file:line: problem".
-#include "sticky/sim/robot_model.h"
+#include "sticky/robot/robot_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +17,7 @@
 
 #include "sticky/io/files.h"
 
-namespace sticky::sim {
+namespace sticky::robot {
 namespace {
 
 [[noreturn]] void Fail(const std::string& source, int line, const std::string& what) {
@@ -450,4 +450,4 @@ void PrincipalInertia(const Link& l, double floor, Eigen::Matrix3d* R, Eigen::Ve
   if (l.joint_type == JointType::kRevolute) *I = I->cwiseMax(floor);
 }
 
-}  // namespace sticky::sim
+}  // namespace sticky::robot

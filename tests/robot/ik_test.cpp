@@ -1,6 +1,6 @@
 // Damped-least-squares IK for the palm: reachable targets to 1 mm, unreachable ones to the
 // nearest reachable point, never outside the limits minus the margin.
-#include "sticky/sim/ik.h"
+#include "sticky/robot/ik.h"
 
 #include <chrono>
 #include <cstdio>
@@ -11,7 +11,7 @@
 
 #include "postures.h"
 
-namespace sticky::sim {
+namespace sticky::robot {
 namespace {
 
 const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
@@ -60,7 +60,7 @@ class IkTest : public ::testing::Test {
 
 // a posture to start from: the arm forward, elbow bent, the rest at mid-range
 Eigen::VectorXd Ready(const RobotModel& m) {
-  return ArmForward(m, m.MidRange());
+  return testing::ArmForward(m, m.MidRange());
 }
 
 TEST_F(IkTest, ReachesRandomReachableTargets) {
@@ -189,4 +189,4 @@ TEST_F(IkTest, TargetsAroundThePapersCircleAreReached) {
 }
 
 }  // namespace
-}  // namespace sticky::sim
+}  // namespace sticky::robot

@@ -1,8 +1,8 @@
-#include "sticky/sim/kinematics.h"
+#include "sticky/robot/kinematics.h"
 
 #include <cassert>
 
-namespace sticky::sim {
+namespace sticky::robot {
 
 Kinematics::Kinematics(const RobotModel& model, double min_inertia)
     : model_(model),
@@ -127,4 +127,4 @@ void Kinematics::MassMatrix(const LinkFrames& X_WL, const std::vector<int>& dofs
   }
 }
 
-}  // namespace sticky::sim
+}  // namespace sticky::robot

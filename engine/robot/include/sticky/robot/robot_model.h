@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace sticky::sim {
+namespace sticky::robot {
 
 /// A URDF that cannot be used: the message reads "file:line: problem" where the line is
 /// known, "file: problem" otherwise (urdfdom's own errors carry no line).
@@ -115,4 +115,4 @@ class RobotModel {
   std::vector<int> dof_links_;
 };
 
-}  // namespace sticky::sim
+}  // namespace sticky::robot

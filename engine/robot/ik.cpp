@@ -1,4 +1,4 @@
-#include "sticky/sim/ik.h"
+#include "sticky/robot/ik.h"
 
 #include <algorithm>
 #include <cassert>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Cholesky>
 
-namespace sticky::sim {
+namespace sticky::robot {
 
 Ik::Ik(const RobotModel& model, const IkParams& params)
     : model_(model), kin_(model), params_(params) {
@@ -182,4 +182,4 @@ IkResult Ik::SolveLocal(const IkTarget& target, const Eigen::VectorXd& q_seed) c
   return r;
 }
 
-}  // namespace sticky::sim
+}  // namespace sticky::robot

@@ -5,10 +5,10 @@
 
 #include <Eigen/Core>
 
-#include "sticky/sim/kinematics.h"
-#include "sticky/sim/robot_model.h"
+#include "sticky/robot/kinematics.h"
+#include "sticky/robot/robot_model.h"
 
-namespace sticky::sim {
+namespace sticky::robot {
 
 struct IkParams {
   /// Distance (rad) kept from every joint limit: a joint resting on its limit makes the
@@ -87,4 +87,4 @@ class Ik {
   Eigen::VectorXd lower_, upper_;
 };
 
-}  // namespace sticky::sim
+}  // namespace sticky::robot
