@@ -6,6 +6,8 @@
 #include <limits>
 #include <tuple>
 
+#include "metric_kernels.h"
+
 namespace sticky::learning {
 namespace {
 
@@ -48,6 +50,30 @@ Metric::Metric(double mp, double ma)
       inv_mp_(static_cast<float>(1.0 / mp)),
       doublings_(DoublingsFor(ma) <= 3 ? DoublingsFor(ma) : -1),
       factor_(static_cast<float>(kPi / (2.0 * ma))) {}
+
+float Metric::operator()(float dist_sq, float cos_theta) const {
+  switch (doublings_) {
+    case 0:
+      return Eval<0>(dist_sq, cos_theta);
+    case 1:
+      return Eval<1>(dist_sq, cos_theta);
+    case 2:
+      return Eval<2>(dist_sq, cos_theta);
+    case 3:
+      return Eval<3>(dist_sq, cos_theta);
+    default:
+      return General(dist_sq, cos_theta);
+  }
+}
+
+template <int K>
+float Metric::Eval(float dist_sq, float cos_theta) const {
+  return detail::AngularTerm<K>(cos_theta) + detail::Sqrt(dist_sq) * inv_mp_;
+}
+template float Metric::Eval<0>(float, float) const;
+template float Metric::Eval<1>(float, float) const;
+template float Metric::Eval<2>(float, float) const;
+template float Metric::Eval<3>(float, float) const;
 
 float Metric::General(float dist_sq, float cos_theta) const {
   const float theta = std::acos(detail::Clamp1(cos_theta));

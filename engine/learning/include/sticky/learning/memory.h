@@ -6,9 +6,6 @@
 #include <cstdint>
 #include <string>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 #include <vector>
 
 #include "sticky/learning/params.h"
@@ -28,67 +25,17 @@ struct VoxelOffset {
 /// All offsets with d_k <= bound, sorted by d_k (ties in a fixed order); first (0,0,0,0).
 std::vector<VoxelOffset> MakeOffsetList(double voxel, double bound);
 
-namespace detail {
-// max(x, 0) and clamp(x, -1, 1) without a data-dependent branch (GCC 12 compiles std::max on
-// floats into jumps, which mispredict on this data)
-inline float Max0(float x) {
-#if defined(__SSE2__)
-  return _mm_cvtss_f32(_mm_max_ss(_mm_set_ss(x), _mm_setzero_ps()));
-#else
-  return x > 0.0f ? x : 0.0f;
-#endif
-}
-inline float Clamp1(float x) {
-#if defined(__SSE2__)
-  return _mm_cvtss_f32(_mm_min_ss(_mm_max_ss(_mm_set_ss(x), _mm_set_ss(-1.0f)), _mm_set_ss(1.0f)));
-#else
-  return x < -1.0f ? -1.0f : (x > 1.0f ? 1.0f : x);
-#endif
-}
-inline float Sqrt(float x) {
-#if defined(__SSE2__)
-  return _mm_cvtss_f32(_mm_sqrt_ss(_mm_set_ss(x)));
-#else
-  return std::sqrt(x);
-#endif
-}
-// 1 - cos(theta') for theta' = min(pi, 2^K theta), from c = cos(theta), by double angles:
-// cos 2x = 2 cos^2 x - 1, clamped at x = pi/2 by max(c, 0)
-template <int K>
-inline float AngularTerm(float c) {
-  for (int k = 0; k < K; ++k) {
-    const float m = Max0(c);
-    c = 2.0f * m * m - 1.0f;
-  }
-  return 1.0f - Clamp1(c);
-}
-}  // namespace detail
-
 /// The metric of eqs 8-11 with bounds (M_p, M_a), evaluated without acos/cos where M_a is
 /// pi / 2^(k+1) (double-angle identities), exactly as the voxel search and brute force do.
 class Metric {
  public:
   Metric(double mp, double ma);
   /// d for a position difference squared and the cosine of the angle between unit directions.
-  float operator()(float dist_sq, float cos_theta) const {
-    switch (doublings_) {
-      case 0:
-        return Eval<0>(dist_sq, cos_theta);
-      case 1:
-        return Eval<1>(dist_sq, cos_theta);
-      case 2:
-        return Eval<2>(dist_sq, cos_theta);
-      case 3:
-        return Eval<3>(dist_sq, cos_theta);
-      default:
-        return General(dist_sq, cos_theta);
-    }
-  }
-  /// The same for a fixed number of doublings K (K = doublings()), for inner loops.
+  float operator()(float dist_sq, float cos_theta) const;
+  /// The same for a fixed number of doublings K (K = doublings()), for the search's inner
+  /// loops (defined with the kernels in memory.cpp, for K = 0 to 3).
   template <int K>
-  float Eval(float dist_sq, float cos_theta) const {
-    return detail::AngularTerm<K>(cos_theta) + detail::Sqrt(dist_sq) * inv_mp_;
-  }
+  float Eval(float dist_sq, float cos_theta) const;
   float General(float dist_sq, float cos_theta) const;
   /// k with M_a = pi / 2^(k+1) for k = 0..3, else -1 (the acos/cos path).
   int doublings() const { return doublings_; }
