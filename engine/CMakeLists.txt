@@ -1,4 +1,5 @@
 include(GNUInstallDirs)
+add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(learning)
 add_subdirectory(scenarios)
@@ -14,7 +15,7 @@ add_subdirectory(scene)
 # (examples/learner, built against the installed package in .ci/run).
 include(CMakePackageConfigHelpers)
 set(STICKY_CONFIG_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/StickyHands)
-foreach(module io learning scenarios robot sim control game scene)
+foreach(module core io learning scenarios robot sim control game scene)
   set_target_properties(sticky_${module} PROPERTIES EXPORT_NAME ${module})
   install(TARGETS sticky_${module} EXPORT StickyHands_${module}
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -9,4 +9,4 @@ add_library(sticky_control
 target_include_directories(sticky_control PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sticky_control PUBLIC sticky_learning sticky_robot Eigen3::Eigen
-  PRIVATE $<BUILD_INTERFACE:sticky_warnings>)
+  PRIVATE sticky_core $<BUILD_INTERFACE:sticky_warnings>)

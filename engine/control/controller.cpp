@@ -9,13 +9,10 @@
 
 #include <Eigen/Cholesky>
 
+#include "sticky/core/math.h"
+
 namespace sticky::control {
 namespace {
-
-double Smoothstep(double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  return u * u * (3.0 - 2.0 * u);
-}
 
 // damping of the pseudo-inverses: the null-space projector (nearly exact) and the joint
 // step that the first safety limit measures (damped, so it stays finite near singularities)
@@ -225,7 +222,7 @@ void Controller::EnterFreeze(double t, const FreezeEvent& e) {
 
 double Controller::Ramp(double t) const {
   if (status_.mode == Mode::kFrozen) return 0.0;
-  return params_.offset_ramp > 0 ? Smoothstep((t - t_start_) / params_.offset_ramp) : 1.0;
+  return params_.offset_ramp > 0 ? core::Smoothstep((t - t_start_) / params_.offset_ramp) : 1.0;
 }
 
 // a late follower drags on the pair's motion along the normal like a damper: a stiffer spring

@@ -3,4 +3,4 @@ add_library(sticky_game session.cpp)
 target_include_directories(sticky_game PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sticky_game PUBLIC sticky_control sticky_scenarios sticky_sim
-  PRIVATE $<BUILD_INTERFACE:sticky_warnings>)
+  PRIVATE sticky_core $<BUILD_INTERFACE:sticky_warnings>)

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "sticky/core/math.h"
 #include "sticky/robot/ik.h"
 
 namespace sticky::game {
@@ -118,7 +119,7 @@ bool Session::Step() {
       handover_t0_ = -1;
     } else {
       // smoothstep from the command held at the handover
-      const double w = x * x * (3.0 - 2.0 * x), dw = 6.0 * x * (1.0 - x) / handover_seconds_;
+      const double w = core::Smoothstep(x), dw = core::SmoothstepSlope(x) / handover_seconds_;
       const Eigen::Vector3d gap = command_.p_WT - handover_from_.p_WT;
       command_.p_WT = handover_from_.p_WT + w * gap;
       command_.v_WT = w * command_.v_WT + dw * gap;

@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "sticky/core/math.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/scenarios/paths.h"
 
@@ -36,14 +37,8 @@ constexpr int kNearestSamples = 720;     // points of a lap searched for the one
 constexpr double kNearestMoving = 0.02;  // m/s: a palm this fast has a way to go
 constexpr double kNearestTurn = 0.05;    // m: what going against the palm costs, as a distance
 
-double Smooth(double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  return x * x * (3.0 - 2.0 * x);
-}
-
-double SmoothRate(double x) {
-  return x <= 0.0 || x >= 1.0 ? 0.0 : 6.0 * x * (1.0 - x);
-}
+using core::Smoothstep;
+using core::SmoothstepSlope;
 
 bool Finite(const Eigen::Vector3d& v) {
   return v.allFinite();
@@ -163,7 +158,7 @@ double PartnerScript::RateIn(size_t k, double tau) const {
   const Plan& p = plan_[k];
   const double blend = scenario_.segments[k].blend;
   if (!(blend > 0) || tau >= blend) return p.rate;
-  return p.rate0 + (p.rate - p.rate0) * Smooth(tau / blend);
+  return p.rate0 + (p.rate - p.rate0) * Smoothstep(tau / blend);
 }
 
 double PartnerScript::PhaseIn(size_t k, double tau) const {
@@ -195,7 +190,7 @@ Eigen::Vector3d PartnerScript::RecordingAt(const Recording& rec, const PathSpec&
   Eigen::Vector3d p = (1.0 - f) * rec.p[j - 1] + f * rec.p[j];
   // a loop's last moments bend toward the start so that the repeat does not jump
   if (path.loop && tau > length - rec.join)
-    p += Smooth((tau - (length - rec.join)) / rec.join) * (rec.p.front() - rec.p.back());
+    p += Smoothstep((tau - (length - rec.join)) / rec.join) * (rec.p.front() - rec.p.back());
   const Eigen::Vector3d base = path.recenter ? path.center : rec.mean;
   return base + path.scale * (p - rec.mean);
 }
@@ -303,8 +298,8 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
       const Target follow = Follow(k, s);
       if (x >= 1) return follow;
       const Eigen::Vector3d gap = follow.p - hold;
-      return {hold + Smooth(x) * gap, Smooth(x) * follow.v + SmoothRate(x) / kRelease * gap,
-              s.palm_W};
+      return {hold + Smoothstep(x) * gap,
+              Smoothstep(x) * follow.v + SmoothstepSlope(x) / kRelease * gap, s.palm_W};
     }
   }
   return Follow(k, s);
@@ -319,7 +314,7 @@ PartnerScript::Target PartnerScript::Blended(int k, const PartnerSense& s, const
   // from the previous segment's command, itself still live (the first: the hand held still)
   const Target prev =
       k == 0 ? Target{hand0_, Eigen::Vector3d::Zero(), s.palm_W} : Blended(k - 1, s, n, t);
-  const double w = Smooth(x), dw = SmoothRate(x) / seg.blend;
+  const double w = Smoothstep(x), dw = SmoothstepSlope(x) / seg.blend;
   return {prev.p + w * (raw.p - prev.p), prev.v + w * (raw.v - prev.v) + dw * (raw.p - prev.p),
           prev.path_point + w * (raw.path_point - prev.path_point)};
 }
