@@ -11,6 +11,7 @@
 #include "cli_common.h"
 #include "game_setup.h"
 #include "sticky/io/files.h"
+#include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/render/offscreen.h"
 #include "sweep/plan.h"

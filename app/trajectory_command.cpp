@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli_common.h"
+#include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/scenarios/paths.h"
 

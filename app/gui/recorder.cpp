@@ -6,6 +6,7 @@
 #include <regex>
 #include <stdexcept>
 
+#include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 
 namespace sticky::gui {

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "sticky/io/files.h"
+#include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 
 extern char** environ;

@@ -236,4 +236,62 @@ void OutputPlan::Check() const {
   }
 }
 
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  tmp_ = TemporaryName(path_);
+  RegisterTemporary(tmp_);
+  f_ = std::fopen(tmp_.c_str(), "wb");
+  if (!f_) {
+    const std::string why = std::strerror(errno);
+    ForgetTemporary(tmp_);
+    throw std::runtime_error(path_ + ": cannot write its temporary " + tmp_ + " (" + why + ")");
+  }
+}
+
+AtomicFile::~AtomicFile() {
+  if (f_) std::fclose(f_);
+  if (!tmp_.empty()) {
+    std::remove(tmp_.c_str());
+    ForgetTemporary(tmp_);
+  }
+}
+
+void AtomicFile::Write(std::string_view data) {
+  if (f_ && !data.empty() && std::fwrite(data.data(), 1, data.size(), f_) != data.size() &&
+      !failed_) {
+    failed_ = true;
+    errno_ = errno;
+  }
+}
+
+void AtomicFile::Commit() {
+  Finish();
+  Rename();
+}
+
+void AtomicFile::Finish() {
+  if (!f_) throw std::runtime_error(path_ + ": already finished");
+  const bool ok = !failed_ && std::fflush(f_) == 0;
+  if (!ok && !failed_) errno_ = errno;
+  const bool closed = std::fclose(f_) == 0;
+  if (ok && !closed) errno_ = errno;
+  f_ = nullptr;
+  if (!ok || !closed)
+    throw std::runtime_error(path_ + ": write failed (" + std::strerror(errno_) + ")");
+}
+
+void AtomicFile::Rename() {
+  if (f_ || tmp_.empty()) throw std::runtime_error(path_ + ": not finished, or renamed already");
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) throw std::runtime_error(path_ + ": cannot rename into place: " + ec.message());
+  ForgetTemporary(tmp_);
+  tmp_.clear();
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  AtomicFile f(path);
+  f.Write(content);
+  f.Commit();
+}
+
 }  // namespace sticky::io

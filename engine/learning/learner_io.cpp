@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "sticky/io/files.h"
+#include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/learning/learner.h"
 

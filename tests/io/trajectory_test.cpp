@@ -1,5 +1,6 @@
 // Trajectory CSV files, resampling and atomic file writes.
 #include "sticky/io/trajectory.h"
+#include "sticky/io/outputs.h"
 
 #include <cmath>
 #include <filesystem>

@@ -3,10 +3,12 @@
 // half-made by an interrupt or a killed run.
 #pragma once
 
+#include <cstdio>
 #include <functional>
 #include <initializer_list>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sticky::io {
@@ -69,5 +71,35 @@ class OutputPlan {
   };
   std::vector<Entry> entries_;
 };
+
+/// A file written under a temporary name (io::TemporaryName, registered for an interrupt to
+/// remove) and renamed into place by Commit(); destroyed before its rename (an error on the
+/// way) it removes the temporary and leaves path untouched. A run with several outputs
+/// finishes them all, then renames them all (the outputs' transaction).
+class AtomicFile : public Output {
+ public:
+  explicit AtomicFile(std::string path);
+  ~AtomicFile() override;
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  void Write(std::string_view data);
+  /// Finish() then Rename().
+  void Commit();
+  /// Flushes and closes the temporary; throws std::runtime_error (with the reason) if any
+  /// write failed. The path is not touched yet.
+  void Finish() override;
+  /// Renames the finished temporary into place; throws std::runtime_error on failure.
+  void Rename() override;
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* f_ = nullptr;
+  bool failed_ = false;
+  int errno_ = 0;  // why the first failed write failed
+};
+
+/// Writes content to path through a temporary file in the same folder and a rename, so that
+/// a reader never sees a partial file and an existing file is replaced only on success.
+void WriteFileAtomic(const std::string& path, const std::string& content);
 
 }  // namespace sticky::io
