@@ -1,8 +1,11 @@
 # tests for app: end-to-end runs of the sticky-hands program (STICKY_BIN_DIR/sticky-hands)
-sticky_add_test(cli_test SOURCES cli_test.cpp
-  LIBS sticky_learning sticky_control nlohmann_json::nlohmann_json LABELS app)
-# the tests run the program: build it first
-add_dependencies(cli_test sticky-hands)
+# the program end to end, one file per part of it (cli_support.h: what they share); the tests
+# run the program, so it is built first
+foreach(t cli_test cli_learn_test cli_memory_test cli_input_test)
+  sticky_add_test(${t} SOURCES ${t}.cpp
+    LIBS sticky_learning sticky_control nlohmann_json::nlohmann_json LABELS app)
+  add_dependencies(${t} sticky-hands)
+endforeach()
 sticky_add_test(play_test SOURCES play_test.cpp LIBS nlohmann_json::nlohmann_json LABELS app)
 add_dependencies(play_test sticky-hands)
 # the pictures of headless runs, through EGL (label gl: they need a context)
