@@ -23,6 +23,8 @@ if(STICKY_BUILD_TESTS)
 
   add_library(sticky_test_support INTERFACE)
   target_include_directories(sticky_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  # test_support.h moves recordings into the workspace with io's resampling
+  target_link_libraries(sticky_test_support INTERFACE sticky_io)
   target_compile_definitions(sticky_test_support INTERFACE
     STICKY_SHARED_DATA_DIR="${STICKY_SHARED_DATA_DIR}"
     STICKY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -1,6 +1,7 @@
 // End-to-end tests of the program as a whole: its help, `params`, the demo, a save that
 // fails, and hostile inputs refused before any output.
 #include "cli_support.h"
+#include "test_support.h"
 
 namespace {
 
@@ -107,8 +108,7 @@ TEST_F(Cli, HostileInputsAreRefusedInOneLineBeforeAnyOutput) {
   for (int i = 0; i < 37500; ++i) deep += "<a>";
   for (int i = 0; i < 37500; ++i) deep += "</a>";
   WriteFile(P("deep.urdf"), deep + "</robot>\n");
-  const std::string humanoid =
-      ReadFile(std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf");
+  const std::string humanoid = ReadFile(sticky::testing::HumanoidUrdf());
   std::string axis = humanoid;
   const size_t a = axis.find("<axis xyz=\"");
   axis.replace(a, axis.find('"', a + 11) - a, "<axis xyz=\"1e308 1e308 1e308");

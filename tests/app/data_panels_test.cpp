@@ -23,6 +23,7 @@
 #include "headless_imgui.h"
 #include "sticky/io/outputs.h"
 
+#include "humanoid.h"
 #include "sticky/learning/learner.h"
 #include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
@@ -71,8 +72,7 @@ class DataPanels : public ::testing::Test {
   }
   size_t Prototypes() const { return session_->Controller().GetLearner().memory().Size(); }
 
-  sticky::robot::RobotModel model_ =
-      sticky::robot::RobotModel::Load(kSrc + "/assets/robots/humanoid.urdf");
+  sticky::robot::RobotModel model_ = sticky::testing::Humanoid();
   sticky::game::SessionConfig cfg_;
   std::unique_ptr<sticky::game::Session> session_;
   fs::path dir_;

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "humanoid.h"
 #include "log_csv.h"
 #include "run_program.h"
 #include "sticky/game/session.h"
@@ -166,8 +167,7 @@ TEST_F(GuiSmoke, RunsFramesAndTheScreenshotHoldsTheRobotAndThePanels) {
 
   // the robot: the torso (it does not move) where the default camera projects it, in
   // neither the background's colour nor the panels'
-  const auto model = sticky::robot::RobotModel::Load(std::string(STICKY_SOURCE_DIR) +
-                                                     "/assets/robots/humanoid.urdf");
+  const auto model = sticky::testing::Humanoid();
   sticky::game::SessionConfig cfg;
   cfg.scenario = sticky::scenarios::LoadScenario(std::string(STICKY_SOURCE_DIR) +
                                                  "/assets/scenarios/circle.toml");

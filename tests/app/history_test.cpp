@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "humanoid.h"
 #include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
 
@@ -56,7 +57,7 @@ TEST(History, ResetClearsIt) {
 // fed by a game's log rows: 30 s at 10 Hz fill the 300 samples, with the row's figures
 TEST(History, FedByAGameKeepsTheLast30Seconds) {
   const std::string src = STICKY_SOURCE_DIR;
-  const auto model = sticky::robot::RobotModel::Load(src + "/assets/robots/humanoid.urdf");
+  const auto model = sticky::testing::Humanoid();
   sticky::game::SessionConfig cfg;
   cfg.scenario = sticky::scenarios::LoadScenario(src + "/assets/scenarios/circle.toml");
   sticky::game::Session session(model, cfg);

@@ -13,6 +13,7 @@
 #include <imgui_internal.h>
 #include "headless_imgui.h"
 
+#include "humanoid.h"
 #include "sticky/learning/params.h"
 #include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
@@ -23,8 +24,7 @@ using namespace sticky::gui;
 
 // a session of the circle scenario
 struct Game {
-  sticky::robot::RobotModel model = sticky::robot::RobotModel::Load(std::string(STICKY_SOURCE_DIR) +
-                                                                    "/assets/robots/humanoid.urdf");
+  sticky::robot::RobotModel model = sticky::testing::Humanoid();
   sticky::game::SessionConfig cfg = [] {
     sticky::game::SessionConfig c;
     c.scenario = sticky::scenarios::LoadScenario(std::string(STICKY_SOURCE_DIR) +

@@ -14,11 +14,12 @@
 
 #include "sticky/robot/ik.h"
 #include "sticky/sim/world.h"
+#include "test_support.h"
 
 namespace sticky::control {
 namespace {
 
-const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
+const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 constexpr double kDt = 0.002;
 
 class ControllerTest : public ::testing::Test {

@@ -2,6 +2,7 @@
 // with forward kinematics); the neck turns its share of the way and the eyes the rest; targets
 // beyond the joints' reach are clamped inside the limits.
 #include "sticky/control/gaze.h"
+#include "test_support.h"
 
 #include <cmath>
 #include <string>
@@ -11,7 +12,7 @@
 namespace sticky::control {
 namespace {
 
-const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
+const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 
 // the angle between link L's +z and the direction from its origin to p
 double AimError(const robot::LinkFrames& X, int link, const Eigen::Vector3d& p) {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "humanoid.h"
 #include "sticky/game/session.h"
 
 namespace sticky::game {
@@ -16,7 +17,7 @@ const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
 
 class ControllerData : public ::testing::Test {
  protected:
-  ControllerData() : model_(robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {
+  ControllerData() : model_(sticky::testing::Humanoid()) {
     cfg_.scenario = scenarios::LoadScenario(kAssets + "/scenarios/circle.toml");
   }
   robot::RobotModel model_;

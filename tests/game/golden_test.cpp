@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "humanoid.h"
 #include "sticky/game/session.h"
 #include "test_support.h"
 
@@ -39,7 +40,7 @@ std::string Hex(uint64_t h) {
 }
 
 TEST(Golden, SixtySecondsOfPaperSessionAreTheCommittedBytes) {
-  const robot::RobotModel model = robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf");
+  const robot::RobotModel model = sticky::testing::Humanoid();
   SessionConfig config;
   config.scenario = scenarios::LoadScenario(kAssets + "/scenarios/paper-session.toml");
   Session s(model, config);

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "humanoid.h"
 #include "sticky/game/session.h"
 #include "test_support.h"
 
@@ -153,7 +154,7 @@ struct Phase {
 
 class PartnerZooTest : public ::testing::TestWithParam<std::tuple<int, int>> {
  protected:
-  PartnerZooTest() : model_(robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  PartnerZooTest() : model_(sticky::testing::Humanoid()) {}
   robot::RobotModel model_;
 };
 

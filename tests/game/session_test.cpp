@@ -6,6 +6,7 @@
 // once the partner follows, the robot carries the loop on within 2 cm; paper-session follows
 // the partner's drift.
 #include "sticky/game/session.h"
+#include "humanoid.h"
 #include "test_support.h"
 
 #include <algorithm>
@@ -22,7 +23,7 @@ const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
 
 class SessionTest : public ::testing::Test {
  protected:
-  SessionTest() : model_(robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  SessionTest() : model_(sticky::testing::Humanoid()) {}
   SessionConfig Config(const std::string& scenario) const {
     SessionConfig c;
     c.scenario = scenarios::LoadScenario(kAssets + "/scenarios/" + scenario + ".toml");

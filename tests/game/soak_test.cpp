@@ -4,6 +4,7 @@
 // over the second quarter hour. Label soak: scripts/test.sh leaves them out, .ci/run runs
 // them on the Release build (docs/testing.md). The cases that still fail are listed in
 // docs/game.md, "What is not met".
+#include "humanoid.h"
 #include "sticky/game/session.h"
 
 #include <cstdio>
@@ -46,7 +47,7 @@ class Soak : public ::testing::TestWithParam<SoakCase> {};
 
 TEST_P(Soak, HalfAnHourHoldsTheContactInFlatMemory) {
   const SoakCase& c = GetParam();
-  const robot::RobotModel model = robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf");
+  const robot::RobotModel model = sticky::testing::Humanoid();
   SessionConfig cfg;
   cfg.scenario = scenarios::LoadScenario(kAssets + "/scenarios/" + c.scenario + ".toml");
   cfg.seed = c.seed;

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "humanoid.h"
 #include "sticky/game/session.h"
 #include "test_support.h"
 
@@ -22,7 +23,7 @@ const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
 
 class UserPartnerTest : public ::testing::Test {
  protected:
-  UserPartnerTest() : model_(robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  UserPartnerTest() : model_(sticky::testing::Humanoid()) {}
   SessionConfig Config(const std::string& scenario) const {
     SessionConfig c;
     c.scenario = scenarios::LoadScenario(kAssets + "/scenarios/" + scenario + ".toml");

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "temp_dir.h"
+#include "test_support.h"
 
 namespace sticky::io {
 namespace {
@@ -158,7 +159,7 @@ TEST(XmlNesting, ElementsDeeperThanTheCapAreRefusedOnTheirLine) {
 }
 
 TEST(XmlNesting, TheHumanoidPasses) {
-  std::ifstream in(std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf");
+  std::ifstream in(sticky::testing::HumanoidUrdf());
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(text.size(), 1000u);
   EXPECT_EQ(XmlRefusal(text), "");

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "gl_test_util.h"
+#include "humanoid.h"
 #include "sticky/game/session.h"
 #include "sticky/scenarios/scenario.h"
 #include "sticky/scene/builder.h"
@@ -204,7 +205,7 @@ TEST_F(CloudCacheTest, APatchedLayerEqualsOneDrawnAfresh) {
 
 class GameGlTest : public GlTest {
  protected:
-  GameGlTest() : model_(robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf")) {}
+  GameGlTest() : model_(sticky::testing::Humanoid()) {}
   game::SessionConfig Config() const {
     game::SessionConfig c;
     c.scenario = scenarios::LoadScenario(kAssets + "/scenarios/circle.toml");

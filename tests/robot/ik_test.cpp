@@ -10,11 +10,12 @@
 #include <gtest/gtest.h>
 
 #include "postures.h"
+#include "test_support.h"
 
 namespace sticky::robot {
 namespace {
 
-const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
+const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 
 class IkTest : public ::testing::Test {
  protected:

@@ -8,11 +8,12 @@
 #include <gtest/gtest.h>
 
 #include "kdl_reference.h"
+#include "test_support.h"
 
 namespace sticky::robot {
 namespace {
 
-const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
+const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 
 Eigen::VectorXd RandomConfig(const RobotModel& m, std::mt19937_64& rng) {
   Eigen::VectorXd q(m.NumDofs());

@@ -1,6 +1,7 @@
 // The URDF robot model: the humanoid's joints, limits and masses, and clear messages for
 // malformed files.
 #include "sticky/robot/robot_model.h"
+#include "test_support.h"
 
 #include <cmath>
 #include <string>
@@ -11,7 +12,7 @@
 namespace sticky::robot {
 namespace {
 
-const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
+const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 
 TEST(HumanoidModel, ThirteenJointsInOrder) {
   const RobotModel m = RobotModel::Load(kHumanoid);

@@ -2,6 +2,7 @@
 // partner's hand and arm, the force arrow, the prototype cloud, the predicted path, the
 // frozen banner after a shove, each view switch, and a frame refilled in place.
 #include "sticky/scene/builder.h"
+#include "humanoid.h"
 
 #include <algorithm>
 #include <cmath>
@@ -72,8 +73,7 @@ bool Same(const SceneFrame& a, const SceneFrame& b) {
 class BuilderTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    model_ = std::make_unique<robot::RobotModel>(
-        robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf"));
+    model_ = std::make_unique<robot::RobotModel>(sticky::testing::Humanoid());
     session_ = std::make_unique<game::Session>(*model_, Config("circle"));
     while (session_->Time() < 14.0) session_->Step();
     while (!session_->Contact().in_contact && session_->Time() < 17.0) session_->Step();
@@ -417,7 +417,7 @@ TEST_F(BuilderTest, AMemoryAloneDrawsItsCloudAndCube) {
 }
 
 TEST(Builder, AShoveFreezesWithABannerNamingTheLimit) {
-  const robot::RobotModel model = robot::RobotModel::Load(kAssets + "/robots/humanoid.urdf");
+  const robot::RobotModel model = sticky::testing::Humanoid();
   const game::SessionConfig cfg = Config("shove");
   const double shove_at = cfg.scenario.segments.at(1).at;
   game::Session s(model, cfg);

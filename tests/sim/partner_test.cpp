@@ -17,6 +17,7 @@
 #include "sticky/robot/kinematics.h"
 #include "sticky/sim/contact.h"
 #include "sticky/sim/world.h"
+#include "test_support.h"
 
 namespace sticky::sim {
 
@@ -25,7 +26,7 @@ using robot::LinkFrames;
 using robot::RobotModel;
 namespace {
 
-const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
+const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 
 // the sticky-hands posture: palm turned forward
 Eigen::VectorXd Ready(const RobotModel& m) {

@@ -19,6 +19,7 @@
 #include "postures.h"
 
 #include "kdl_reference.h"
+#include "test_support.h"
 
 namespace sticky::sim {
 
@@ -28,7 +29,7 @@ using robot::LinkFrames;
 using robot::RobotModel;
 namespace {
 
-const std::string kHumanoid = std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
+const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 
 Eigen::Vector3d Eig(const btVector3& v) {
   return Eigen::Vector3d(v.x(), v.y(), v.z());

@@ -12,6 +12,11 @@
 
 namespace sticky::testing {
 
+/// The humanoid every game test plays with: the repository's assets/robots/humanoid.urdf.
+inline std::string HumanoidUrdf() {
+  return std::string(STICKY_SOURCE_DIR) + "/assets/robots/humanoid.urdf";
+}
+
 /// The folder of the shared hand recordings (../shared/data from the source tree).
 inline std::filesystem::path SharedData() {
   return STICKY_SHARED_DATA_DIR;
