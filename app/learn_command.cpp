@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -118,9 +119,7 @@ int RunLearn(const LearnOptions& opt) {
   const double t0 = input.t.front();
   learning::StreamOptions so;
   so.horizon = opt.horizon;
-  so.scored.clear();
-  for (int h : {1, 5, 10})
-    if (h <= opt.horizon) so.scored.push_back(h);
+  std::erase_if(so.scored, [&](int h) { return h > opt.horizon; });
   so.time = true;
   std::string rows;
   if (pred_file) {

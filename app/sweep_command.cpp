@@ -13,6 +13,7 @@
 #include "sticky/io/files.h"
 #include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
+#include "sticky/learning/evaluate.h"
 #include "sticky/render/offscreen.h"
 #include "sweep/plan.h"
 #include "sweep/report.h"
@@ -264,7 +265,10 @@ int RunSweep(const SweepOptions& opt) {
   // a misspelt --rank-by said now, not once every run has played
   if (!opt.rank_by.empty()) {
     try {
-      sweep::CheckMetric(opt.rank_by, sweep::SpecMetrics(spec));
+      // the metrics its runs will report: learn scores the stream's default horizons
+      sweep::CheckMetric(
+          opt.rank_by,
+          sweep::MetricColumns(spec.mode, learning::StreamOptions{}.scored, spec.generate > 0));
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }

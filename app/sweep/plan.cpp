@@ -241,10 +241,6 @@ std::vector<std::string> MetricColumns(Mode mode, const std::vector<int>& horizo
   return c;
 }
 
-std::vector<std::string> SpecMetrics(const Spec& spec) {
-  return MetricColumns(spec.mode, {1, 5, 10}, spec.generate > 0);
-}
-
 void CheckMetric(const std::string& metric, const std::vector<std::string>& metrics) {
   if (std::find(metrics.begin(), metrics.end(), metric) != metrics.end()) return;
   std::string names;

@@ -74,10 +74,6 @@ std::vector<std::string> SweepArgs(const Spec& spec, const std::string& dir);
 /// one per horizon, named error_m_H).
 std::vector<std::string> MetricColumns(Mode mode, const std::vector<int>& horizons, bool generated);
 
-/// The metric columns a sweep of the spec will have (learn scores 1, 5 and 10 samples ahead,
-/// its default horizon's).
-std::vector<std::string> SpecMetrics(const Spec& spec);
-
 /// Throws std::invalid_argument naming the metrics when `metric` is not one of them.
 void CheckMetric(const std::string& metric, const std::vector<std::string>& metrics);
 
