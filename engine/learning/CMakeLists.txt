@@ -1,7 +1,13 @@
 add_library(sticky_learning
   params.cpp
   prototype.cpp
+  metric.cpp
   memory.cpp
+  chunk_pool.cpp
+  voxel_grid.cpp
+  voxel_search.cpp
+  retention.cpp
+  memory_io.cpp
   learner.cpp
   learner_io.cpp
   evaluate.cpp)

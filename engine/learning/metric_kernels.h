@@ -1,9 +1,12 @@
 // Private to engine/learning: the scalar kernels of the prototype metric, branch-free with
-// SSE2 where it is there. memory.cpp's search and brute force use the same ones, so both give
-// bit for bit the same d (MemoryTest's search against brute force).
+// SSE2 where it is there, and Metric::Eval<K> on them. The search and the brute force
+// (voxel_search.cpp) use the same ones, so both give bit for bit the same d (MemoryTest's
+// search against brute force).
 #pragma once
 
 #include <cmath>
+
+#include "sticky/learning/memory.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -46,5 +49,11 @@ inline float AngularTerm(float c) {
   return 1.0f - Clamp1(c);
 }
 }  // namespace detail
+
+// here, not in metric.cpp, so that the search's inner loops inline it
+template <int K>
+float Metric::Eval(float dist_sq, float cos_theta) const {
+  return detail::AngularTerm<K>(cos_theta) + detail::Sqrt(dist_sq) * inv_mp_;
+}
 
 }  // namespace sticky::learning

@@ -33,7 +33,7 @@ class Metric {
   /// d for a position difference squared and the cosine of the angle between unit directions.
   float operator()(float dist_sq, float cos_theta) const;
   /// The same for a fixed number of doublings K (K = doublings()), for the search's inner
-  /// loops (defined with the kernels in memory.cpp, for K = 0 to 3).
+  /// loops (defined in metric_kernels.h, instantiated in metric.cpp for K = 0 to 3).
   template <int K>
   float Eval(float dist_sq, float cos_theta) const;
   float General(float dist_sq, float cos_theta) const;
