@@ -179,6 +179,37 @@ struct Renderer::Impl {
   bool ResizeLayer(int width, int height, int samples);
   void FreeLayer();
   void DrawOverlayVertices(int width, int height, int* draw_calls);
+
+  // Draw's phases, in the order Draw calls them, and what they share: the viewport, the
+  // camera and the light
+  struct FrameView {
+    int width = 0, height = 0;  // px
+    float w = 0, h = 0;         // the same as floats
+    Eigen::Matrix4f view, projection, view_projection;
+    Eigen::Vector3f light;  // toward the key light, eye space, unit
+    scene::Colour background;
+    bool orthographic = false;
+    float px_per_clip = 0, w_gradient = 0;  // for the solids' level of detail
+  };
+  // sets the viewport and the state every phase starts from
+  FrameView BeginFrame(const scene::Camera& camera, const RenderStyle& style, int width,
+                       int height);
+  // the background and the cloud before the solids; false when the cloud is still to draw
+  bool DrawCloudFirst(const scene::PointCloud& pc, const FrameView& f, DrawStats* stats);
+  // copies the layer in, drawn again or patched first if the cloud changed; false when it
+  // could not be
+  bool DrawCloudFromLayer(const scene::PointCloud& pc, const FrameView& f, GLint target,
+                          GLint samples, DrawStats* stats);
+  void RedrawLayer(const scene::PointCloud& pc, const FrameView& f, bool same_look,
+                   DrawStats* stats);
+  void DrawSolid(const scene::Solid& s, const FrameView& f, DrawStats* stats);
+  void DrawOpaqueSolids(const std::vector<scene::Solid>& solids, const FrameView& f,
+                        DrawStats* stats);
+  // uploads every line, draws the depth-tested ones; returns how many vertices they have
+  size_t DrawLines(const std::vector<scene::Polyline>& lines, const FrameView& f, DrawStats* stats);
+  void DrawBlendedSolids(const FrameView& f, DrawStats* stats);
+  void DrawLinesOnTop(size_t depth_tested, DrawStats* stats);
+  void DrawFrozenBanner(const std::string& banner, const FrameView& f, DrawStats* stats);
 };
 
 Renderer::Impl::Impl() {
@@ -447,6 +478,274 @@ void Renderer::Impl::DrawOverlayVertices(int width, int height, int* draw_calls)
   glBindVertexArray(0);
 }
 
+Renderer::Impl::FrameView Renderer::Impl::BeginFrame(const scene::Camera& camera,
+                                                     const RenderStyle& style, int width,
+                                                     int height) {
+  FrameView f;
+  f.width = width;
+  f.height = height;
+  f.w = static_cast<float>(width);
+  f.h = static_cast<float>(height);
+  f.background = style.background;
+  f.orthographic = camera.orthographic;
+
+  glViewport(0, 0, width, height);
+  const scene::Colour& bg = f.background;
+  glClearColor(bg.x(), bg.y(), bg.z(), bg.w());
+  glDepthMask(GL_TRUE);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+
+  f.view = camera.View();
+  f.projection = camera.Projection(static_cast<double>(width) / height);
+  f.view_projection = f.projection * f.view;
+  Eigen::Vector3f light = style.light_dir_eye;
+  f.light = light.norm() > 1e-6f ? Eigen::Vector3f(light.normalized()) : Eigen::Vector3f::UnitZ();
+  // a solid's radius in pixels is its radius times px_per_clip over the clip w of its
+  // nearest point (w's gradient in eye space gives how much nearer than its centre a shape
+  // can come)
+  f.px_per_clip = 0.5f * std::max(f.projection(0, 0) * f.w, f.projection(1, 1) * f.h);
+  f.w_gradient = f.projection.block<1, 3>(3, 0).norm();
+  return f;
+}
+
+bool Renderer::Impl::DrawCloudFirst(const scene::PointCloud& pc, const FrameView& f,
+                                    DrawStats* stats) {
+  // the background and the cloud from the layer (patched where a few points changed, drawn
+  // again when more did or the camera moved), copied in colour and depth; or, while the
+  // camera moves or where the layer cannot be copied, straight in
+  GLint target = 0, samples = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+  glGetIntegerv(GL_SAMPLES, &samples);
+  // a camera moving frame after frame (an orbit, the follow camera) would draw the layer
+  // whole each frame and copy it: the cloud goes straight in, first, as the layer would
+  // have it, until the camera has held still for a few frames (a drag's pause of a frame
+  // would otherwise draw the layer whole for one copy)
+  // (CloudCacheTest.AMovingCameraDrawsTheCloudStraightAsTheLayerWould)
+  if (last_view_projection.has_value() && *last_view_projection != f.view_projection) {
+    still_frames = 0;
+  } else if (still_frames < kStillFrames) {
+    ++still_frames;
+  }
+  last_view_projection = f.view_projection;
+  const bool moving = cache && still_frames < kStillFrames;
+  const bool layered = !pc.points.empty() && target != uncopyable_fbo;
+  if (layered && moving) {
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    UploadCloud(pc);
+    DrawCloud(pc, f.view_projection, nullptr, stats);
+    stats->cloud_direct = true;
+    return true;
+  }
+  if (layered) return DrawCloudFromLayer(pc, f, target, samples, stats);
+  return false;
+}
+
+bool Renderer::Impl::DrawCloudFromLayer(const scene::PointCloud& pc, const FrameView& f,
+                                        GLint target, GLint samples, DrawStats* stats) {
+  CloudLayer& l = layer;
+  const bool fits = l.width == f.width && l.height == f.height && l.samples == samples;
+  if (!fits && !ResizeLayer(f.width, f.height, samples)) return false;
+  // drawn as it was but for the points: patched where they changed (cloud_patch.h)
+  const bool same_look = cache && l.valid && l.size_px == pc.size_px && l.ticks == pc.ticks &&
+                         l.tick_scale == pc.tick_scale && l.view_projection == f.view_projection &&
+                         l.background == f.background;
+  const size_t bytes = pc.points.size() * sizeof(scene::CloudPoint);
+  const bool same = same_look && l.points.size() == pc.points.size() &&
+                    std::memcmp(l.points.data(), pc.points.data(), bytes) == 0;
+  if (!same) RedrawLayer(pc, f, same_look, stats);
+  GLint read = 0;
+  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, l.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target));
+  // stencil too though nothing uses it: with the whole depth-stencil format Mesa
+  // copies the samples' memory, with depth alone it runs a shader that keeps the
+  // stencil (10 ms a frame instead of 1 at 720p x4 on llvmpipe)
+  glBlitFramebuffer(0, 0, f.width, f.height, 0, 0, f.width, f.height,
+                    GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read));
+  const bool cloud_in = internal::TakeGlErrors().empty();
+  if (cloud_in) {
+    stats->cloud_cached = same;
+  } else {
+    // (a window's depth format unlike the layer's) from now on the cloud goes straight in
+    uncopyable_fbo = target;
+    FreeLayer();
+  }
+  return cloud_in;
+}
+
+void Renderer::Impl::RedrawLayer(const scene::PointCloud& pc, const FrameView& f, bool same_look,
+                                 DrawStats* stats) {
+  CloudLayer& l = layer;
+  patch.full = true;
+  if (same_look) {
+    internal::PlanCloudPatch(l.points, pc, f.view_projection, f.width, f.height, &l.reaches,
+                             &patch);
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, l.fbo);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  UploadCloud(pc);
+  if (patch.full) {
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    l.stencil = 0;
+    l.reaches.clear();
+    DrawCloud(pc, f.view_projection, nullptr, stats);
+  } else {
+    DrawCloud(pc, f.view_projection, &patch, stats);
+    stats->cloud_patched = true;
+  }
+  l.points.assign(pc.points.begin(), pc.points.end());
+  l.size_px = pc.size_px;
+  l.ticks = pc.ticks;
+  l.tick_scale = pc.tick_scale;
+  l.view_projection = f.view_projection;
+  l.background = f.background;
+  l.valid = true;
+}
+
+void Renderer::Impl::DrawSolid(const scene::Solid& s, const FrameView& f, DrawStats* stats) {
+  Eigen::Matrix4d model = s.X_WS.matrix();
+  model.topLeftCorner<3, 3>() *= s.scale.asDiagonal();
+  const Eigen::Matrix4f model_view = f.view * model.cast<float>();
+  const Eigen::Matrix3f linear = model_view.topLeftCorner<3, 3>();
+  // a solid flattened to nothing has no normals and shows nothing
+  if (std::abs(linear.determinant()) < 1e-15f) return;
+  const Eigen::Matrix3f normal = linear.inverse().transpose();
+  glUniformMatrix4fv(mesh_model_view, 1, GL_FALSE, model_view.data());
+  glUniformMatrix3fv(mesh_normal, 1, GL_FALSE, normal.data());
+  glUniform4fv(mesh_colour, 1, s.colour.data());
+  const auto k = static_cast<size_t>(s.shape);
+  size_t lod = internal::kLodSlices.size() - 1;
+  if (s.shape != scene::Primitive::kBox) {
+    const Eigen::Vector3f sc = s.scale.cast<float>().cwiseAbs();
+    // the round part's radius: a sphere's largest, a cylinder's or cone's across its axis
+    const float radius =
+        0.5f * (s.shape == scene::Primitive::kSphere ? sc.maxCoeff() : std::max(sc.x(), sc.y()));
+    const float w_near =
+        f.projection.row(3).dot(model_view.col(3)) - 0.5f * sc.norm() * f.w_gradient;
+    if (w_near > 1e-6f) {
+      lod = static_cast<size_t>(internal::LodFor(radius * f.px_per_clip / w_near));
+    }
+  }
+  glDrawArrays(GL_TRIANGLES, mesh_first[k][lod], mesh_count[k][lod]);
+  ++stats->draw_calls;
+  ++stats->solids;
+  stats->triangles += mesh_count[k][lod] / 3;
+}
+
+void Renderer::Impl::DrawOpaqueSolids(const std::vector<scene::Solid>& solids, const FrameView& f,
+                                      DrawStats* stats) {
+  // one draw each (a few dozen a frame), the mesh chosen by its range in one buffer and its
+  // level of detail by how large it comes out; the see-through ones kept for later
+  mesh.Use();
+  glUniformMatrix4fv(mesh_projection, 1, GL_FALSE, f.projection.data());
+  glUniform3fv(mesh_light, 1, f.light.data());
+  glUniform1i(mesh_ortho, f.orthographic ? 1 : 0);
+  glBindVertexArray(mesh_vao);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glDisable(GL_BLEND);
+  blended.clear();
+  for (const scene::Solid& s : solids) {
+    if (s.colour.w() >= kOpaqueAlpha) {
+      DrawSolid(s, f, stats);
+    } else {
+      blended.push_back(&s);
+    }
+  }
+}
+
+size_t Renderer::Impl::DrawLines(const std::vector<scene::Polyline>& lines, const FrameView& f,
+                                 DrawStats* stats) {
+  // widened by the geometry shader, so no culling; blended for their alpha. All are
+  // uploaded now, the ones on top drawn last
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  line_vertices.clear();
+  for (const scene::Polyline& l : lines) {
+    if (!l.on_top) AppendLine(l, &line_vertices);
+  }
+  const size_t depth_tested = line_vertices.size();
+  for (const scene::Polyline& l : lines) {
+    if (l.on_top) AppendLine(l, &line_vertices);
+  }
+  if (!line_vertices.empty()) {
+    line.Use();
+    // set for the lines on top too, drawn later with this program
+    glUniformMatrix4fv(line_vp, 1, GL_FALSE, f.view_projection.data());
+    glUniform2f(line_viewport, f.w, f.h);
+    glBindVertexArray(line_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
+    glBufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(line_vertices.size() * sizeof(LineVertex)),
+                 line_vertices.data(), GL_STREAM_DRAW);
+    if (depth_tested > 0) {
+      glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(depth_tested));
+      ++stats->draw_calls;
+    }
+    stats->line_vertices = static_cast<int>(line_vertices.size());
+  }
+  return depth_tested;
+}
+
+void Renderer::Impl::DrawBlendedSolids(const FrameView& f, DrawStats* stats) {
+  // farthest first, testing depth but not writing it
+  if (blended.empty()) return;
+  auto depth = [&](const scene::Solid* s) {
+    const Eigen::Vector4f p(static_cast<float>(s->X_WS.translation().x()),
+                            static_cast<float>(s->X_WS.translation().y()),
+                            static_cast<float>(s->X_WS.translation().z()), 1.0f);
+    return (f.view * p).z();
+  };
+  std::stable_sort(
+      blended.begin(), blended.end(),
+      [&](const scene::Solid* a, const scene::Solid* b) { return depth(a) < depth(b); });
+  mesh.Use();
+  glBindVertexArray(mesh_vao);
+  glEnable(GL_CULL_FACE);
+  glDepthMask(GL_FALSE);
+  for (const scene::Solid* s : blended) DrawSolid(*s, f, stats);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_CULL_FACE);
+}
+
+void Renderer::Impl::DrawLinesOnTop(size_t depth_tested, DrawStats* stats) {
+  // (the gaze ray through the head) over everything in the scene
+  if (line_vertices.size() <= depth_tested) return;
+  line.Use();
+  glBindVertexArray(line_vao);
+  glDisable(GL_DEPTH_TEST);
+  glDrawArrays(GL_LINES, static_cast<GLint>(depth_tested),
+               static_cast<GLsizei>(line_vertices.size() - depth_tested));
+  glEnable(GL_DEPTH_TEST);
+  ++stats->draw_calls;
+}
+
+void Renderer::Impl::DrawFrozenBanner(const std::string& banner, const FrameView& f,
+                                      DrawStats* stats) {
+  const float w = f.w;
+  const float band = std::max(kBannerMinPx, kBannerShare * f.h);
+  overlay_vertices.clear();
+  internal::AppendRect({0.0f, 0.0f}, {w, band}, kBannerColour, &overlay_vertices);
+  scene::Text2D text;
+  text.text = banner.empty() ? std::string("FROZEN") : banner;
+  text.at = {0.5f * w, 0.5f * band};
+  text.align = 0.5f;
+  text.height_px = std::round(0.6f * band);
+  // a long banner shrinks to fit the width
+  const float text_w = font.Width(text.text, text.height_px);
+  if (text_w > 0.96f * w) text.height_px *= 0.96f * w / text_w;
+  text.colour = {1.0f, 1.0f, 1.0f, 1.0f};
+  font.Append(text, &overlay_vertices);
+  DrawOverlayVertices(f.width, f.height, &stats->draw_calls);
+  glEnable(GL_DEPTH_TEST);
+}
+
 Renderer::Renderer(const RenderStyle& style) : style_(style) {
   // with no current context glGetString gives nothing (and most other calls would crash)
   if (glGetString(GL_VERSION) == nullptr) {
@@ -471,247 +770,28 @@ void Renderer::Draw(const scene::SceneFrame& frame, const scene::Camera& camera,
   }
   Impl& r = *impl_;
   stats_ = DrawStats{};
-  const float w = static_cast<float>(width), h = static_cast<float>(height);
+  const Impl::FrameView f = r.BeginFrame(camera, style_, width, height);
 
-  glViewport(0, 0, width, height);
-  const scene::Colour& bg = style_.background;
-  glClearColor(bg.x(), bg.y(), bg.z(), bg.w());
-  glDepthMask(GL_TRUE);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-
-  const Eigen::Matrix4f view = camera.View();
-  const Eigen::Matrix4f projection = camera.Projection(static_cast<double>(width) / height);
-  const Eigen::Matrix4f view_projection = projection * view;
-  Eigen::Vector3f light = style_.light_dir_eye;
-  light = light.norm() > 1e-6f ? Eigen::Vector3f(light.normalized()) : Eigen::Vector3f::UnitZ();
-
-  // the cloud first: the background and the cloud from the layer (patched where a few
-  // points changed, drawn again when more did or the camera moved), copied in colour and
-  // depth; or, while the camera moves or where the layer cannot be copied, straight in
+  // the cloud first, with the background, where it can come in before the solids
   const scene::PointCloud& cloud = frame.prototypes;
-  GLint target = 0, samples = 0;
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
-  glGetIntegerv(GL_SAMPLES, &samples);
-  bool cloud_in = false;
-  // a camera moving frame after frame (an orbit, the follow camera) would draw the layer
-  // whole each frame and copy it: the cloud goes straight in, first, as the layer would
-  // have it, until the camera has held still for a few frames (a drag's pause of a frame
-  // would otherwise draw the layer whole for one copy)
-  // (CloudCacheTest.AMovingCameraDrawsTheCloudStraightAsTheLayerWould)
-  if (r.last_view_projection.has_value() && *r.last_view_projection != view_projection) {
-    r.still_frames = 0;
-  } else if (r.still_frames < kStillFrames) {
-    ++r.still_frames;
-  }
-  r.last_view_projection = view_projection;
-  const bool moving = r.cache && r.still_frames < kStillFrames;
-  const bool layered = !cloud.points.empty() && target != r.uncopyable_fbo;
-  if (layered && moving) {
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_BLEND);
-    r.UploadCloud(cloud);
-    r.DrawCloud(cloud, view_projection, nullptr, &stats_);
-    stats_.cloud_direct = true;
-    cloud_in = true;
-  } else if (layered) {
-    Impl::CloudLayer& l = r.layer;
-    const bool fits = l.width == width && l.height == height && l.samples == samples;
-    if (fits || r.ResizeLayer(width, height, samples)) {
-      // drawn as it was but for the points: patched where they changed (cloud_patch.h)
-      const bool same_look = r.cache && l.valid && l.size_px == cloud.size_px &&
-                             l.ticks == cloud.ticks && l.tick_scale == cloud.tick_scale &&
-                             l.view_projection == view_projection && l.background == bg;
-      const size_t bytes = cloud.points.size() * sizeof(scene::CloudPoint);
-      const bool same = same_look && l.points.size() == cloud.points.size() &&
-                        std::memcmp(l.points.data(), cloud.points.data(), bytes) == 0;
-      if (!same) {
-        r.patch.full = true;
-        if (same_look) {
-          internal::PlanCloudPatch(l.points, cloud, view_projection, width, height, &l.reaches,
-                                   &r.patch);
-        }
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, l.fbo);
-        glDisable(GL_CULL_FACE);
-        glDisable(GL_BLEND);
-        r.UploadCloud(cloud);
-        if (r.patch.full) {
-          glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-          l.stencil = 0;
-          l.reaches.clear();
-          r.DrawCloud(cloud, view_projection, nullptr, &stats_);
-        } else {
-          r.DrawCloud(cloud, view_projection, &r.patch, &stats_);
-          stats_.cloud_patched = true;
-        }
-        l.points.assign(cloud.points.begin(), cloud.points.end());
-        l.size_px = cloud.size_px;
-        l.ticks = cloud.ticks;
-        l.tick_scale = cloud.tick_scale;
-        l.view_projection = view_projection;
-        l.background = bg;
-        l.valid = true;
-      }
-      GLint read = 0;
-      glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, l.fbo);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target));
-      // stencil too though nothing uses it: with the whole depth-stencil format Mesa
-      // copies the samples' memory, with depth alone it runs a shader that keeps the
-      // stencil (10 ms a frame instead of 1 at 720p x4 on llvmpipe)
-      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
-                        GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT,
-                        GL_NEAREST);
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read));
-      cloud_in = internal::TakeGlErrors().empty();
-      if (cloud_in) {
-        stats_.cloud_cached = same;
-      } else {
-        // (a window's depth format unlike the layer's) from now on the cloud goes straight in
-        r.uncopyable_fbo = target;
-        r.FreeLayer();
-      }
-    }
-  }
+  const bool cloud_in = r.DrawCloudFirst(cloud, f, &stats_);
   if (!cloud_in) glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (!cloud.points.empty()) stats_.points = static_cast<int>(cloud.points.size());
 
-  // solids: one draw each (a few dozen a frame), the mesh chosen by its range in one buffer
-  // and its level of detail by how large it comes out: the radius in pixels is the radius
-  // times px_per_clip over the clip w of its nearest point (w's gradient in eye space gives
-  // how much nearer than its centre a shape can come)
-  const float px_per_clip = 0.5f * std::max(projection(0, 0) * w, projection(1, 1) * h);
-  const float w_gradient = projection.block<1, 3>(3, 0).norm();
-  r.mesh.Use();
-  glUniformMatrix4fv(r.mesh_projection, 1, GL_FALSE, projection.data());
-  glUniform3fv(r.mesh_light, 1, light.data());
-  glUniform1i(r.mesh_ortho, camera.orthographic ? 1 : 0);
-  glBindVertexArray(r.mesh_vao);
-  auto draw_solid = [&](const scene::Solid& s) {
-    Eigen::Matrix4d model = s.X_WS.matrix();
-    model.topLeftCorner<3, 3>() *= s.scale.asDiagonal();
-    const Eigen::Matrix4f model_view = view * model.cast<float>();
-    const Eigen::Matrix3f linear = model_view.topLeftCorner<3, 3>();
-    // a solid flattened to nothing has no normals and shows nothing
-    if (std::abs(linear.determinant()) < 1e-15f) return;
-    const Eigen::Matrix3f normal = linear.inverse().transpose();
-    glUniformMatrix4fv(r.mesh_model_view, 1, GL_FALSE, model_view.data());
-    glUniformMatrix3fv(r.mesh_normal, 1, GL_FALSE, normal.data());
-    glUniform4fv(r.mesh_colour, 1, s.colour.data());
-    const auto k = static_cast<size_t>(s.shape);
-    size_t lod = internal::kLodSlices.size() - 1;
-    if (s.shape != scene::Primitive::kBox) {
-      const Eigen::Vector3f sc = s.scale.cast<float>().cwiseAbs();
-      // the round part's radius: a sphere's largest, a cylinder's or cone's across its axis
-      const float radius =
-          0.5f * (s.shape == scene::Primitive::kSphere ? sc.maxCoeff() : std::max(sc.x(), sc.y()));
-      const float w_near = projection.row(3).dot(model_view.col(3)) - 0.5f * sc.norm() * w_gradient;
-      if (w_near > 1e-6f) {
-        lod = static_cast<size_t>(internal::LodFor(radius * px_per_clip / w_near));
-      }
-    }
-    glDrawArrays(GL_TRIANGLES, r.mesh_first[k][lod], r.mesh_count[k][lod]);
-    ++stats_.draw_calls;
-    ++stats_.solids;
-    stats_.triangles += r.mesh_count[k][lod] / 3;
-  };
-  glEnable(GL_CULL_FACE);
-  glCullFace(GL_BACK);
-  glDisable(GL_BLEND);
-  r.blended.clear();
-  for (const scene::Solid& s : frame.solids) {
-    if (s.colour.w() >= kOpaqueAlpha) {
-      draw_solid(s);
-    } else {
-      r.blended.push_back(&s);
-    }
-  }
-
-  // lines: widened by the geometry shader, so no culling; blended for their alpha. All are
-  // uploaded now, the ones on top drawn last
-  glDisable(GL_CULL_FACE);
-  glEnable(GL_BLEND);
-  r.line_vertices.clear();
-  for (const scene::Polyline& l : frame.lines) {
-    if (!l.on_top) AppendLine(l, &r.line_vertices);
-  }
-  const size_t depth_tested = r.line_vertices.size();
-  for (const scene::Polyline& l : frame.lines) {
-    if (l.on_top) AppendLine(l, &r.line_vertices);
-  }
-  if (!r.line_vertices.empty()) {
-    r.line.Use();
-    // set for the lines on top too, drawn later with this program
-    glUniformMatrix4fv(r.line_vp, 1, GL_FALSE, view_projection.data());
-    glUniform2f(r.line_viewport, w, h);
-    glBindVertexArray(r.line_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, r.line_vbo);
-    glBufferData(GL_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(r.line_vertices.size() * sizeof(LineVertex)),
-                 r.line_vertices.data(), GL_STREAM_DRAW);
-    if (depth_tested > 0) {
-      glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(depth_tested));
-      ++stats_.draw_calls;
-    }
-    stats_.line_vertices = static_cast<int>(r.line_vertices.size());
-  }
+  r.DrawOpaqueSolids(frame.solids, f, &stats_);
+  const size_t depth_tested = r.DrawLines(frame.lines, f, &stats_);
 
   // the cloud after the opaque solids and lines when it could not come from the layer
   if (!cloud_in && !cloud.points.empty()) {
     r.UploadCloud(cloud);
-    r.DrawCloud(cloud, view_projection, nullptr, &stats_);
+    r.DrawCloud(cloud, f.view_projection, nullptr, &stats_);
   }
 
-  // see-through solids last, farthest first, testing depth but not writing it
-  if (!r.blended.empty()) {
-    auto depth = [&](const scene::Solid* s) {
-      const Eigen::Vector4f p(static_cast<float>(s->X_WS.translation().x()),
-                              static_cast<float>(s->X_WS.translation().y()),
-                              static_cast<float>(s->X_WS.translation().z()), 1.0f);
-      return (view * p).z();
-    };
-    std::stable_sort(
-        r.blended.begin(), r.blended.end(),
-        [&](const scene::Solid* a, const scene::Solid* b) { return depth(a) < depth(b); });
-    r.mesh.Use();
-    glBindVertexArray(r.mesh_vao);
-    glEnable(GL_CULL_FACE);
-    glDepthMask(GL_FALSE);
-    for (const scene::Solid* s : r.blended) draw_solid(*s);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_CULL_FACE);
-  }
-  // lines on top (the gaze ray through the head) over everything in the scene
-  if (r.line_vertices.size() > depth_tested) {
-    r.line.Use();
-    glBindVertexArray(r.line_vao);
-    glDisable(GL_DEPTH_TEST);
-    glDrawArrays(GL_LINES, static_cast<GLint>(depth_tested),
-                 static_cast<GLsizei>(r.line_vertices.size() - depth_tested));
-    glEnable(GL_DEPTH_TEST);
-    ++stats_.draw_calls;
-  }
+  r.DrawBlendedSolids(f, &stats_);
+  r.DrawLinesOnTop(depth_tested, &stats_);
   glBindVertexArray(0);
 
-  if (frame.frozen) {
-    const float band = std::max(kBannerMinPx, kBannerShare * h);
-    r.overlay_vertices.clear();
-    internal::AppendRect({0.0f, 0.0f}, {w, band}, kBannerColour, &r.overlay_vertices);
-    scene::Text2D text;
-    text.text = frame.banner.empty() ? std::string("FROZEN") : frame.banner;
-    text.at = {0.5f * w, 0.5f * band};
-    text.align = 0.5f;
-    text.height_px = std::round(0.6f * band);
-    // a long banner shrinks to fit the width
-    const float text_w = r.font.Width(text.text, text.height_px);
-    if (text_w > 0.96f * w) text.height_px *= 0.96f * w / text_w;
-    text.colour = {1.0f, 1.0f, 1.0f, 1.0f};
-    r.font.Append(text, &r.overlay_vertices);
-    r.DrawOverlayVertices(width, height, &stats_.draw_calls);
-    glEnable(GL_DEPTH_TEST);
-  }
+  if (frame.frozen) r.DrawFrozenBanner(frame.banner, f, &stats_);
 }
 
 void Renderer::SetCloudCache(bool on) {
