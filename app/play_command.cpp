@@ -33,6 +33,172 @@ std::string ControlHelp() {
          "score the learner against its own predictions).\n";
 }
 
+// RunPlay's phases, in the order it calls them
+
+GameOptions GameOptionsOf(const PlayOptions& opt) {
+  GameOptions game_opt;
+  game_opt.scenario = opt.scenario;
+  game_opt.seed = opt.seed;
+  game_opt.sets = opt.sets;
+  game_opt.partner_csv = opt.partner_csv;
+  game_opt.urdf = opt.urdf;
+  return game_opt;
+}
+
+// the outputs, one transaction: checked before the run (distinct, writable; a bad path
+// fails at once and creates nothing), written under temporaries, renamed into place only
+// once every one is complete, so a failed run leaves what was there before
+void CheckPlayOutputs(const PlayOptions& opt, const std::string& log_path,
+                      const std::string& summary_path) {
+  using Kind = io::OutputPlan::Kind;
+  io::OutputPlan plan;
+  plan.Add(opt.out, "--out", Kind::kFolder);
+  plan.Add(log_path, "--out's log.csv");
+  plan.Add(summary_path, "--out's summary.json");
+  if (!opt.save_memory.empty()) plan.Add(opt.save_memory, "--save-memory");
+  if (opt.frames > 0) plan.Add(opt.out + "/frames", "--frames", Kind::kReplaced);
+  if (!opt.video.empty()) plan.Add(opt.video, "--video");
+  CheckOutputs(plan);
+}
+
+// the pictures, if asked for, and when to take them
+struct PlayFrames {
+  std::unique_ptr<FrameOutput> output;
+  // frame n (from 1) is taken at the step nearest n / HZ s: HZ frames a second exactly, also
+  // where 1 / HZ is not a whole number of steps (30 Hz at 500 Hz: 16.67)
+  double steps_per_frame = 0;
+};
+
+// the pictures: their settings checked, EGL started, before the run
+PlayFrames StartFrames(const PlayOptions& opt, const robot::RobotModel& model,
+                       const std::string& scenario_name, const game::Session& session,
+                       bool out_existed) {
+  namespace fs = std::filesystem;
+  auto remove_made_out = [&] {
+    std::error_code ec;
+    if (!out_existed) fs::remove(opt.out, ec);  // only if empty
+  };
+  PlayFrames frames;
+  if (opt.frames > 0 || !opt.video.empty()) {
+    FrameSettings frame_cfg;
+    frame_cfg.hz = opt.frames > 0 ? opt.frames : 30.0;
+    ParseSize(opt.size, &frame_cfg.width, &frame_cfg.height);
+    const auto view = scene::ParseView(opt.view);
+    if (!view)
+      throw UsageError("--view: \"" + opt.view + "\" is not front, side, top or three-quarter");
+    frame_cfg.view = *view;
+    if (opt.frames > 0) frame_cfg.frames_dir = opt.out + "/frames";
+    frame_cfg.video = opt.video;
+    frames.steps_per_frame = std::max(1.0, 1.0 / (frame_cfg.hz * session.World().Params().dt));
+    try {
+      frames.output = std::make_unique<FrameOutput>(model, frame_cfg, scenario_name);
+    } catch (const render::RenderError& e) {
+      remove_made_out();
+      throw UsageError(std::string("cannot render frames: ") + e.what());
+    } catch (const UsageError&) {
+      remove_made_out();
+      throw;
+    }
+  }
+  return frames;
+}
+
+// the run's files, under their temporaries until the commit
+struct PlayFiles {
+  std::unique_ptr<io::AtomicFile> log, summary, memory;
+};
+
+PlayFiles OpenPlayFiles(const PlayOptions& opt, const std::string& log_path,
+                        const std::string& summary_path) {
+  namespace fs = std::filesystem;
+  auto open_output = [](const std::string& path) {
+    try {
+      return std::make_unique<io::AtomicFile>(path);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+  };
+  {
+    std::error_code ec;
+    fs::create_directories(opt.out, ec);
+    if (ec) throw UsageError(opt.out + ": cannot create the folder: " + ec.message());
+  }
+  PlayFiles files;
+  files.log = open_output(log_path);
+  files.summary = open_output(summary_path);
+  if (!opt.save_memory.empty()) files.memory = open_output(opt.save_memory);
+  files.log->Write(game::Session::CsvHeader());
+  return files;
+}
+
+// the run: the log in chunks, the frames at their steps, the pace and the progress line;
+// returns the wall-clock seconds it took
+double PlaySteps(const PlayOptions& opt, const std::string& scenario_name, double seconds,
+                 game::Session& session, const PlayFrames& frame_out, io::AtomicFile& log) {
+  const std::unique_ptr<FrameOutput>& frames = frame_out.output;
+  const double steps_per_frame = frame_out.steps_per_frame;
+  uint64_t next_frame = 1;
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_progress = wall0;
+  const uint64_t steps = static_cast<uint64_t>(std::llround(seconds / session.World().Params().dt));
+  std::string chunk;
+  for (uint64_t k = 0; k < steps; ++k) {
+    if (session.Step()) {
+      chunk += game::Session::CsvRow(session.LastRow());
+      if (chunk.size() > (1 << 16)) {
+        log.Write(chunk);
+        chunk.clear();
+      }
+    }
+    if (frames && k + 1 >= static_cast<uint64_t>(std::llround(next_frame * steps_per_frame))) {
+      frames->Capture(session);
+      ++next_frame;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (opt.realtime) {
+      const auto due = wall0 + std::chrono::duration<double>(session.Time());
+      if (due > now) std::this_thread::sleep_until(due);
+    }
+    if (!opt.quiet && (now - last_progress > std::chrono::milliseconds(500) || k + 1 == steps)) {
+      last_progress = now;
+      const double wall = std::chrono::duration<double>(now - wall0).count();
+      std::fprintf(stderr, "\r%s: t = %7.1f s of %.1f (%3.0f%%), %.0fx real time   ",
+                   scenario_name.c_str(), session.Time(), seconds, 100.0 * session.Time() / seconds,
+                   wall > 0 ? session.Time() / wall : 0.0);
+      std::fflush(stderr);
+    }
+  }
+  if (!opt.quiet) std::fprintf(stderr, "\n");
+  log.Write(chunk);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+}
+
+// the summary and the saved state written, every output committed; the exit code
+int FinishPlay(const game::Session& session, double wall, FrameOutput* frames,
+               const PlayFiles& files) {
+  const game::Summary s = session.GetSummary();
+  nlohmann::ordered_json j = SummaryJson(session, wall);
+  if (frames) {
+    j["frames"] = frames->Frames();
+    j["frame_seconds"] = frames->RenderSeconds();
+  }
+  const std::string text = j.dump(2) + "\n";
+  if (files.memory) files.memory->Write(session.Controller().GetLearner().Serialize());
+  files.summary->Write(text);
+  try {
+    io::CommitAll({frames, files.memory.get(), files.log.get(), files.summary.get()});
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  std::cout << text;
+  if (!s.finite) {
+    std::cerr << "sticky-hands: error: the simulation's state became non-finite (NaN or "
+                 "infinite); the log and summary are written, see \"finite\"\n";
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 std::string AssetsDir() {
@@ -75,143 +241,22 @@ void AddPlayCommand(CLI::App& app, PlayOptions& opt) {
 }
 
 int RunPlay(const PlayOptions& opt) {
-  GameOptions game_opt;
-  game_opt.scenario = opt.scenario;
-  game_opt.seed = opt.seed;
-  game_opt.sets = opt.sets;
-  game_opt.partner_csv = opt.partner_csv;
-  game_opt.urdf = opt.urdf;
-  GameSetup setup = PrepareGame(game_opt);
+  GameSetup setup = PrepareGame(GameOptionsOf(opt));
   const scenarios::Scenario& scenario = setup.scenario;
   const robot::RobotModel* model = setup.model.get();
   const game::SessionConfig& cfg = setup.config;
   const double seconds = opt.seconds > 0 ? opt.seconds : scenario.seconds;
   const std::unique_ptr<game::Session> session = StartSession(*model, cfg, opt.load_memory);
 
-  // the outputs, one transaction: checked before the run (distinct, writable; a bad path
-  // fails at once and creates nothing), written under temporaries, renamed into place only
-  // once every one is complete, so a failed run leaves what was there before
-  namespace fs = std::filesystem;
   const std::string log_path = opt.out + "/log.csv", summary_path = opt.out + "/summary.json";
-  {
-    using Kind = io::OutputPlan::Kind;
-    io::OutputPlan plan;
-    plan.Add(opt.out, "--out", Kind::kFolder);
-    plan.Add(log_path, "--out's log.csv");
-    plan.Add(summary_path, "--out's summary.json");
-    if (!opt.save_memory.empty()) plan.Add(opt.save_memory, "--save-memory");
-    if (opt.frames > 0) plan.Add(opt.out + "/frames", "--frames", Kind::kReplaced);
-    if (!opt.video.empty()) plan.Add(opt.video, "--video");
-    CheckOutputs(plan);
-  }
+  CheckPlayOutputs(opt, log_path, summary_path);
   // the folder is made once the pictures' checks below have passed too
-  const bool out_existed = fs::exists(opt.out);
-  auto remove_made_out = [&] {
-    std::error_code ec;
-    if (!out_existed) fs::remove(opt.out, ec);  // only if empty
-  };
-  auto open_output = [](const std::string& path) {
-    try {
-      return std::make_unique<io::AtomicFile>(path);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
-    }
-  };
-  // the pictures: their settings checked, EGL started, before the run
-  std::unique_ptr<FrameOutput> frames;
-  // frame n (from 1) is taken at the step nearest n / HZ s: HZ frames a second exactly, also
-  // where 1 / HZ is not a whole number of steps (30 Hz at 500 Hz: 16.67)
-  double steps_per_frame = 0;
-  uint64_t next_frame = 1;
-  if (opt.frames > 0 || !opt.video.empty()) {
-    FrameSettings frame_cfg;
-    frame_cfg.hz = opt.frames > 0 ? opt.frames : 30.0;
-    ParseSize(opt.size, &frame_cfg.width, &frame_cfg.height);
-    const auto view = scene::ParseView(opt.view);
-    if (!view)
-      throw UsageError("--view: \"" + opt.view + "\" is not front, side, top or three-quarter");
-    frame_cfg.view = *view;
-    if (opt.frames > 0) frame_cfg.frames_dir = opt.out + "/frames";
-    frame_cfg.video = opt.video;
-    steps_per_frame = std::max(1.0, 1.0 / (frame_cfg.hz * session->World().Params().dt));
-    try {
-      frames = std::make_unique<FrameOutput>(*model, frame_cfg, scenario.name);
-    } catch (const render::RenderError& e) {
-      remove_made_out();
-      throw UsageError(std::string("cannot render frames: ") + e.what());
-    } catch (const UsageError&) {
-      remove_made_out();
-      throw;
-    }
-  }
-  {
-    std::error_code ec;
-    fs::create_directories(opt.out, ec);
-    if (ec) throw UsageError(opt.out + ": cannot create the folder: " + ec.message());
-  }
-  const auto log = open_output(log_path);
-  const auto summary_file = open_output(summary_path);
-  std::unique_ptr<io::AtomicFile> mem_file;
-  if (!opt.save_memory.empty()) mem_file = open_output(opt.save_memory);
-  log->Write(game::Session::CsvHeader());
+  const bool out_existed = std::filesystem::exists(opt.out);
+  const PlayFrames frames = StartFrames(opt, *model, scenario.name, *session, out_existed);
+  const PlayFiles files = OpenPlayFiles(opt, log_path, summary_path);
 
-  const auto wall0 = std::chrono::steady_clock::now();
-  auto last_progress = wall0;
-  const uint64_t steps =
-      static_cast<uint64_t>(std::llround(seconds / session->World().Params().dt));
-  std::string chunk;
-  for (uint64_t k = 0; k < steps; ++k) {
-    if (session->Step()) {
-      chunk += game::Session::CsvRow(session->LastRow());
-      if (chunk.size() > (1 << 16)) {
-        log->Write(chunk);
-        chunk.clear();
-      }
-    }
-    if (frames && k + 1 >= static_cast<uint64_t>(std::llround(next_frame * steps_per_frame))) {
-      frames->Capture(*session);
-      ++next_frame;
-    }
-    const auto now = std::chrono::steady_clock::now();
-    if (opt.realtime) {
-      const auto due = wall0 + std::chrono::duration<double>(session->Time());
-      if (due > now) std::this_thread::sleep_until(due);
-    }
-    if (!opt.quiet && (now - last_progress > std::chrono::milliseconds(500) || k + 1 == steps)) {
-      last_progress = now;
-      const double wall = std::chrono::duration<double>(now - wall0).count();
-      std::fprintf(stderr, "\r%s: t = %7.1f s of %.1f (%3.0f%%), %.0fx real time   ",
-                   scenario.name.c_str(), session->Time(), seconds,
-                   100.0 * session->Time() / seconds, wall > 0 ? session->Time() / wall : 0.0);
-      std::fflush(stderr);
-    }
-  }
-  if (!opt.quiet) std::fprintf(stderr, "\n");
-  log->Write(chunk);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-
-  const game::Summary s = session->GetSummary();
-  nlohmann::ordered_json j = SummaryJson(*session, wall);
-  if (frames) {
-    j["frames"] = frames->Frames();
-    j["frame_seconds"] = frames->RenderSeconds();
-  }
-  const std::string text = j.dump(2) + "\n";
-  if (mem_file) mem_file->Write(session->Controller().GetLearner().Serialize());
-  summary_file->Write(text);
-  try {
-    io::CommitAll({frames.get(), mem_file.get(), log.get(), summary_file.get()});
-  } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
-  }
-  std::cout << text;
-  if (!s.finite) {
-    std::cerr << "sticky-hands: error: the simulation's state became non-finite (NaN or "
-                 "infinite); the log and summary are written, see \"finite\"\n";
-    return 1;
-  }
-  return 0;
+  const double wall = PlaySteps(opt, scenario.name, seconds, *session, frames, *files.log);
+  return FinishPlay(*session, wall, frames.output.get(), files);
 }
 
 }  // namespace sticky::app
