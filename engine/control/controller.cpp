@@ -80,7 +80,8 @@ std::string BodyPart(const std::string& joint) {
   return side + part;
 }
 
-// 3 significant digits: 0.604 against 0.6 stays told apart
+// enough significant digits that a value just over its limit is told apart from it
+// (FreezeWords.EachLimitInPlainWordsWithItsNumbers)
 std::string Num(double x) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3g", x);
@@ -226,7 +227,7 @@ double Controller::Ramp(double t) const {
 }
 
 // a late follower drags on the pair's motion along the normal like a damper: a stiffer spring
-// halves the hand's lag behind the loop at about the same force
+// shortens the hand's lag behind the loop at about the same force
 // (PartnerZooTest.TheRobotCarriesTheLoopLedBeforeOn/circle_late300ms_seed1)
 double Controller::Kept() const {
   return depth_held_ ? 1.0 - lead_ : 0.0;
@@ -374,8 +375,9 @@ Suggestion Controller::Suggest(double t) {
 // go where it is led, so the partner's share of the lead rises with the sideways tracking
 // error and fades while the hand follows. Along the normal the robot keeps the taught depth
 // only once a partner that agrees with its loop presses otherwise: it has stopped leading
-// and only presses (PartnerZooTest); a leader that keeps its press is followed in and out as
-// before (PlayTest, paper-session).
+// and only presses (PartnerZooTest.TheRobotCarriesTheLoopLedBeforeOn); a leader that keeps its
+// press is followed in and out as before
+// (SessionTest.ThePaperSessionFollowsTheDriftWithFewTranslations).
 void Controller::EstimateContact(double t, const Suggestion& s) {
   const Eigen::Vector3d f = Forward();
   if (params_.press_tau <= 0) {
@@ -476,7 +478,7 @@ void Controller::WatchPartner(double t, const Suggestion& s) {
     // nobody pushes back: the hand near its full offset for lost_seconds; or the knots have
     // run out of reach (the push estimated there is the arm's shortfall, not a partner's);
     // a loop whose front only brings the offset out of reach is pressed there, not lost
-    // (GuiDrivenView: the carried loop's front reached it and the robot was lost)
+    // (GuiDrivenView.GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTheLoopOn)
     const bool unpushed = status_.push < params_.lost_push * PressScale() || loop_beyond_;
     // a late follower's press lapses while the robot's loop draws the palm back: the push is
     // not read there, for at most kDrawnBackMax
@@ -596,7 +598,7 @@ void Controller::HandTorques(const robot::LinkFrames& X_WL, const Suggestion& s)
   const Eigen::Vector3d f = Forward();
   kin_.GravityCompensation(X_WL, gravity_, &tau_);
   // integral action on the sideways tracking error: the palm's orientation servo and the
-  // arm's dynamics leave the hand a few millimetres behind a suggestion it leads alone
+  // arm's dynamics leave the hand behind a suggestion it leads alone
   if (status_.mode == Mode::kPlaying && params_.integral_gain > 0) {
     Eigen::Vector3d e = s.p - x_;
     e -= e.dot(f) * f;

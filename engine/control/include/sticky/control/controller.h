@@ -1,4 +1,4 @@
-// The robot's motor controller (the paper's section 1.2), one call per 500 Hz cycle:
+// The robot's motor controller (the paper's section 1.2), one call per cycle of the world:
 //
 //  - the learner runs at learn_rate Hz on the hand positions averaged over each period; its
 //    predictions are the knots of a piecewise-linear spline, the suggested point;
@@ -56,8 +56,9 @@ struct FreezeEvent {
   int dof = -1;            ///< the joint, for the joint limits
   std::string joint;       ///< its name
   std::string Describe() const;
-  /// In plain words for a window or a class: "The robot stopped: its left wrist turned too
-  /// fast (8.5 rad/s; the limit is 2.5)."; a freeze by hand says so.
+  /// In plain words for a window or a class: the body part, what it did, the value and the
+  /// limit with their unit (FreezeWords.EachLimitInPlainWordsWithItsNumbers); a freeze by
+  /// hand says so.
   std::string Plain() const;
 };
 
