@@ -27,8 +27,8 @@ learning::LearnerParams SessionConfig::GameLearnerParams() {
   learning::LearnerParams p;
   p.arbiter = false;
   // the robot leads on what it learnt once the partner follows: firmer pulls toward the
-  // stored speed and direction (the learner's own defaults, 0.04 and 0.1, let the loop's
-  // speed wander; measured: 2 cm median from the taught loop at about its speed with these)
+  // stored speed and direction than the learner's own defaults, which let the loop's speed
+  // wander (SessionTest.WhenThePartnerFollowsTheRobotCarriesTheLoopOn)
   p.gs = 0.3;
   p.gd = 0.5;
   return p;

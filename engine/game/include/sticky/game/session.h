@@ -2,10 +2,10 @@
 // driven by a scenario's script. The same loop serves `sticky-hands play`, the tests and the
 // app; no GL, no window.
 //
-// Per 2 ms step: the controller reads the robot's state and sets its torques; the partner's
-// script reads the palm and sets the coupling's target (plus a seeded tremor); Bullet steps;
-// the true contact force is read from the manifolds. Every log_every steps (10 Hz) a LogRow
-// sums up the window.
+// Per step of the world: the controller reads the robot's state and sets its torques; the
+// partner's script reads the palm and sets the coupling's target (plus a seeded tremor); Bullet
+// steps; the true contact force is read from the manifolds. Every log_every steps a LogRow sums
+// up the window.
 #pragma once
 
 #include <cstdint>
@@ -31,19 +31,19 @@ struct SessionConfig {
   control::ControlParams control;
   learning::LearnerParams learner = GameLearnerParams();
   sim::PartnerParams partner;
-  sim::WorldParams world;   ///< the physics (the game's: one multibody, 500 Hz)
+  sim::WorldParams world;   ///< the physics (the game's: one multibody)
   std::string partner_csv;  ///< stands in for a scenario's empty csv field
   uint64_t seed = 1;
   /// The partner's tremor (m, per axis, standard deviation): a first-order low-passed
-  /// Gaussian noise (time constant 0.2 s) on its hand's target, from `seed`.
+  /// Gaussian noise on its hand's target, from `seed`.
   double tremor = 0.001;
-  int log_every = 50;  ///< steps per log row (50: 10 Hz)
+  int log_every = 50;  ///< steps per log row
 
   /// The learner's parameters for the game: the improved variant without its arbiter, and
-  /// with firmer speed and direction damping (g_s 0.3, g_d 0.5: session.cpp says why). The
-  /// arbiter scores memory against extrapolation on what comes next; when the robot leads,
-  /// what comes next is its own prediction, so the arbiter locks in whichever predictor it
-  /// used last (measured: a perturbation at the switch to following vetoed memory for good).
+  /// with firmer speed and direction damping (session.cpp says why). The arbiter scores
+  /// memory against extrapolation on what comes next; when the robot leads, what comes next
+  /// is its own prediction, so the arbiter locks in whichever predictor it used last, and a
+  /// perturbation at the switch to following vetoes memory for good.
   static learning::LearnerParams GameLearnerParams();
 };
 
@@ -119,9 +119,10 @@ class Session {
   /// The user leads: the partner's hand is pulled toward `centre_W` (where the user wants the
   /// sphere's centre), pressing with the partner's push along the palm normal and keeping to
   /// the palm's middle as a scripted lead does: p_T = centre - n push / k + recentring. The pointer
-  /// moves once a frame, the steps every 2 ms: the point the target follows tracks `centre_W`
-  /// over kUserTau, at most kUserMaxSpeed fast and kUserMaxAccel quick, as a person's hand
-  /// does (a jerk of the mouse is a fast lead, not a teleport; its velocity is that point's).
+  /// moves once a frame, the world steps many times a frame: the point the target follows
+  /// tracks `centre_W` over kUserTau, at most kUserMaxSpeed fast and kUserMaxAccel quick, as a
+  /// person's hand does (a jerk of the mouse is a fast lead, not a teleport; its velocity is
+  /// that point's).
   /// From the script or from following, it starts at the centre the command held, at rest, so
   /// the hand does not jump. Drawn back off the palm, the point stops where the push has eased
   /// by kUserEase: the user's hand keeps the contact; nor does it draw the robot's palm
