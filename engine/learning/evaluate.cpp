@@ -70,7 +70,7 @@ GenerationScore ScoreGeneration(const std::vector<Vec3>& learned,
   }
   s.max_m = *std::max_element(dist.begin(), dist.end());
   s.median_m = Quantile(dist, 0.5);
-  // speed from chords over 5 samples, the same estimator for both: the plain path length of
+  // speed from chords over kChord samples, the same estimator for both: the plain path length of
   // a noisy recording would count the noise as motion
   auto speed = [](const std::vector<Vec3>& p, size_t begin) {
     constexpr size_t kChord = 5;

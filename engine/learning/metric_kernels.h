@@ -1,6 +1,6 @@
 // Private to engine/learning: the scalar kernels of the prototype metric, branch-free with
 // SSE2 where it is there. memory.cpp's search and brute force use the same ones, so both give
-// bit for bit the same d (MemoryTest's search against brute force).
+// bit for bit the same d (Memory.VoxelSearchEqualsBruteForce).
 #pragma once
 
 #include <cmath>

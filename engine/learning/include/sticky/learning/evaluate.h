@@ -39,7 +39,8 @@ std::vector<Vec3> Generate(Learner& learner, size_t count);
 
 /// How a generated path (Generate) compares with the learned one, over generated[from..]:
 /// the median and largest distance to the polyline through the learned samples, and the
-/// generated mean speed as a fraction of the learned mean speed (both from 5-sample chords).
+/// generated mean speed as a fraction of the learned mean speed (both from chords of a few
+/// samples).
 struct GenerationScore {
   double median_m = 0.0;
   double max_m = 0.0;
