@@ -245,11 +245,11 @@ Eigen::Vector3d PartnerScript::PathAt(int segment, double t, double u) const {
 // follow: press lightly along the normal and yield sideways, the hand's target beside it
 // where it is. A target fixed to the palm would pull the hand toward the palm's centre; with
 // the friction sticking, that pull drags the palm along, the target with it: a runaway
-// (measured). v_T: sideways the hand's own velocity, along the normal the palm's. A hand
-// felt farther than kBeside off (coming back from away) is brought to the palm. The touch is
-// felt late as a whole (the palm against the hand as they were): the late palm against the
-// hand now would read a steady lag as an offset and drag the palm back
-// (PartnerScript.ALateFollowerYieldsSidewaysAndPressesLate).
+// (PartnerScript.FollowPushesLightlyWhereThePalmGoes). v_T: sideways the hand's own velocity,
+// along the normal the palm's. A hand felt farther than kBeside off (coming back from away) is
+// brought to the palm. The touch is felt late as a whole (the palm against the hand as they
+// were): the late palm against the hand now would read a steady lag as an offset and drag the
+// palm back (PartnerScript.ALateFollowerYieldsSidewaysAndPressesLate).
 PartnerScript::Target PartnerScript::Follow(int k, const PartnerSense& now) const {
   const PartnerSense& felt = felt_;
   const Eigen::Vector3d n = felt.normal_W.normalized();
@@ -280,7 +280,7 @@ PartnerScript::Target PartnerScript::Raw(int k, const PartnerSense& s, const Eig
       // a person keeps its hand on the middle of the palm: pulled back toward it by the
       // tangential part of the offset, and by its slow integral (recentre_): sticking friction
       // holds a proportional pull, and a lap's varying push and pull ratchet the contact off
-      // the palm within minutes (measured)
+      // the palm (PartnerScript.LeadKeepsTheHandOnTheMiddleOfThePalm)
       const Eigen::Vector3d d = s.palm_W - s.hand_W;
       const Eigen::Vector3d tangential = d - n * n.dot(d);
       const Eigen::Vector3d press = n * (radius_ - Push(k) / stiffness_);

@@ -46,8 +46,8 @@ PartnerHand::PartnerHand(World& world, const Eigen::Vector3d& p_W0, const Partne
   // along the palm and pass no friction force to it
   b.setAngularFactor(0.0);
   // friction anchors keep a sticking contact where it is: without them Bullet's contact creeps
-  // and a lap's varying push and pull ratchet the hand off the palm within minutes (measured:
-  // 7 cm in 200 s of paper-session); they about double the cost of a step
+  // and a lap's varying push and pull ratchet the hand off the palm (tests/bench/RESULTS.md);
+  // they cost step time
   if (params.friction_anchor)
     b.setCollisionFlags(b.getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
 }

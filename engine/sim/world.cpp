@@ -208,7 +208,7 @@ World::World(const RobotModel& model, const WorldParams& params)
       }
     }
     body->finalizeMultiDof();
-    // no link damping (Bullet's default 0.04 drags every link), no self collision
+    // no link damping (Bullet's default drags every link), no self collision
     body->setLinearDamping(0.0);
     body->setAngularDamping(0.0);
     body->setHasSelfCollision(false);

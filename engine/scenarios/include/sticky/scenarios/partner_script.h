@@ -3,18 +3,20 @@
 //
 // lead    the intended contact point c(t) goes round the segment's path; the hand target is
 //         p_T = c + n (r - push / k) + recenter_gain * (palm - hand, tangential to the palm)
-//         + that tangential offset's integral over 2 s (at most 5 cm), so the sphere presses
-//         with about `push` N when the palm is at c and keeps to the palm's middle; v_T = dc/dt.
+//         + that tangential offset's integral over kRecentreSeconds (at most kRecentreMax), so
+//         the sphere presses with about `push` N when the palm is at c and keeps to the palm's
+//         middle; v_T = dc/dt.
 // follow  p_T = palm + side + n (r - push' / k): pushing lightly along the normal, yielding
-//         sideways (side: the hand's own offset from the palm's centre, at most 2 cm, v_T
+//         sideways (side: the hand's own offset from the palm's centre, at most kBeside, v_T
 //         sideways its own velocity; a hand farther off is brought to the palm); push' = push +
 //         stance_stiffness * (how far the palm has come toward the partner, along n, from the
-//         palm's mean over the last 6 s of leading, low-passed over 3 s so that a drift is
-//         answered, not the loop's own motion), within [0, 3 push + 5 N]. What it feels of
-//         the palm (place, normal, velocity) is Scenario::delay seconds old; its own hand, now.
+//         palm's mean over the last kStanceSeconds of leading, low-passed over kNearerSeconds
+//         so that a drift is answered, not the loop's own motion), never below 0 and bounded by
+//         a few times push. What it feels of the palm (place, normal, velocity) is
+//         Scenario::delay seconds old; its own hand, now.
 // away    p_T = palm0 + n0 (r + away_distance), v_T = 0 (palm0, n0: at the segment's start).
 // shove   p_T = palm0 - n0 (shove_distance - r) for shove_seconds (about k shove_distance N),
-//         then following, the release smoothed over 0.2 s.
+//         then following, the release smoothed over kRelease.
 //
 // A lead segment after another mode starts its path at the point nearest the palm (a phase
 // shift kept by the lead segments after it), as a person taking the lead starts from where the
@@ -99,17 +101,15 @@ class PartnerScript {
   /// own lead and a user's (game::Session::UserLead) share it.
   static void Recentre(const PartnerSense& s, const Eigen::Vector3d& n, double step, bool integrate,
                        Eigen::Vector3d* r);
-  /// Where the palm has been, on average, while the partner led (6 s running mean).
+  /// Where the palm has been, on average, while the partner led (a running mean).
   const Eigen::Vector3d& Stance() const { return stance_; }
 
  private:
   double push_override_ = -1.0;
   Eigen::Vector3d stance_ = Eigen::Vector3d::Zero();
   bool have_stance_ = false;
-  double nearer_ = 0.0;
-  Eigen::Vector3d recentre_ =
-      Eigen::Vector3d::Zero();  // leading: the recentring's integral  // following: the palm's
-                                // approach along the normal, low-passed
+  double nearer_ = 0.0;  // following: the palm's approach along the normal, low-passed
+  Eigen::Vector3d recentre_ = Eigen::Vector3d::Zero();  // leading: the recentring's integral
   struct Recording {
     std::vector<double> t;  // from 0
     std::vector<Eigen::Vector3d> p;

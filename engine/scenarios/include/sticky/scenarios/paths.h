@@ -38,7 +38,7 @@ struct Circle {
 struct Wander {
   Eigen::Vector3d center{0.10, 0.30, 0.35};
   uint32_t seed = 1;
-  double tempo = 2.0;  ///< frequency scale: 2 gives hand-like speeds of about 10 cm/s
+  double tempo = 2.0;  ///< frequency scale of the sinusoids: the default gives hand-like speeds
   Eigen::Vector3d At(double t) const;
 };
 

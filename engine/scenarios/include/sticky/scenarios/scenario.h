@@ -95,8 +95,8 @@ struct PathSpec {
   bool recenter = true;     ///< kCsv: move the recording's mean position to `center`
   double scale = 1.0;       ///< kCsv: scale about its mean
   double time_scale = 1.0;  ///< kCsv: > 1 slows it down
-  /// kCsv: repeat from the start at the end, the last 0.5 s bent toward the start so that the
-  /// join does not jump; false: hold the last point.
+  /// kCsv: repeat from the start at the end, the last moments bent toward the start so that
+  /// the join does not jump; false: hold the last point.
   bool loop = true;
 };
 
@@ -137,7 +137,7 @@ struct Scenario {
   double recenter_gain = 0.5;  ///< how strongly the hand keeps to the palm's middle (0..1)
   /// N/m: following, the partner pushes harder by this much per metre the robot's palm comes
   /// nearer than where the game was (the palm's mean over the last lap led): a person keeping
-  /// its arm at a comfortable reach. 0 (the default): a steady light press.
+  /// its arm at a comfortable reach. 0: a steady light press.
   double stance_stiffness = 0.0;
   /// s: following, the partner answers what it feels of the palm (where it is, which way it
   /// faces, how it moves) this late: a person's reaction time. Its own hand it knows at once.

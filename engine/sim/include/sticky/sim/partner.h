@@ -21,13 +21,12 @@ struct PartnerParams {
   double radius = 0.04;      ///< m
   double stiffness = 200.0;  ///< N/m, the coupling spring
   double damping = 10.0;     ///< N s/m, on the velocity relative to the target's
-  /// Bullet multiplies the two bodies' coefficients: 2.0 against the palm's 0.5 gives 1.0,
-  /// skin on skin. At 0.25 (0.5 x 0.5) a 5 N push passes 1.25 N sideways, less than the
-  /// 2 N the hand's 100 N/m impedance needs for a 2 cm displacement: the partner's lead slid
-  /// over the palm instead of moving it (measured).
+  /// Friction coefficient, which Bullet multiplies by the palm's: together skin on skin; a
+  /// lower one passes less of the push sideways than the hand's impedance needs to be
+  /// displaced, and the partner's lead slides over the palm instead of moving it.
   double friction = 2.0;
   /// Bullet's friction anchors on the contact (CF_HAS_FRICTION_ANCHOR): a sticking contact
-  /// stays put instead of creeping; about twice the step's cost.
+  /// stays put instead of creeping, at a cost in step time (tests/bench/RESULTS.md).
   bool friction_anchor = true;
 };
 
