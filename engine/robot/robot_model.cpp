@@ -132,6 +132,7 @@ void CheckNumbers(const TiXmlElement* root, const std::string& source) {
 // the checks urdfdom cannot report with a line, on the raw XML
 XmlIndex CheckXml(const std::string& xml, const std::string& source) {
   // TinyXML and urdfdom recurse into nested elements: too deep a file would overflow the stack
+  // (MalformedUrdf.ElementsNestedTooDeepAreRefusedBeforeTinyXmlRecurses)
   try {
     io::CheckXmlNesting(xml, source);
   } catch (const io::InputError& e) {

@@ -16,7 +16,7 @@ namespace sticky::io {
 /// The largest coordinate a trajectory may hold, m: far beyond any workspace, small enough that
 /// squared distances stay finite.
 inline constexpr double kMaxCsvCoordinate = 1e5;
-/// The most samples resampling may make (a day and more at the learner's 10 Hz).
+/// The most samples resampling may make (days of samples at the learner's rate).
 inline constexpr size_t kMaxSamples = 10'000'000;
 
 struct Trajectory {

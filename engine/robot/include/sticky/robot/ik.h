@@ -12,7 +12,7 @@ namespace sticky::robot {
 
 struct IkParams {
   /// Distance (rad) kept from every joint limit: a joint resting on its limit makes the
-  /// contact force spike (PLATFORM.md).
+  /// contact force spike.
   double limit_margin = 0.05;
   double damping = 0.05;      ///< initial DLS damping lambda (m); adapted per iteration
   double min_damping = 1e-4;  ///< floor of the adapted damping

@@ -57,9 +57,9 @@ struct Link {
 };
 
 /// The floor the simulation raises each moving link's principal moments of inertia to
-/// (kg m^2): explicit PD torques at 500 Hz go unstable on the light hand and eye links below
-/// about 1e-3 (PLATFORM.md). WorldParams::min_inertia defaults to it; the controller's mass
-/// matrix uses the same, so that its model is the simulated robot's.
+/// (kg m^2): explicit PD torques at the world's rate go unstable on the light hand and eye
+/// links below it (WorldTest.SetUpAsThePlatformNotesSay). WorldParams::min_inertia defaults to
+/// it; the controller's mass matrix uses the same, so that its model is the simulated robot's.
 inline constexpr double kMinLinkInertia = 1e-3;
 
 /// A link's inertia as the simulation has it: the principal axes R (columns, in L, a proper

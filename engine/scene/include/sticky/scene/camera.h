@@ -52,7 +52,7 @@ struct Camera {
   /// viewport `height_px` high, so the scene follows the pointer at the target's depth.
   void Pan(double dx_px, double dy_px, int height_px);
   /// Scales the distance (orthographic: the height shown) by factor (< 1 zooms in), kept
-  /// within [0.05, 20] m.
+  /// within camera.cpp's kMinDistance and kMaxDistance (m).
   void Zoom(double factor);
 
   /// p_W in pixels of a width x height image (origin top left, y down) and its window depth

@@ -74,8 +74,8 @@ struct SceneFrame {
   std::vector<Solid> solids;
   std::vector<Polyline> lines;
   PointCloud prototypes;
-  /// The robot is frozen by a safety limit: the renderer shows `banner` (e.g. "FROZEN:
-  /// hand_speed 0.61 m/s > 0.6") and tints the robot.
+  /// The robot is frozen by a safety limit: the renderer shows `banner` ("FROZEN: " and the
+  /// freeze's FreezeEvent::Describe()) and tints the robot.
   bool frozen = false;
   std::string banner;
   // facts for overlays and tests (W)
@@ -98,7 +98,7 @@ struct SceneOptions {
   bool force = true;          ///< the contact point and the force arrow
   bool workspace = true;      ///< the learner's voxel cube
   bool grid = true;           ///< the floor grid under the robot
-  int predicted_steps = 20;   ///< learner steps (100 ms each) of the predicted path
+  int predicted_steps = 20;   ///< learner steps (a learner period each) of the predicted path
   double force_scale = 0.01;  ///< m of arrow per N
 };
 
