@@ -38,8 +38,8 @@ void StatusLine(const Outcome& status) {
 
 // one plot over the history: the current value in its label, a y range from 0 (or the
 // smallest value) to a little above the largest, never narrower than `min_span`; the value
-// axis's ends written at its left, a time axis under it (ticks every 10 s back from now over
-// the `seconds` the history spans)
+// axis's ends written at its left, a time axis under it (ticks back from now over the
+// `seconds` the history spans)
 void Plot(const char* name, const std::vector<float>& v, const char* format, float min_span,
           bool from_zero, float width, double seconds) {
   char label[96];
@@ -68,7 +68,7 @@ void Plot(const char* name, const std::vector<float>& v, const char* format, flo
   dl->AddText(ImVec2(a.x + 2, a.y), ink, text);
   std::snprintf(text, sizeof text, format, static_cast<double>(lo));
   dl->AddText(ImVec2(a.x + 2, b.y - ImGui::GetFontSize()), ink, text);
-  // the time axis: a tick and its label every 10 s back from the newest sample
+  // the time axis: evenly spaced ticks and their labels back from the newest sample
   const float axis_y = b.y + 1;
   dl->AddLine(ImVec2(a.x, axis_y), ImVec2(b.x, axis_y), ink);
   for (int k = 0; seconds > 0 && k * 10.0 <= seconds + 1e-9; ++k) {

@@ -1,4 +1,4 @@
-// The data panels: Plots (the last 30 s of the game), Memory (save, load and clear the
+// The data panels: Plots (the last seconds of the game), Memory (save, load and clear the
 // running learner's memory) and Record (the CSV log, a screenshot, frames as PNGs or an mp4).
 // What needs no GL is done here at once (memory, the CSV log); the screenshot and the frames
 // need the window's pixels and go to the app as PanelRequests. Errors and successes are one

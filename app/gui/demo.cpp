@@ -8,8 +8,8 @@
 namespace sticky::gui {
 
 std::vector<DemoStage> DemoTour::DefaultStages() {
-  // the times are the scenarios' own (assets/scenarios/*.toml): the follow at 60 s of
-  // lead-then-follow, the shove at 20 s, the paper-session's turn at 180 s
+  // the times are the scenarios' own (assets/scenarios/*.toml): lead-then-follow's follow,
+  // shove's shove, paper-session's turn (DemoTour.TheStagesShowTheirMomentsAndTheCaptionsMeetThem)
   return {
       {"circle",
        "The taught circle",

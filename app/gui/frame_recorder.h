@@ -3,8 +3,8 @@
 // window's pixels, written once per frame due (none when none is due, twice when the game
 // ran two frame periods in one display frame), so the video's time is the game's. An
 // app::FrameSink writes them (PNGs or ffmpeg, renamed into place when the recording stops).
-// No drawing of its own: reading the back buffer costs a few ms, drawing the scene again
-// per frame cost 40-65 ms here (llvmpipe, a shared machine) and stalled the window.
+// No drawing of its own: reading the back buffer is cheap, while drawing the scene again per
+// frame stalled the window (llvmpipe).
 // Errors come back as Outcomes, never as exceptions.
 #pragma once
 

@@ -64,8 +64,8 @@ struct GlfwScope {
     if (!glfwInit()) NoDisplay(glfw_error.empty() ? "glfwInit failed" : glfw_error);
   }
   // No glfwTerminate: the window is destroyed before this, and terminating unloads Mesa's GL
-  // driver, which leaves allocations of its own behind (LeakSanitizer: 112 bytes in 2 blocks
-  // from glfwTerminate under CI's ASan build, as eglTerminate did for the offscreen context);
+  // driver, which leaves allocations of its own behind (LeakSanitizer reports them from
+  // glfwTerminate under CI's ASan build, as from eglTerminate for the offscreen context);
   // the process ends next, and the X connection with it.
   ~GlfwScope() = default;
   GlfwScope(const GlfwScope&) = delete;
@@ -155,7 +155,7 @@ void AddUserMarks(const game::Session& session, const HandGrab& grab, scene::Sce
   pull.on_top = true;
   frame->lines.push_back(pull);
   if (!grab.Active()) return;
-  // the plane faces the eye: a 6 cm square on it
+  // the plane faces the eye: a small square on it
   const Eigen::Vector3f n = grab.Normal().cast<float>().normalized();
   Eigen::Vector3f u = n.cross(Eigen::Vector3f::UnitY());
   if (u.norm() < 1e-3f) u = n.cross(Eigen::Vector3f::UnitX());
@@ -278,7 +278,7 @@ class GuiApp {
   FrameStats stats_;
   HandGrab grab_;
   ParamPanelState params_;
-  // the data panels: the plots' last 30 s, the memory's file, the log and the frames
+  // the data panels: the plots' last seconds, the memory's file, the log and the frames
   History history_;
   MemoryPanelState memory_;
   RecordPanelState record_;
@@ -390,8 +390,8 @@ void GuiApp::Adopt(std::unique_ptr<game::Session> next) {
   if (csv_log_.Recording()) record_.status = ContinueLog(csv_log_);
 }
 
-// the tour's shots: each caption moves the camera to what it talks about, over about a
-// second, unless the user turns the camera meanwhile (then it stays theirs until the next)
+// the tour's shots: each caption eases the camera to what it talks about, unless the user
+// turns the camera meanwhile (then it stays theirs until the next)
 void GuiApp::TourCamera(const PointerInput& pointer, double wall_dt) {
   const DemoTour* demo = prep_.demo.get();
   if (!demo) return;
@@ -685,7 +685,7 @@ void GuiApp::CarryOut(const PanelRequests& req) {
 }
 
 // the simulation's steps for this frame; a demo stage that starts into its scenario plays up
-// to there as fast as it can, a frame at least every 150 ms (the caption says it skips ahead)
+// to there as fast as it can, drawing a frame now and then (the caption says it skips ahead)
 int GuiApp::StepGame(double wall_dt) {
   game::Session& s = *session_;
   const bool skipping = prep_.demo && s.Time() < prep_.demo->Current().start;

@@ -12,9 +12,8 @@ struct GuiOptions {
   app::GameOptions game;  ///< the scenario ("" : circle), the seed
   std::string load_memory;
   int width = 1280, height = 720;
-  /// the window's multisampling: 0 by default, since on llvmpipe under Xvfb 4x cost about
-  /// three times the frame (1280x720, panels open: 13-20 ms without, 43-50 ms with,
-  /// measured on a loaded machine); 4 gives smoother edges on a GPU
+  /// samples per pixel of the window's multisampling: none, since on llvmpipe under Xvfb it
+  /// multiplies the frame's cost; 4 gives smoother edges on a GPU
   int samples = 0;
   /// > 0: draw this many frames (the scenario playing), then quit printing one JSON line
   /// (frames, fps, ...) on stdout

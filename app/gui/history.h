@@ -1,5 +1,5 @@
 // The last seconds of a game for the Plots panel: a fixed-capacity ring of samples, one per
-// log row (10 Hz: 300 samples are 30 s). No ImGui: it is only numbers.
+// log row (History.FedByAGameKeepsTheLast30Seconds). No ImGui: it is only numbers.
 #pragma once
 
 #include <cstddef>

@@ -40,7 +40,8 @@ Action KeyAction(int glfw_key);
 std::optional<scene::ViewPreset> ViewOf(Action a);
 /// The keys' actions in order, none of them while ImGui wants the keyboard (a text field
 /// has the focus) or while the pointer is not over the scene (over a panel, or out of the
-/// window): typing meant for a field that did not take the focus fired a reset (issue 13).
+/// window): typing meant for a field that did not take the focus must not fire a reset
+/// (Input.KeysActOnlyOverTheSceneAndNotWhileImGuiHasTheKeyboard).
 std::vector<Action> KeyActions(const std::vector<int>& pressed_keys, bool imgui_wants_keyboard,
                                bool pointer_over_scene);
 /// The keys and mouse bindings, one per line (the Help panel).
@@ -54,8 +55,9 @@ class HandGrab {
  public:
   /// m: the hand is picked within this much of its sphere
   static constexpr double kPickMargin = 0.015;
-  /// px: a press this far outside the hand's disc on the screen takes it too (a newcomer
-  /// missed the 20 px target moving at 0.1 m/s, and the miss orbited the camera)
+  /// px: a press this far outside the hand's disc on the screen takes it too, so a newcomer's
+  /// near miss of the moving hand takes it rather than orbiting the camera
+  /// (HandGrab.APressNearTheHandOrAnywhereOnceSelectedTakesIt)
   static constexpr double kPickPixels = 28;
   static constexpr double kDepthPerClick = 0.01;  ///< m per wheel click
   static constexpr double kMaxDepth = 0.15;       ///< m, the plane's offset either way at most
@@ -76,9 +78,10 @@ class HandGrab {
   void Select(bool on) { selected_ = on; }
   bool Selected() const { return selected_; }
   /// Takes the hand: the plane through `centre` with the normal `facing`, toward the camera's
-  /// eye in the window, so the plane is the screen's in every view (the palm's plane is seen
-  /// edge-on from the side and threw the hand 0.36 m for 41 px, measured). False (and nothing
-  /// taken) when the ray runs along the plane.
+  /// eye in the window, so the plane is the screen's in every view (the palm's plane, seen
+  /// edge-on from the side, threw the hand far for a short drag:
+  /// HandGrab.InEveryViewTheHandStaysUnderThePointer). False (and nothing taken) when the ray
+  /// runs along the plane.
   bool Begin(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& centre,
              const Eigen::Vector3d& facing);
   /// Where the hand's centre goes for the pointer's ray now; false (keep the last) when the

@@ -39,7 +39,7 @@ void SimulationPanel(const game::Session& session, SimClock& clock, const FrameS
     return;
   }
   ImGui::Text("%s", session.Config().scenario.name.c_str());
-  // paused, a step of 2 ms shows
+  // paused, a single physics step shows
   if (clock.Paused())
     ImGui::Text("t = %.3f s   %.0f fps (%.1f ms)", session.Time(), stats.fps, stats.frame_ms);
   else
@@ -241,7 +241,8 @@ namespace {
 
 // where a panel at `at`, `size` as it shows, goes when the display changes from before to
 // after: with the right or bottom edge when it touches it and lies on that side of the
-// middle (the default layout leaves 5-10 px to the edge)
+// middle, within a slack for the default layout's gap to the edge
+// (PanelLayout.PanelsOnTheRightAndBottomFollowTheirEdgesWhenTheDisplayResizes)
 ImVec2 FollowedPos(ImVec2 at, ImVec2 size, ImVec2 before, ImVec2 after) {
   constexpr float kEdgeSlackPx = 24.0f;
   ImVec2 to = at;

@@ -104,7 +104,8 @@ void FreezeBanner(const game::Session& session, PanelRequests& req);
 /// memory's size.
 void ResetDialog(size_t prototypes, PanelRequests& req);
 
-/// Sets the speed from a slider's position in [0, 1] (logarithmic over 0.25x to 8x) and back.
+/// Sets the speed from a slider's position in [0, 1] (logarithmic over SimClock's kMinSpeed
+/// to kMaxSpeed) and back.
 double SpeedFromSlider(double u);
 double SliderFromSpeed(double speed);
 

@@ -159,7 +159,7 @@ void LearnerPanel(game::Session& session, ParamPanelState& state, PanelRequests&
                   ? (std::to_string(l.params().search_budget) + " voxels").c_str()
                   : "none");
   // the blending gains on fine logarithmic sliders (Ctrl+click types a value, 0 included),
-  // with steps of 10% either side; applied at once
+  // with kGainStep steps either side; applied at once
   for (const char* name : {"gp", "gv"}) {
     const learning::ParamInfo& info =
         *std::find_if(learning::ParamTable().begin(), learning::ParamTable().end(),

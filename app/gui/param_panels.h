@@ -50,8 +50,9 @@ std::string ParamLabel(const learning::ParamInfo& info, const std::string& value
 /// Its tooltip: name, doc, kind and range.
 std::string ParamTooltip(const learning::ParamInfo& info);
 
-/// The gains' sliders: logarithmic over [kGainMin, kGainMax] across kGainSliderPx (a decade
-/// every 55 px: a 50 px drag multiplied g_p by 33 on the old one), the buttons a kGainStep
+/// The gains' sliders: logarithmic over [kGainMin, kGainMax] across kGainSliderPx, wide
+/// enough that a short drag changes a gain finely
+/// (Panels.TheGainsHaveOneFineLogarithmicSliderEachAndStepButtons), the buttons a kGainStep
 /// factor.
 inline constexpr double kGainMin = 1e-5, kGainMax = 0.1, kGainStep = 1.1;
 inline constexpr float kGainSliderPx = 220;

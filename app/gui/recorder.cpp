@@ -38,7 +38,7 @@ void CsvRecorder::Add(const game::LogRow& row) {
   if (!file_) return;
   chunk_ += game::Session::CsvRow(row);
   ++rows_;
-  // written in chunks: one write per about 64 kB, not per row
+  // written in chunks, not per row
   if (chunk_.size() > (1 << 16)) {
     file_->Write(chunk_);
     chunk_.clear();

@@ -106,7 +106,7 @@ std::string SettingsLines(const AppSettings& s) {
   for (const Switch& sw : kSwitches) out << sw.key << "=" << (s.view.*sw.field ? 1 : 0) << "\n";
   out << "view.predicted_steps=" << s.view.predicted_steps << "\n";
   char buf[64];
-  // 17 significant digits: the value read back is the value written
+  // enough significant digits that the value read back is the value written
   std::snprintf(buf, sizeof buf, "%.17g", s.view.force_scale);
   out << "view.force_scale=" << buf << "\n";
   out << "camera=" << scene::ViewName(s.camera) << "\n";
