@@ -46,8 +46,8 @@ std::string TempName(const std::string& path) {
 }  // namespace
 
 // Encodes and writes the PNGs on a thread of its own while the main thread simulates and
-// draws (encoding a 1280x720 frame costs several times drawing it). The queue holds a few
-// images: a writer slower than the game holds the game back instead of filling memory.
+// draws (encoding a frame costs more than drawing it: tests/bench/RESULTS.md). The queue holds
+// a few images: a writer slower than the game holds the game back instead of filling memory.
 class PngWriter {
  public:
   PngWriter() : thread_([this] { Run(); }) {}

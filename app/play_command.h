@@ -22,7 +22,7 @@ struct PlayOptions {
   bool quiet = false;
   // pictures (EGL, no display): PNG frames at `frames` Hz of simulated time into DIR/frames,
   // and/or an mp4 through ffmpeg
-  double frames = 0;  ///< 0: none (with --video alone: 30)
+  double frames = 0;  ///< 0: none (with --video alone, the video's default rate)
   std::string size = "1280x720";
   std::string view = "three-quarter";
   std::string video;

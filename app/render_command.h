@@ -12,7 +12,7 @@ struct RenderOptions {
   std::string load_memory;
   std::string out = "memory.png";
   std::string view = "both";  ///< front, side or both
-  std::string size;           ///< WIDTHxHEIGHT; "": 1600x800 for both, 800x800 for one view
+  std::string size;           ///< WIDTHxHEIGHT; "": the command's default for the views shown
 };
 
 void AddRenderCommand(CLI::App& app, RenderOptions& opt);

@@ -29,7 +29,7 @@ struct SweepOptions {
   bool slurm = false, wait = false;
   std::string partition, time;
   std::vector<std::string> slurm_args;
-  int slurm_tasks = 0;  ///< 0: one per run, at most 1000
+  int slurm_tasks = 0;  ///< 0: one per run, up to the command's cap
 };
 
 void AddSweepCommand(CLI::App& app, SweepOptions& opt);

@@ -1,14 +1,14 @@
 // Patching the cloud's cached layer (no GL here): which parts of the image a change of the
 // cloud touches and which points must be drawn again there.
 //
-// The learner changes its memory a few prototypes at a time (10 Hz: one added, merged or
-// deleted, with the heap reordering a few more), while drawing all 20,000 points and ticks
-// costs about 40 ms on llvmpipe. So the layer is redrawn only in the tiles that a point
-// removed or added covers, old and new: each such rectangle cleared and the points that reach
-// into it drawn again, in the cloud's order, clipped to it. A point merely moved within the
-// list (the heap's reordering) changes nothing. The patched layer equals a full redraw but
-// where two points tie in depth on a sample (the later drawn wins, and a reordered point's
-// turn is not redone).
+// The learner changes its memory a few prototypes at a time (each learner step: one added,
+// merged or deleted, with the heap reordering a few more), while drawing a full memory's
+// points and ticks is costly on llvmpipe (tests/bench/RESULTS.md). So the layer is redrawn
+// only in the tiles that a point removed or added covers, old and new: each such rectangle
+// cleared and the points that reach into it drawn again, in the cloud's order, clipped to it.
+// A point merely moved within the list (the heap's reordering) changes nothing. The patched
+// layer equals a full redraw but where two points tie in depth on a sample (the later drawn
+// wins, and a reordered point's turn is not redone).
 #pragma once
 
 #include <cstdint>

@@ -10,8 +10,9 @@ namespace sticky::render::internal {
 
 /// The facets around a round shape's axis (sphere, cylinder, cone), coarse to fine: each
 /// shape is built at every level, and a solid is drawn with the coarsest whose outline stays
-/// within kMaxSagPx of the true one on the image (a knot 8 pixels across needs 12 facets,
-/// not 40: llvmpipe pays for every triangle, about 0.2 us each).
+/// within kMaxSagPx of the true one on the image (a small knot needs far fewer facets than a
+/// large sphere, and llvmpipe pays for every triangle:
+/// GoldenTest.RoundSolidsGetTheFacetsTheirSizeOnTheImageNeeds).
 inline constexpr std::array<int, 3> kLodSlices = {12, 24, 40};
 inline constexpr float kMaxSagPx = 0.25f;
 

@@ -223,7 +223,7 @@ EglContext::~EglContext() {
   eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (impl_->context != EGL_NO_CONTEXT) eglDestroyContext(impl_->display, impl_->context);
   // the display is left initialised: an EGL display is one per process and the next context
-  // takes it up again, and Mesa, terminated, unloads its driver leaking 112 bytes that
+  // takes it up again, and Mesa, terminated, unloads its driver leaking allocations that
   // LeakSanitizer can then no longer attribute (every GL test failed under ASan for it)
 }
 

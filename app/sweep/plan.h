@@ -77,7 +77,8 @@ std::vector<std::string> MetricColumns(Mode mode, const std::vector<int>& horizo
 /// Throws std::invalid_argument naming the metrics when `metric` is not one of them.
 void CheckMetric(const std::string& metric, const std::vector<std::string>& metrics);
 
-/// The largest plan.json read back (100,000 runs of a few grids fit many times over).
+/// The largest plan.json read back (a plan of the most runs allowed, of a few grids, fits many
+/// times over).
 inline constexpr size_t kMaxPlanBytes = size_t{64} << 20;
 
 /// +1 when more of the metric is better, -1 when less is, 0 when neither (seeds, counts).

@@ -49,7 +49,7 @@ Children& Running() {
   return c;
 }
 
-// stops every child: SIGTERM (each removes its own temporaries), SIGKILL after 5 s
+// stops every child: SIGTERM (each removes its own temporaries), SIGKILL after a grace period
 void StopChildren() {
   Children& c = Running();
   c.interrupted = true;

@@ -27,8 +27,8 @@ struct PngEncoding {
   int level = 6;    ///< zlib, 0 (none) to 9 (smallest)
   int filter = -1;  ///< the row filter: -1 each row's best (libpng's heuristic), 0 none to 4 Paeth
 };
-/// For the frames of a run: level 3, no filter: 5 ms for a 960x540 game frame against 14 ms
-/// for the default, files about 30% larger (measured).
+/// For the frames of a run: quicker to write than the default, for somewhat larger files
+/// (tests/bench/RESULTS.md).
 inline constexpr PngEncoding kFastPng{3, 0};
 
 /// Writes a PNG through a temporary file renamed into place (a failed write leaves any old
