@@ -1,7 +1,7 @@
 // Private to engine/learning: the scalar kernels of the prototype metric, branch-free with
 // SSE2 where it is there, and Metric::Eval<K> on them. The search and the brute force
-// (voxel_search.cpp) use the same ones, so both give bit for bit the same d (MemoryTest's
-// search against brute force).
+// (voxel_search.cpp) use the same ones, so both give bit for bit the same d
+// (Memory.VoxelSearchEqualsBruteForce).
 #pragma once
 
 #include <cmath>
