@@ -11,18 +11,14 @@ namespace sticky::app {
 
 learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::string& params_file,
                                        const std::vector<std::string>& sets) {
-  try {
-    if (!params_file.empty()) base = learning::LoadParamsFile(params_file, base);
-    const auto pairs = SplitSets(sets);
-    // the variant preset first, so that single options set beside it stay
-    for (const auto& [n, v] : pairs)
-      if (n == "variant") base.Set(n, v);
-    for (const auto& [n, v] : pairs)
-      if (n != "variant") base.Set(n, v);
-    base.Validate();
-  } catch (const learning::ParamError& e) {
-    throw UsageError(e.what());
-  }
+  if (!params_file.empty()) base = learning::LoadParamsFile(params_file, base);
+  const auto pairs = SplitSets(sets);
+  // the variant preset first, so that single options set beside it stay
+  for (const auto& [n, v] : pairs)
+    if (n == "variant") base.Set(n, v);
+  for (const auto& [n, v] : pairs)
+    if (n != "variant") base.Set(n, v);
+  base.Validate();
   return base;
 }
 
@@ -39,15 +35,16 @@ std::vector<std::pair<std::string, std::string>> SplitSets(const std::vector<std
 
 namespace {
 
-// one line per parameter: name, what it is, range and default
+// one line per parameter: name, what it is, range and default in its unit
 template <class Params>
-std::string TableText(const std::string& title, const std::vector<learning::ParamInfo>& table) {
+std::string TableText(const std::string& title, const std::vector<core::ParamInfo>& table) {
   std::ostringstream os;
   os << title << "\n";
   const Params defaults;
   for (const auto& p : table) {
+    const std::string unit = p.unit.empty() ? "" : " " + p.unit;
     os << "  " << p.name << std::string(p.name.size() < 20 ? 20 - p.name.size() : 1, ' ') << p.doc
-       << "; " << p.range << ", default " << defaults.Get(p.name) << "\n";
+       << "; " << p.range << unit << ", default " << defaults.Get(p.name) << unit << "\n";
   }
   return os.str();
 }
@@ -67,11 +64,7 @@ std::string ControlParamHelp() {
 }
 
 void CheckOutputs(const io::OutputPlan& plan) {
-  try {
-    plan.Check();
-  } catch (const io::InputError& e) {
-    throw UsageError(e.what());
-  }
+  plan.Check();
 }
 
 void CheckOutputFile(const std::string& path, const std::string& option) {

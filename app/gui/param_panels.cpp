@@ -26,16 +26,10 @@ std::string ShowValue(const std::string& kind, const std::string& text) {
   return out;
 }
 
-std::string ParamLabel(const learning::ParamInfo& info, const std::string& value) {
-  // "prediction match bound M_p, m" -> "prediction match bound M_p (m)"
-  std::string words = info.doc;
-  const size_t comma = words.rfind(", ");
-  if (comma != std::string::npos && words.size() - comma - 2 <= 16 &&
-      words.find('(', comma) == std::string::npos)
-    words = words.substr(0, comma) + " (" + words.substr(comma + 2) + ")";
+std::string ParamLabel(const core::ParamInfo& info, const std::string& value) {
+  std::string words = info.unit.empty() ? info.doc : info.doc + " (" + info.unit + ")";
   // an angle in degrees as well: M_a = pi/4 reads 45 deg
-  if (info.kind == "real" && info.doc.size() >= 5 &&
-      info.doc.compare(info.doc.size() - 5, 5, ", rad") == 0) {
+  if (info.unit == "rad") {
     char deg[32];
     std::snprintf(deg, sizeof deg, "[%.4g deg] ", std::strtod(value.c_str(), nullptr) * 180 / M_PI);
     words = deg + words;
@@ -43,8 +37,9 @@ std::string ParamLabel(const learning::ParamInfo& info, const std::string& value
   return words;
 }
 
-std::string ParamTooltip(const learning::ParamInfo& info) {
-  return info.name + ": " + info.doc + "\n" + info.kind + ", " + info.range +
+std::string ParamTooltip(const core::ParamInfo& info) {
+  const std::string unit = info.unit.empty() ? "" : " " + info.unit;
+  return info.name + ": " + info.doc + "\n" + info.kind + ", " + info.range + unit +
          (info.kind == "bool" ? "" : "\nEnter applies the value typed");
 }
 
@@ -53,7 +48,7 @@ namespace {
 // one row per parameter: a checkbox for a flag, else a text field taking its value on
 // Enter; the hover shows the range and what it is
 template <class Params, class Edit>
-void ParamRows(const std::vector<learning::ParamInfo>& table, const Params& values,
+void ParamRows(const std::vector<core::ParamInfo>& table, const Params& values,
                std::map<std::string, std::string>& editing, Edit edit,
                const std::vector<std::string>& elsewhere = {}) {
   for (const auto& info : table) {
@@ -99,7 +94,7 @@ ParamEdit EditLearnerParam(game::Session& session, learning::LearnerParams& pend
   try {
     next.Set(name, value);
     next.Validate();
-  } catch (const learning::ParamError& e) {
+  } catch (const core::ParamError& e) {
     r.message = e.what();
     return r;
   }
@@ -111,7 +106,7 @@ ParamEdit EditLearnerParam(game::Session& session, learning::LearnerParams& pend
   try {
     live.Set(name, value);
     learner.SetParams(live);
-  } catch (const learning::ParamError& e) {
+  } catch (const core::ParamError& e) {
     r.needs_reset = true;
     r.message = name + " shapes the memory: it applies when the game is reset (Reset)";
   }
@@ -128,7 +123,7 @@ ParamEdit EditControlParam(game::Session& session, control::ControlParams& pendi
     control::ControlParams live = session.Controller().Params();
     live.Set(name, value);
     session.Controller().SetParams(live);
-  } catch (const learning::ParamError& e) {
+  } catch (const core::ParamError& e) {
     r.message = e.what();
     return r;
   }
@@ -161,9 +156,9 @@ void LearnerPanel(game::Session& session, ParamPanelState& state, PanelRequests&
   // the blending gains on fine logarithmic sliders (Ctrl+click types a value, 0 included),
   // with steps of 10% either side; applied at once
   for (const char* name : {"gp", "gv"}) {
-    const learning::ParamInfo& info =
+    const core::ParamInfo& info =
         *std::find_if(learning::ParamTable().begin(), learning::ParamTable().end(),
-                      [&](const learning::ParamInfo& i) { return i.name == name; });
+                      [&](const core::ParamInfo& i) { return i.name == name; });
     double value = std::stod(state.learner.Get(name));
     std::optional<double> next;
     ImGui::PushID(name);

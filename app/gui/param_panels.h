@@ -46,9 +46,9 @@ std::string ShowValue(const std::string& kind, const std::string& text);
 /// The words beside a parameter's field: its doc with the unit in brackets ("prediction
 /// match bound M_p (m)"), an angle in degrees first ("[45 deg] prediction match bound
 /// M_a (rad)").
-std::string ParamLabel(const learning::ParamInfo& info, const std::string& value);
+std::string ParamLabel(const core::ParamInfo& info, const std::string& value);
 /// Its tooltip: name, doc, kind and range.
-std::string ParamTooltip(const learning::ParamInfo& info);
+std::string ParamTooltip(const core::ParamInfo& info);
 
 /// The gains' sliders: logarithmic over [kGainMin, kGainMax] across kGainSliderPx (a decade
 /// every 55 px: a 50 px drag multiplied g_p by 33 on the old one), the buttons a kGainStep

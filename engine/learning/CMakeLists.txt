@@ -7,4 +7,4 @@ add_library(sticky_learning
   evaluate.cpp)
 target_include_directories(sticky_learning PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sticky_learning PUBLIC Eigen3::Eigen PRIVATE sticky_io PkgConfig::TOMLPP $<BUILD_INTERFACE:sticky_warnings>)
+target_link_libraries(sticky_learning PUBLIC sticky_core Eigen3::Eigen PRIVATE sticky_io PkgConfig::TOMLPP $<BUILD_INTERFACE:sticky_warnings>)

@@ -7,75 +7,14 @@
 #include <toml++/toml.h>
 
 #include "sticky/io/files.h"
-#include "sticky/learning/param_fields.h"
 
 namespace sticky::learning {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+namespace pt = core::param_table;
 
-using Entry = ParamField<LearnerParams>;
-
-const std::vector<Entry>& Entries() {
-  using P = LearnerParams;
-  static const std::vector<Entry> entries = {
-      {"gp", "real", 0, 1, false, "positional gravity g_p (eq 6)", &P::gp},
-      {"gv", "real", 0, 1, false, "speed blending g_v (eq 7)", &P::gv},
-      {"gd", "real", 0, 1, false, "direction damping g_d (section 9.5; paper 0)", &P::gd},
-      {"gs", "real", 0, 1, false, "speed damping g_s (section 9.5; paper 0)", &P::gs},
-      {"mp", "real", 0, 2, true, "prediction match bound M_p, m", &P::mp},
-      {"ma", "real", 0, kPi, true, "prediction match bound M_a, rad", &P::ma},
-      {"mp_merge", "real", 0, 2, true, "merge bound M*_p, m", &P::mp_merge},
-      {"ma_merge", "real", 0, kPi, true, "merge bound M*_a, rad", &P::ma_merge},
-      {"am", "real", 0, 1000, false, "non-linear averaging A_M (eq 13)", &P::am},
-      {"ag", "real", 0, 100, false, "non-linear averaging A_G (eq 13)", &P::ag},
-      {"dm", "real", 0, 1e9, false, "retention asymptote D_M, samples (eq 14)", &P::dm},
-      {"dg", "real", 0, 100, false, "retention rate D_G (eq 14)", &P::dg},
-      {"dp", "real", 0, 10, false, "retention power D_P (eq 14)", &P::dp},
-      {"retention_cap", "real", 0, 1e6, false,
-       "retention at most this x max_prototypes samples (0: eq 14 alone, the paper)",
-       &P::retention_cap},
-      {"voxel", "real", 0.005, 1, false, "voxel side, m", &P::voxel},
-      {"grid", "int", 1, 256, false, "voxels per side of the cube", nullptr, &P::grid},
-      {"center_x", "real", -10, 10, false, "cube centre x, m (robot frame)", &P::center_x},
-      {"center_y", "real", -10, 10, false, "cube centre y, m", &P::center_y},
-      {"center_z", "real", -10, 10, false, "cube centre z, m", &P::center_z},
-      {"smoothing", "int", 1, 32, false, "cyclic smoothing buffer, samples", nullptr,
-       &P::smoothing},
-      {"delay", "int", 0, 100000, false, "delay buffer, samples", nullptr, &P::delay},
-      {"max_prototypes", "int", 1, 10000000, false, "memory bound, prototypes", nullptr,
-       &P::max_prototypes},
-      {"search_budget", "int", 0, 1000000, false, "voxels visited per search, 0 = unlimited",
-       nullptr, &P::search_budget},
-      {"vector_average", "bool", 0, 1, false, "9.1 average velocity vectors, rebuild a and T",
-       nullptr, nullptr, &P::vector_average},
-      {"const_extrapolation", "bool", 0, 1, false, "9.2 extrapolate at constant speed", nullptr,
-       nullptr, &P::const_extrapolation},
-      {"tracker", "bool", 0, 1, false, "9.3 alpha-beta tracker starts query and rollout", nullptr,
-       nullptr, &P::tracker},
-      {"tracker_alpha", "real", 0, 1, true, "tracker position gain", &P::tracker_alpha},
-      {"tracker_beta", "real", 0, 1, false, "tracker velocity gain", &P::tracker_beta},
-      {"extrap_alpha", "real", 0, 1, true, "tracker position gain after an extrapolation",
-       &P::extrap_alpha},
-      {"extrap_beta", "real", 0, 1, false, "tracker velocity gain after an extrapolation",
-       &P::extrap_beta},
-      {"arbiter", "bool", 0, 1, false, "use extrapolation while memory has predicted worse",
-       nullptr, nullptr, &P::arbiter},
-      {"arbiter_rate", "real", 0, 1, true, "arbiter running-mean rate per sample",
-       &P::arbiter_rate},
-      {"bend_scale", "bool", 0, 1, false, "9.4 scale the bend by s_j/|v_i| (keeps curvature)",
-       nullptr, nullptr, &P::bend_scale},
-      {"bend_scale_max", "real", 1, 10, false, "largest bend scale factor", &P::bend_scale_max},
-      {"sg_smoothing", "bool", 0, 1, false, "quadratic smoothing weights (no chord shrink)",
-       nullptr, nullptr, &P::sg_smoothing},
-      {"literal_match", "bool", 0, 1, false, "paper's literal query P'_{j-1}, outgoing velocity",
-       nullptr, nullptr, &P::literal_match},
-  };
-  return entries;
-}
-
-const Entry* Find(std::string_view name) {
-  return param_fields::Find(Entries(), name);
+const core::ParamField<LearnerParams>* Find(std::string_view name) {
+  return pt::Find(LearnerFields(), name);
 }
 
 }  // namespace
@@ -105,20 +44,20 @@ void LearnerParams::Set(std::string_view name, std::string_view value) {
     }
     return;
   }
-  const Entry* e = Find(name);
+  const auto* e = Find(name);
   if (!e) throw ParamError("unknown parameter '" + std::string(name) + "'");
-  param_fields::Set(*e, *this, value);
+  pt::Set(*e, *this, value);
 }
 
 std::string LearnerParams::Get(std::string_view name) const {
   if (name == "variant") return variant == Variant::kPaper ? "paper" : "improved";
-  const Entry* e = Find(name);
+  const auto* e = Find(name);
   if (!e) throw ParamError("unknown parameter '" + std::string(name) + "'");
-  return param_fields::Get(*e, *this);
+  return pt::Get(*e, *this);
 }
 
 void LearnerParams::Validate() const {
-  param_fields::Validate(Entries(), *this);
+  pt::Validate(LearnerFields(), *this);
   // the sorted offset list grows with (mp / voxel)^3: keep it to a sane size
   // (the message names the bound that is too wide, mp_merge when it is the wider)
   const bool merge = mp_merge > mp;
@@ -132,9 +71,9 @@ void LearnerParams::Validate() const {
 const std::vector<ParamInfo>& ParamTable() {
   static const std::vector<ParamInfo> table = [] {
     std::vector<ParamInfo> t;
-    t.push_back({"variant", "enum", "paper or improved",
+    t.push_back({"variant", "enum", "", "paper or improved",
                  "preset of all improvement options (applied first)"});
-    param_fields::AppendInfo(Entries(), &t);
+    pt::AppendInfo(LearnerFields(), &t);
     return t;
   }();
   return table;
@@ -149,22 +88,13 @@ double RetentionPeriod(const LearnerParams& p, double n) {
 }
 
 LearnerParams LoadParamsFile(const std::string& path, LearnerParams base) {
-  std::string text;
-  try {
-    text = io::ReadInputFile(path, io::kMaxTomlBytes, "params file");
-  } catch (const io::InputError& e) {
-    throw ParamError(e.what());
-  }
-  return ParseParams(text, path, std::move(base));
+  return ParseParams(io::ReadInputFile(path, io::kMaxTomlBytes, "params file"), path,
+                     std::move(base));
 }
 
 LearnerParams ParseParams(const std::string& text, const std::string& path, LearnerParams base) {
   toml::table tbl;
-  try {
-    io::CheckTomlNesting(text, path);
-  } catch (const io::InputError& e) {
-    throw ParamError(e.what());
-  }
+  io::CheckTomlNesting(text, path);
   try {
     tbl = toml::parse(text, std::string_view(path));
   } catch (const toml::parse_error& err) {

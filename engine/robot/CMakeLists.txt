@@ -7,5 +7,5 @@ add_library(sticky_robot
 target_include_directories(sticky_robot PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sticky_robot
-  PUBLIC Eigen3::Eigen
+  PUBLIC sticky_core Eigen3::Eigen
   PRIVATE sticky_io PkgConfig::URDFDOM PkgConfig::TINYXML $<BUILD_INTERFACE:sticky_warnings>)

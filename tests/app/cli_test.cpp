@@ -38,7 +38,7 @@ TEST_F(Cli, LearnHelpListsTheParameterNames) {
 // the learner's and the controller's parameters, each with its own default
 template <class Params>
 void ExpectListedWithDefaults(const std::string& out, const std::set<std::string>& names,
-                              const std::vector<sticky::learning::ParamInfo>& table) {
+                              const std::vector<sticky::core::ParamInfo>& table) {
   const Params defaults;
   for (const auto& p : table) {
     EXPECT_TRUE(names.count(p.name)) << p.name << " is not listed in\n" << out;

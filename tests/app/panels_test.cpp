@@ -234,13 +234,13 @@ TEST(ParamText, ValuesToSixDigitsLabelsInWordsWithUnitsAndAnglesInDegrees) {
   const auto& table = sticky::learning::ParamTable();
   const auto find = [&](const char* name) {
     return *std::find_if(table.begin(), table.end(),
-                         [&](const sticky::learning::ParamInfo& i) { return i.name == name; });
+                         [&](const sticky::core::ParamInfo& i) { return i.name == name; });
   };
   EXPECT_EQ(ParamLabel(find("mp"), "0.15"), "prediction match bound M_p (m)");
   EXPECT_EQ(ParamLabel(find("ma"), "0.7853981633974"), "[45 deg] prediction match bound M_a (rad)");
   EXPECT_EQ(ParamLabel(find("gp"), "0.0025"), "positional gravity g_p (eq 6)");
   const std::string tip = ParamTooltip(find("mp"));
-  for (const char* part : {"mp", "M_p", ", m", "real", "(0, 2]"})
+  for (const char* part : {"mp", "M_p", "(0, 2] m", "real"})
     EXPECT_NE(tip.find(part), std::string::npos) << part << " in " << tip;
   // every parameter has a label in words and a tooltip with its range
   for (const auto& info : table) {

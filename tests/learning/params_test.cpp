@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "sticky/io/files.h"
+
 namespace sticky::learning {
 namespace {
 
@@ -422,8 +424,14 @@ TEST_F(ParamsFile, SyntaxErrorReportsLine) {
   EXPECT_NE(msg.find(path + ":3:"), std::string::npos) << msg;
 }
 
-TEST_F(ParamsFile, MissingFileThrows) {
-  EXPECT_THROW(LoadParamsFile((dir_ / "absent.toml").string()), ParamError);
+TEST_F(ParamsFile, MissingFileThrowsAnInputErrorNamingIt) {
+  const std::string path = (dir_ / "absent.toml").string();
+  try {
+    LoadParamsFile(path);
+    ADD_FAILURE() << "an absent file loaded";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": ", 0), 0u) << e.what();
+  }
 }
 
 }  // namespace
@@ -432,7 +440,7 @@ TEST_F(ParamsFile, MissingFileThrows) {
 // a sign after the optional '+' is no number
 TEST(ParamsRegression, PlusMinusIsNotANumber) {
   sticky::learning::LearnerParams p;
-  EXPECT_THROW(p.Set("center_x", "+-1"), sticky::learning::ParamError);
+  EXPECT_THROW(p.Set("center_x", "+-1"), sticky::core::ParamError);
   p.Set("center_x", "+1");
   EXPECT_EQ(p.center_x, 1.0);
 }

@@ -1,8 +1,8 @@
 // Motor controller parameters (the paper's section 1.2), every one settable by name like the
 // learner's: `--set offset=0.04`, the scenario files' [set] tables, the app's panels.
 //
-// Units: metres, seconds, newtons, radians. The controller runs at the world's rate (500 Hz),
-// the learner at learn_rate Hz on the hand positions averaged over each learner period.
+// Units: metres, seconds, newtons, radians. The controller runs at the world's rate, the
+// learner at learn_rate on the hand positions averaged over each learner period.
 #pragma once
 
 #include <string>
@@ -11,110 +11,81 @@
 
 #include <Eigen/Core>
 
-#include "sticky/learning/params.h"
+#include "sticky/core/error.h"
+#include "sticky/core/param_table.h"
 
 namespace sticky::control {
 
-using ParamError = learning::ParamError;
-using ParamInfo = learning::ParamInfo;
+using core::ParamError;
+using core::ParamInfo;
 
+/// Each field's meaning, unit and range: its row in ControlFields() below.
 struct ControlParams {
-  // the hand's Cartesian impedance (PLATFORM.md: K 100 N/m, D 5 N s/m kept a light contact)
-  double stiffness = 100.0;  ///< K, N/m, from the hand to its target
-  /// D, N s/m, on the velocity relative to the suggested one. Decoupled (below), the null
-  /// space's joint damping no longer damps the hand: at PLATFORM.md's 5 the hand rang past its
-  /// target when a partner let go (a hand-speed freeze), and a loop it led against a
-  /// partner's stance grew until a limit tripped; at 10 and 15 neither (measured)
+  // the hand's Cartesian impedance; decoupled from the null space, the hand needs its own
+  // damping or it rings past its target when a partner lets go
+  // (SessionTest.APartnerThatLetsGoIsNotChasedAndTheGameResumes)
+  double stiffness = 100.0;
   double damping = 15.0;
-  double integral_gain = 200.0;  ///< N/(m s), on the sideways error to the suggestion
-  double integral_leak = 2.0;    ///< s, the integral's forgetting time
-  double integral_max = 3.0;     ///< N, the most the integral pushes
-  double palm_stiffness = 20.0;  ///< N m/rad, turning the palm normal toward `forward`
-  double palm_damping = 0.1;     ///< N m s/rad, on the palm's angular velocity
-  /// N m/rad, null-space pull toward the rest posture. Decoupled from the hand's motion, it
-  /// still holds the hand a static force off in contact (it is a null-space torque only for
-  /// a free hand); the learner then carries the loop away slowly: up about 6 cm a minute at
-  /// 4, none measured at 1
+  double integral_gain = 200.0;
+  double integral_leak = 2.0;
+  double integral_max = 3.0;
+  // the palm's orientation, the posture and the joint limits, in the null space; a stiffer
+  // posture pull holds the hand a static force off in contact, which the learner carries away
+  double palm_stiffness = 20.0;
+  double palm_damping = 0.1;
   double posture_stiffness = 1.0;
-  double posture_damping = 0.3;   ///< N m s/rad, null-space joint damping
-  double limit_stiffness = 20.0;  ///< N m/rad, soft springs inside limit_zone of a joint limit
-  double limit_zone = 0.12;       ///< rad
-  /// The palm's orientation, the posture pull and the limit springs act in the dynamically
-  /// consistent null space of the hand's position (Khatib's, from the arm's mass matrix):
-  /// they cannot accelerate the hand, which then tracks its suggestion on its own. Off: the
-  /// posture in the kinematic null space (I - J+ J), the orientation and limits unprojected.
+  double posture_damping = 0.3;
+  double limit_stiffness = 20.0;
+  double limit_zone = 0.12;
   bool decouple = true;
-  /// The palm's normal is turned toward forward = (sin yaw cos pitch, sin pitch, cos yaw cos
-  /// pitch): toward the partner. The default faces the palm forward and 40 degrees in toward
-  /// the midline, where the human wrist limits of the URDF leave room all over the circle.
-  double palm_yaw = -0.7;   ///< rad, positive turns the palm to the robot's left
-  double palm_pitch = 0.0;  ///< rad, positive turns it up
-  double max_reach = 0.50;  ///< m, targets are kept this near the shoulder
+  // forward = (sin yaw cos pitch, sin pitch, cos yaw cos pitch), toward the partner; turned in
+  // toward the midline, where the wrist's limits leave room all over the circle
+  double palm_yaw = -0.7;
+  double palm_pitch = 0.0;
+  double max_reach = 0.50;
   // the paper's compliance by position offset
-  double offset = 0.05;           ///< m, the hand aims this far forward of the suggested point
-  double offset_ramp = 0.5;       ///< s, the offset grows in over this after a (re)start
-  double shift_threshold = 0.02;  ///< m, displacement that translates the knots
-  double shift_decay = 0.99;      ///< per control cycle, the smoothing vector's decay
+  double offset = 0.05;
+  double offset_ramp = 0.5;
+  double shift_threshold = 0.02;
+  double shift_decay = 0.99;
   // the contact along the palm's normal (docs/game.md: the press and the lead)
-  /// s: the low-pass of the push that sets the press the hand's target is set for (the
-  /// target sits press / K forward of the suggestion, so the hand rides on it); 0: the paper's
-  /// scheme (the target `offset` forward, the learner sees the hand, no lead estimate).
   double press_tau = 1.5;
-  double press_min = 1.5;   ///< N, the lightest press adopted while the robot leads
-  double press_max = 12.0;  ///< N, the firmest press adopted while the robot leads
-  /// m: while the partner leads, the press stays within K x depth_max of K x offset; a press
-  /// beyond moves the pair along the normal, which the learner sees.
+  double press_min = 1.5;
+  double press_max = 12.0;
   double depth_max = 0.015;
-  /// m: the sideways tracking error beyond which the partner moves the hand (the robot's own
-  /// is about a third of it); twice it is certain.
   double lead_error = 0.004;
-  double lead_rise = 0.3;  ///< s, how fast the partner's lead is taken up
-  double lead_fall = 4.0;  ///< s, how fast it fades once the hand follows the suggestion
-  /// N: a change of the press (fast against slow) that says a partner agreeing with the
-  /// robot's loop has stopped leading it: the depth is kept from then
+  double lead_rise = 0.3;
+  double lead_fall = 4.0;
   double press_step = 0.4;
-  /// While the robot leads, the share of its suggestion (against its hand) in what the
-  /// learner sees sideways: the hand's lag behind a loop it leads is not the partner's
-  /// intention (1: the suggestion alone, the paper's Fig. 5).
   double own_share = 0.3;
-  /// N/m along the palm's normal while the robot leads with the depth kept: a follower who
-  /// answers late drags on the pair's motion along the normal like a damper, which a soft
-  /// spring yields to
   double lead_stiffness = 200.0;
-
-  /// Outward displacements (the hand moving away from the robot, as it does when nobody
-  /// pushes it back) translate the knots too: the paper's scheme, which chases a partner that
-  /// let go until the arm runs out. Off: only sideways and inward displacements count.
+  // the paper chases a partner that let go until the arm runs out; off by default
+  // (PartnerZooTest.AFollowerWhoLetsGoWhileTheRobotLeadsIsNotChased)
   bool chase_outward = false;
   // the learner loop
-  double learn_rate = 10.0;  ///< Hz; the learner sees the mean hand position of each period
-  int horizon = 3;           ///< knots predicted ahead at each learner step
+  double learn_rate = 10.0;
+  int horizon = 3;
   // gaze
-  double gaze_head_share = 0.5;  ///< the share of the gaze angle turned by the neck (rest: eyes)
-  double saccade_dwell = 0.4;    ///< s, the look at the partner's face after a knot translation
-  double neck_kp = 30.0;         ///< N m/rad
-  double neck_kd = 2.0;          ///< N m s/rad
-  double eye_kp = 0.4;           ///< N m/rad
-  double eye_kd = 0.025;         ///< N m s/rad
+  double gaze_head_share = 0.5;
+  double saccade_dwell = 0.4;
+  double neck_kp = 30.0;
+  double neck_kd = 2.0;
+  double eye_kp = 0.4;
+  double eye_kd = 0.025;
   // the four safety limits of the paper; a violation freezes the robot
   bool safety = true;
-  double max_joint_error =
-      0.5;  ///< rad, arm joint target (one DLS step to the hand target) to actual
-  double max_hand_error = 0.15;  ///< m, hand target to actual (press / K of it expected)
-  double max_joint_speed = 2.5;  ///< rad/s, any arm joint
-  double max_hand_speed = 0.6;   ///< m/s, the palm centre
-  // losing the partner: the hand near its full forward offset (the push estimated from the
-  // offset below lost_push) for lost_seconds. lost_push and weak_push are for the press
-  // K x offset; they scale with the press the target is set for.
+  double max_joint_error = 0.5;
+  double max_hand_error = 0.15;
+  double max_joint_speed = 2.5;
+  double max_hand_speed = 0.6;
+  // losing the partner; lost_push and weak_push are for the press K x offset and scale with
+  // the press the target is set for
   bool lost_detection = true;
-  double lost_push = 1.0;  ///< N
-  /// N: where the push last fell below this is where the game was: a lost partner's hand is
-  /// held there (while the push fades, the learner carries the suggestion out with the hand)
+  double lost_push = 1.0;
   double weak_push = 3.5;
-  double lost_seconds = 0.25;  ///< s
-  /// N: the game takes up again when the held hand is pushed back by resume_push / K
+  double lost_seconds = 0.25;
   double resume_push = 2.0;
-  double resume_seconds = 0.1;  ///< s
+  double resume_seconds = 0.1;
 
   /// Sets one parameter by name from text; throws ParamError naming the parameter and range.
   void Set(std::string_view name, std::string_view value);
@@ -126,7 +97,301 @@ struct ControlParams {
   bool operator==(const ControlParams&) const = default;
 };
 
-/// Every controller parameter, in a stable order (for --help and the UI).
+/// Every field of ControlParams, once: name, unit, range, meaning, member.
+inline const std::vector<core::ParamField<ControlParams>>& ControlFields() {
+  using P = ControlParams;
+  static const std::vector<core::ParamField<P>> fields = {
+      {.name = "stiffness",
+       .unit = "N/m",
+       .lo = 0,
+       .hi = 2000,
+       .lo_open = true,
+       .doc = "hand impedance K",
+       .real = &P::stiffness},
+      {.name = "damping",
+       .unit = "N s/m",
+       .lo = 0,
+       .hi = 200,
+       .doc = "hand impedance D",
+       .real = &P::damping},
+      {.name = "integral_gain",
+       .unit = "N/(m s)",
+       .lo = 0,
+       .hi = 5000,
+       .doc = "integral action on the sideways error to the suggestion",
+       .real = &P::integral_gain},
+      {.name = "integral_leak",
+       .unit = "s",
+       .lo = 0.01,
+       .hi = 100,
+       .doc = "the integral's forgetting time",
+       .real = &P::integral_leak},
+      {.name = "integral_max",
+       .unit = "N",
+       .lo = 0,
+       .hi = 50,
+       .doc = "the most the integral pushes",
+       .real = &P::integral_max},
+      {.name = "palm_stiffness",
+       .unit = "N m/rad",
+       .lo = 0,
+       .hi = 200,
+       .doc = "palm normal toward forward",
+       .real = &P::palm_stiffness},
+      {.name = "palm_damping",
+       .unit = "N m s/rad",
+       .lo = 0,
+       .hi = 5,
+       .doc = "palm angular damping",
+       .real = &P::palm_damping},
+      {.name = "posture_stiffness",
+       .unit = "N m/rad",
+       .lo = 0,
+       .hi = 100,
+       .doc = "null-space pull to the rest posture",
+       .real = &P::posture_stiffness},
+      {.name = "posture_damping",
+       .unit = "N m s/rad",
+       .lo = 0,
+       .hi = 5,
+       .doc = "null-space joint damping",
+       .real = &P::posture_damping},
+      {.name = "limit_stiffness",
+       .unit = "N m/rad",
+       .lo = 0,
+       .hi = 500,
+       .doc = "springs near the joint limits",
+       .real = &P::limit_stiffness},
+      {.name = "decouple",
+       .doc =
+           "orientation, posture and limit torques in the hand's dynamically consistent null space",
+       .flag = &P::decouple},
+      {.name = "limit_zone",
+       .unit = "rad",
+       .lo = 0,
+       .hi = 0.5,
+       .doc = "width of the limit springs' zone",
+       .real = &P::limit_zone},
+      {.name = "palm_yaw",
+       .unit = "rad",
+       .lo = -1.6,
+       .hi = 1.6,
+       .doc = "palm normal (forward) yaw, + to the left",
+       .real = &P::palm_yaw},
+      {.name = "palm_pitch",
+       .unit = "rad",
+       .lo = -1.0,
+       .hi = 1.0,
+       .doc = "palm normal (forward) pitch, + up",
+       .real = &P::palm_pitch},
+      {.name = "max_reach",
+       .unit = "m",
+       .lo = 0.1,
+       .hi = 1.0,
+       .doc = "targets kept this near the shoulder",
+       .real = &P::max_reach},
+      {.name = "offset",
+       .unit = "m",
+       .lo = 0,
+       .hi = 0.2,
+       .doc = "the hand aims this far forward of the suggestion",
+       .real = &P::offset},
+      {.name = "offset_ramp",
+       .unit = "s",
+       .lo = 0,
+       .hi = 10,
+       .doc = "the time the offset grows in over after a (re)start",
+       .real = &P::offset_ramp},
+      {.name = "shift_threshold",
+       .unit = "m",
+       .lo = 0.001,
+       .hi = 0.5,
+       .doc = "displacement from the suggested point that translates the knots",
+       .real = &P::shift_threshold},
+      {.name = "shift_decay",
+       .unit = "1/cycle",
+       .lo = 0,
+       .hi = 1,
+       .doc = "the smoothing vector's decay per control cycle",
+       .real = &P::shift_decay},
+      {.name = "press_tau",
+       .unit = "s",
+       .lo = 0,
+       .hi = 60,
+       .doc = "low-pass of the press the target is set for (0: the paper's fixed offset)",
+       .real = &P::press_tau},
+      {.name = "press_min",
+       .unit = "N",
+       .lo = 0,
+       .hi = 30,
+       .doc = "the lightest press adopted while the robot leads",
+       .real = &P::press_min},
+      {.name = "press_max",
+       .unit = "N",
+       .lo = 0,
+       .hi = 30,
+       .doc = "the firmest press adopted while the robot leads",
+       .real = &P::press_max},
+      {.name = "depth_max",
+       .unit = "m",
+       .lo = 0,
+       .hi = 0.2,
+       .doc = "while the partner leads the press stays within K x this of K x offset",
+       .real = &P::depth_max},
+      {.name = "lead_error",
+       .unit = "m",
+       .lo = 0.0005,
+       .hi = 0.1,
+       .doc = "sideways tracking error beyond which the partner moves the hand",
+       .real = &P::lead_error},
+      {.name = "lead_rise",
+       .unit = "s",
+       .lo = 0.01,
+       .hi = 60,
+       .doc = "how fast the partner's lead is taken up",
+       .real = &P::lead_rise},
+      {.name = "lead_fall",
+       .unit = "s",
+       .lo = 0.01,
+       .hi = 600,
+       .doc = "how fast it fades once the hand follows",
+       .real = &P::lead_fall},
+      {.name = "press_step",
+       .unit = "N",
+       .lo = 0,
+       .hi = 30,
+       .doc = "a change of the press that says an agreeing partner stopped leading",
+       .real = &P::press_step},
+      {.name = "own_share",
+       .lo = 0,
+       .hi = 1,
+       .doc =
+           "while the robot leads, the share of its suggestion in what the learner sees sideways",
+       .real = &P::own_share},
+      {.name = "lead_stiffness",
+       .unit = "N/m",
+       .lo = 1,
+       .hi = 2000,
+       .doc = "the hand's stiffness along the normal while the robot leads with the depth kept",
+       .real = &P::lead_stiffness},
+      {.name = "chase_outward",
+       .doc = "outward displacements translate the knots too (the paper; chases a lost partner)",
+       .flag = &P::chase_outward},
+      {.name = "learn_rate",
+       .unit = "Hz",
+       .lo = 1,
+       .hi = 100,
+       .doc = "the learner's rate (it sees each period's mean hand position)",
+       .real = &P::learn_rate},
+      {.name = "horizon",
+       .lo = 2,
+       .hi = 50,
+       .doc = "knots predicted ahead at each learner step",
+       .integer = &P::horizon},
+      {.name = "gaze_head_share",
+       .lo = 0,
+       .hi = 1,
+       .doc = "share of the gaze angle turned by the neck",
+       .real = &P::gaze_head_share},
+      {.name = "saccade_dwell",
+       .unit = "s",
+       .lo = 0,
+       .hi = 5,
+       .doc = "the look at the partner's face after a knot translation",
+       .real = &P::saccade_dwell},
+      {.name = "neck_kp",
+       .unit = "N m/rad",
+       .lo = 0,
+       .hi = 500,
+       .doc = "neck PD stiffness",
+       .real = &P::neck_kp},
+      {.name = "neck_kd",
+       .unit = "N m s/rad",
+       .lo = 0,
+       .hi = 50,
+       .doc = "neck PD damping",
+       .real = &P::neck_kd},
+      {.name = "eye_kp",
+       .unit = "N m/rad",
+       .lo = 0,
+       .hi = 10,
+       .doc = "eye PD stiffness",
+       .real = &P::eye_kp},
+      {.name = "eye_kd",
+       .unit = "N m s/rad",
+       .lo = 0,
+       .hi = 1,
+       .doc = "eye PD damping",
+       .real = &P::eye_kd},
+      {.name = "safety", .doc = "the four safety limits freeze the robot", .flag = &P::safety},
+      {.name = "max_joint_error",
+       .unit = "rad",
+       .lo = 0,
+       .hi = 10,
+       .lo_open = true,
+       .doc = "safety: arm joint target to actual",
+       .real = &P::max_joint_error},
+      {.name = "max_hand_error",
+       .unit = "m",
+       .lo = 0,
+       .hi = 2,
+       .lo_open = true,
+       .doc = "safety: hand target to actual",
+       .real = &P::max_hand_error},
+      {.name = "max_joint_speed",
+       .unit = "rad/s",
+       .lo = 0,
+       .hi = 100,
+       .lo_open = true,
+       .doc = "safety: arm joint speed",
+       .real = &P::max_joint_speed},
+      {.name = "max_hand_speed",
+       .unit = "m/s",
+       .lo = 0,
+       .hi = 20,
+       .lo_open = true,
+       .doc = "safety: hand speed",
+       .real = &P::max_hand_speed},
+      {.name = "lost_detection",
+       .doc = "stop chasing a hand that nobody pushes",
+       .flag = &P::lost_detection},
+      {.name = "lost_push",
+       .unit = "N",
+       .lo = 0,
+       .hi = 50,
+       .doc = "push (from the offset) below which nobody pushes",
+       .real = &P::lost_push},
+      {.name = "weak_push",
+       .unit = "N",
+       .lo = 0,
+       .hi = 50,
+       .doc = "the suggestion where the push fell below this is held when the partner is lost",
+       .real = &P::weak_push},
+      {.name = "lost_seconds",
+       .unit = "s",
+       .lo = 0,
+       .hi = 10,
+       .lo_open = true,
+       .doc = "the time without a push before the partner is lost",
+       .real = &P::lost_seconds},
+      {.name = "resume_push",
+       .unit = "N",
+       .lo = 0,
+       .hi = 50,
+       .lo_open = true,
+       .doc = "push back on the held hand (as resume_push / K) that takes the game up again",
+       .real = &P::resume_push},
+      {.name = "resume_seconds",
+       .unit = "s",
+       .lo = 0,
+       .hi = 10,
+       .doc = "the time the push back must last to resume",
+       .real = &P::resume_seconds},
+  };
+  return fields;
+}
+
+/// Every controller parameter as text, in a stable order (the help, the app's panels).
 const std::vector<ParamInfo>& ControlParamTable();
 /// True when `name` is a controller parameter.
 bool IsControlParam(std::string_view name);

@@ -7,66 +7,64 @@
 #include <string_view>
 #include <vector>
 
+#include "sticky/core/error.h"
+#include "sticky/core/param_table.h"
+
 namespace sticky::learning {
 
-/// Thrown for a parameter name that does not exist or a value out of its range.
-class ParamError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using core::ParamError;
+using core::ParamInfo;
 
 /// Which method the learner runs: the paper as written, or the fixed default.
 enum class Variant { kPaper, kImproved };
 
-/// All learner parameters in one place. Lengths in metres, angles in radians,
-/// counts in samples (the learner runs at one sample per call to Observe).
+/// All learner parameters in one place. Lengths in metres, angles in radians, counts in
+/// samples (the learner runs at one sample per call to Observe). Each field's meaning, unit
+/// and range: its row in LearnerFields() below.
 struct LearnerParams {
   // prediction blending (eqs 6-7) and the velocity damping of section 9.5
-  double gp = 0.0025;  ///< positional gravity g_p
-  double gv = 0.0025;  ///< speed blending g_v
-  double gd = 0.1;     ///< direction damping g_d (section 9.5; 0 in the paper variant)
-  double gs = 0.04;    ///< speed damping g_s toward the stored speed (9.5; 0 in the paper)
+  double gp = 0.0025;
+  double gv = 0.0025;
+  double gd = 0.1;
+  double gs = 0.04;
   // metric bounds (eqs 8-11)
-  double mp = 0.15;                          ///< prediction match bound M_p (m)
-  double ma = 0.78539816339744830962;        ///< prediction match bound M_a (rad)
-  double mp_merge = 0.02;                    ///< merge bound M*_p (m)
-  double ma_merge = 0.39269908169872415481;  ///< merge bound M*_a (rad)
+  double mp = 0.15;
+  double ma = 0.78539816339744830962;
+  double mp_merge = 0.02;
+  double ma_merge = 0.39269908169872415481;
   // non-linear averaging (eq 13) and retention (eq 14)
   double am = 10.0;
   double ag = 0.1;
   double dm = 20000.0;
   double dg = 0.05;
   double dp = 2.0;
-  /// Retention at most retention_cap x max_prototypes samples past the last blend (0: eq 14
-  /// alone, the paper). Binds only when the bound is small: 10 x 20000 exceeds D_M.
   double retention_cap = 10.0;
-  // voxel array: grid^3 cubes of side voxel, centred at (center_x, center_y, center_z)
+  // the voxel array: grid^3 cubes of side voxel about the centre
   double voxel = 0.04;
   int grid = 50;
   double center_x = 0.0;
   double center_y = 0.4;
   double center_z = 0.6;
   // buffers and bounds
-  int smoothing = 5;           ///< cyclic smoothing buffer length
-  int delay = 50;              ///< delay buffer length (samples before memory)
-  int max_prototypes = 20000;  ///< memory bound
-  int search_budget = 0;       ///< voxels visited per search, 0 = unlimited (time bound)
-
+  int smoothing = 5;
+  int delay = 50;
+  int max_prototypes = 20000;
+  int search_budget = 0;
+  // the method, then its improvements (EQUATIONS.md section 9), each switchable alone
   Variant variant = Variant::kImproved;
-  // improvements (EQUATIONS.md section 9); each can be switched alone
-  bool vector_average = true;       ///< 9.1 average v_in, v_out as vectors, rebuild a and T
-  bool const_extrapolation = true;  ///< 9.2 extrapolate at constant speed with the last bend
-  bool tracker = true;              ///< 9.3 alpha-beta tracker as query and rollout start
-  double tracker_alpha = 0.5;       ///< tracker position gain
-  double tracker_beta = 0.15;       ///< tracker velocity gain
-  double extrap_alpha = 1.0;        ///< tracker position gain when the prediction extrapolated
-  double extrap_beta = 0.3;         ///< tracker velocity gain when the prediction extrapolated
-  bool arbiter = true;              ///< fall back to extrapolation while memory predicts worse
-  double arbiter_rate = 0.05;       ///< arbiter's running-mean rate per sample
-  bool bend_scale = true;           ///< 9.4 scale the bend angle by s_j / |v_i|
-  double bend_scale_max = 1.5;      ///< the largest bend scale (near stops the ratio explodes)
-  bool sg_smoothing = true;    ///< quadratic (Savitzky-Golay) smoothing weights: no chord shrink
-  bool literal_match = false;  ///< the paper's literal query P'_{j-1} against outgoing velocity
+  bool vector_average = true;
+  bool const_extrapolation = true;
+  bool tracker = true;
+  double tracker_alpha = 0.5;
+  double tracker_beta = 0.15;
+  double extrap_alpha = 1.0;
+  double extrap_beta = 0.3;
+  bool arbiter = true;
+  double arbiter_rate = 0.05;
+  bool bend_scale = true;
+  double bend_scale_max = 1.5;
+  bool sg_smoothing = true;
+  bool literal_match = false;
 
   /// Applies the preset of a variant: every improvement option at its paper or improved value
   /// (literal_match, which shapes the memory, is left alone).
@@ -83,16 +81,180 @@ struct LearnerParams {
   bool operator==(const LearnerParams&) const = default;
 };
 
-/// One row of the parameter table, for --help and the UI.
-struct ParamInfo {
-  std::string name;
-  std::string kind;   ///< "real", "int", "bool" or "enum"
-  std::string range;  ///< human-readable range
-  std::string doc;
-};
+/// Every numeric field of LearnerParams, once: name, unit, range, meaning, member.
+inline const std::vector<core::ParamField<LearnerParams>>& LearnerFields() {
+  using P = LearnerParams;
+  constexpr double kPi = 3.14159265358979323846;
+  static const std::vector<core::ParamField<P>> fields = {
+      {.name = "gp", .lo = 0, .hi = 1, .doc = "positional gravity g_p (eq 6)", .real = &P::gp},
+      {.name = "gv", .lo = 0, .hi = 1, .doc = "speed blending g_v (eq 7)", .real = &P::gv},
+      {.name = "gd",
+       .lo = 0,
+       .hi = 1,
+       .doc = "direction damping g_d (section 9.5; paper 0)",
+       .real = &P::gd},
+      {.name = "gs",
+       .lo = 0,
+       .hi = 1,
+       .doc = "speed damping g_s toward the stored speed (section 9.5; paper 0)",
+       .real = &P::gs},
+      {.name = "mp",
+       .unit = "m",
+       .lo = 0,
+       .hi = 2,
+       .lo_open = true,
+       .doc = "prediction match bound M_p",
+       .real = &P::mp},
+      {.name = "ma",
+       .unit = "rad",
+       .lo = 0,
+       .hi = kPi,
+       .lo_open = true,
+       .doc = "prediction match bound M_a",
+       .real = &P::ma},
+      {.name = "mp_merge",
+       .unit = "m",
+       .lo = 0,
+       .hi = 2,
+       .lo_open = true,
+       .doc = "merge bound M*_p",
+       .real = &P::mp_merge},
+      {.name = "ma_merge",
+       .unit = "rad",
+       .lo = 0,
+       .hi = kPi,
+       .lo_open = true,
+       .doc = "merge bound M*_a",
+       .real = &P::ma_merge},
+      {.name = "am",
+       .lo = 0,
+       .hi = 1000,
+       .doc = "non-linear averaging A_M (eq 13)",
+       .real = &P::am},
+      {.name = "ag", .lo = 0, .hi = 100, .doc = "non-linear averaging A_G (eq 13)", .real = &P::ag},
+      {.name = "dm",
+       .unit = "samples",
+       .lo = 0,
+       .hi = 1e9,
+       .doc = "retention asymptote D_M (eq 14)",
+       .real = &P::dm},
+      {.name = "dg", .lo = 0, .hi = 100, .doc = "retention rate D_G (eq 14)", .real = &P::dg},
+      {.name = "dp", .lo = 0, .hi = 10, .doc = "retention power D_P (eq 14)", .real = &P::dp},
+      {.name = "retention_cap",
+       .lo = 0,
+       .hi = 1e6,
+       .doc = "retention at most this x max_prototypes samples past the last blend (0: eq 14 "
+              "alone, the paper)",
+       .real = &P::retention_cap},
+      {.name = "voxel", .unit = "m", .lo = 0.005, .hi = 1, .doc = "voxel side", .real = &P::voxel},
+      {.name = "grid",
+       .lo = 1,
+       .hi = 256,
+       .doc = "voxels per side of the cube",
+       .integer = &P::grid},
+      {.name = "center_x",
+       .unit = "m",
+       .lo = -10,
+       .hi = 10,
+       .doc = "cube centre x (robot frame)",
+       .real = &P::center_x},
+      {.name = "center_y",
+       .unit = "m",
+       .lo = -10,
+       .hi = 10,
+       .doc = "cube centre y",
+       .real = &P::center_y},
+      {.name = "center_z",
+       .unit = "m",
+       .lo = -10,
+       .hi = 10,
+       .doc = "cube centre z",
+       .real = &P::center_z},
+      {.name = "smoothing",
+       .unit = "samples",
+       .lo = 1,
+       .hi = 32,
+       .doc = "cyclic smoothing buffer length",
+       .integer = &P::smoothing},
+      {.name = "delay",
+       .unit = "samples",
+       .lo = 0,
+       .hi = 100000,
+       .doc = "delay buffer length (samples before memory)",
+       .integer = &P::delay},
+      {.name = "max_prototypes",
+       .unit = "prototypes",
+       .lo = 1,
+       .hi = 10000000,
+       .doc = "memory bound",
+       .integer = &P::max_prototypes},
+      {.name = "search_budget",
+       .unit = "voxels",
+       .lo = 0,
+       .hi = 1000000,
+       .doc = "voxels visited per search, 0 = unlimited (the time bound)",
+       .integer = &P::search_budget},
+      {.name = "vector_average",
+       .doc = "9.1 average velocity vectors, rebuild a and T",
+       .flag = &P::vector_average},
+      {.name = "const_extrapolation",
+       .doc = "9.2 extrapolate at constant speed with the last bend",
+       .flag = &P::const_extrapolation},
+      {.name = "tracker",
+       .doc = "9.3 alpha-beta tracker starts query and rollout",
+       .flag = &P::tracker},
+      {.name = "tracker_alpha",
+       .lo = 0,
+       .hi = 1,
+       .lo_open = true,
+       .doc = "tracker position gain",
+       .real = &P::tracker_alpha},
+      {.name = "tracker_beta",
+       .lo = 0,
+       .hi = 1,
+       .doc = "tracker velocity gain",
+       .real = &P::tracker_beta},
+      {.name = "extrap_alpha",
+       .lo = 0,
+       .hi = 1,
+       .lo_open = true,
+       .doc = "tracker position gain after an extrapolation",
+       .real = &P::extrap_alpha},
+      {.name = "extrap_beta",
+       .lo = 0,
+       .hi = 1,
+       .doc = "tracker velocity gain after an extrapolation",
+       .real = &P::extrap_beta},
+      {.name = "arbiter",
+       .doc = "use extrapolation while memory has predicted worse",
+       .flag = &P::arbiter},
+      {.name = "arbiter_rate",
+       .unit = "1/sample",
+       .lo = 0,
+       .hi = 1,
+       .lo_open = true,
+       .doc = "arbiter running-mean rate",
+       .real = &P::arbiter_rate},
+      {.name = "bend_scale",
+       .doc = "9.4 scale the bend by s_j/|v_i| (keeps curvature)",
+       .flag = &P::bend_scale},
+      {.name = "bend_scale_max",
+       .lo = 1,
+       .hi = 10,
+       .doc = "largest bend scale factor (near stops the ratio explodes)",
+       .real = &P::bend_scale_max},
+      {.name = "sg_smoothing",
+       .doc = "quadratic (Savitzky-Golay) smoothing weights (no chord shrink)",
+       .flag = &P::sg_smoothing},
+      {.name = "literal_match",
+       .doc = "paper's literal query P'_{j-1} against outgoing velocity",
+       .flag = &P::literal_match},
+  };
+  return fields;
+}
 
-/// Every parameter name, in a stable order.
-const std::vector<ParamInfo>& ParamTable();
+/// Every parameter as text, `variant` first, in a stable order (the help, the app's panels).
+const std::vector<core::ParamInfo>& ParamTable();
 
 /// The D(n) denominator of eq 13.
 double BlendDenominator(const LearnerParams& p, double n);
@@ -100,7 +262,8 @@ double BlendDenominator(const LearnerParams& p, double n);
 double RetentionPeriod(const LearnerParams& p, double n);
 
 /// Parses a params file (TOML, `name = value`, one table-free key per parameter).
-/// Throws ParamError with "file:line: problem".
+/// Throws ParamError (a bad value) or io::InputError (a file that cannot be read or parsed
+/// safely), with "file:line: problem".
 LearnerParams LoadParamsFile(const std::string& path, LearnerParams base = {});
 /// The same from the file's text; `path` names it in messages.
 LearnerParams ParseParams(const std::string& text, const std::string& path,

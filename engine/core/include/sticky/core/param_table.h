@@ -1,6 +1,7 @@
-// A table of named numeric fields of a parameter struct: set and read them by name from text,
-// check their ranges, describe them. The learner's and the controller's parameters both use
-// it, so `--set NAME=VALUE`, the TOML files and the app's panels treat them alike.
+// A parameter table: each numeric field of a parameter struct declared once, as a row that
+// gives its name, unit, range, meaning and member. The rows set and read the fields by name
+// from text, check their ranges and describe them, so `--set NAME=VALUE`, the TOML files, the
+// help text and the app's panels treat the learner's and the controller's parameters alike.
 #pragma once
 
 #include <charconv>
@@ -10,25 +11,38 @@
 #include <string_view>
 #include <vector>
 
-#include "sticky/learning/params.h"
+#include "sticky/core/error.h"
 
-namespace sticky::learning {
+namespace sticky::core {
 
-/// One field of P: exactly one of real, integer, flag is set.
+/// One field of P, written with designated initialisers; exactly one member pointer is set.
 template <class P>
 struct ParamField {
-  const char* name;
-  const char* kind;  ///< "real", "int" or "bool"
-  double lo, hi;     ///< the range, [lo, hi] or (lo, hi] when lo_open
-  bool lo_open;
-  const char* doc;
+  const char* name = "";
+  const char* unit = "";  ///< "m", "N", "s", "rad", ... ("" for a count, a gain or a flag)
+  double lo = 0, hi = 0;  ///< the range, [lo, hi] or (lo, hi] when lo_open
+  bool lo_open = false;
+  const char* doc = "";  ///< what the field means, in words
   double P::*real = nullptr;
   int P::*integer = nullptr;
   bool P::*flag = nullptr;
+
+  /// "real", "int" or "bool".
+  const char* Kind() const { return flag ? "bool" : integer ? "int" : "real"; }
 };
 
-namespace param_fields {
+/// One row of a table as text, for the help and the app's panels.
+struct ParamInfo {
+  std::string name;
+  std::string kind;   ///< "real", "int", "bool" or "enum"
+  std::string unit;   ///< as ParamField::unit
+  std::string range;  ///< the range as text: "[0, 1]", "(0, 2]", "0 or 1", ...
+  std::string doc;
+};
 
+namespace param_table {
+
+/// A whole decimal number, spaces around it allowed; false for anything else.
 inline bool ParseDouble(std::string_view s, double& out) {
   while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
   while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
@@ -41,7 +55,7 @@ inline bool ParseDouble(std::string_view s, double& out) {
 
 template <class P>
 std::string RangeText(const ParamField<P>& e) {
-  if (std::string_view(e.kind) == "bool") return "0 or 1";
+  if (e.flag) return "0 or 1";
   std::ostringstream os;
   os << (e.lo_open ? "(" : "[") << e.lo << ", " << e.hi << "]";
   return os.str();
@@ -111,10 +125,11 @@ void Validate(const std::vector<ParamField<P>>& fields, const P& p) {
   }
 }
 
+/// The rows as text, appended to `out`.
 template <class P>
 void AppendInfo(const std::vector<ParamField<P>>& fields, std::vector<ParamInfo>* out) {
-  for (const auto& e : fields) out->push_back({e.name, e.kind, RangeText(e), e.doc});
+  for (const auto& e : fields) out->push_back({e.name, e.Kind(), e.unit, RangeText(e), e.doc});
 }
 
-}  // namespace param_fields
-}  // namespace sticky::learning
+}  // namespace param_table
+}  // namespace sticky::core
