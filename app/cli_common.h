@@ -1,22 +1,22 @@
 // Helpers shared by the subcommands: parameter assembly, errors, JSON numbers.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "sticky/core/error.h"
 #include "sticky/io/outputs.h"
 #include "sticky/learning/params.h"
 
 namespace sticky::app {
 
-/// Bad input from the user (a file, a value): reported in one line, exit code 2.
-class UsageError : public std::runtime_error {
+/// A command line that cannot be run as given (a missing option, two that conflict).
+class UsageError : public core::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using core::Error::Error;
 };
 
 /// base, then the --params file, then the --set NAME=VALUE pairs (variant first), validated.
@@ -26,7 +26,7 @@ learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::
 /// --set arguments split into (NAME, VALUE); throws UsageError for one without NAME=.
 std::vector<std::pair<std::string, std::string>> SplitSets(const std::vector<std::string>& sets);
 
-/// The outputs of a command, checked before any work (io::OutputPlan::Check; UsageError).
+/// The outputs of a command, checked before any work (io::OutputPlan::Check: io::InputError).
 void CheckOutputs(const io::OutputPlan& plan);
 /// One output file so checked; `option` names it in the message ("--screenshot").
 void CheckOutputFile(const std::string& path, const std::string& option);

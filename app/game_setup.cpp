@@ -1,12 +1,12 @@
 #include "game_setup.h"
 
-#include <stdexcept>
 #include <utility>
 
 #include "cli_common.h"
 #include "play_command.h"
 #include "sticky/control/controller.h"
 #include "sticky/control/params.h"
+#include "sticky/core/error.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/learning/params.h"
 
@@ -30,10 +30,11 @@ void ApplySets(const std::vector<std::pair<std::string, std::string>>& pairs,
     for (size_t i = 0; i < pairs.size(); ++i) {
       const auto& [n, v] = pairs[i];
       if ((n == "variant") != (pass == 0)) continue;
+      // the message says where the setting came from: a scenario's line, or --set
       try {
         SetOne(n, v, lp, cp);
-      } catch (const learning::ParamError& e) {
-        throw UsageError(where[i] + e.what());
+      } catch (const core::ParamError& e) {
+        throw core::ParamError(where[i] + e.what());
       }
     }
   }
@@ -44,18 +45,10 @@ void ApplySets(const std::vector<std::pair<std::string, std::string>>& pairs,
 GameSetup PrepareGame(const GameOptions& opt) {
   const std::string assets = AssetsDir();
   GameSetup g;
-  try {
-    g.scenario =
-        scenarios::LoadScenario(scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
-  } catch (const scenarios::ScenarioError& e) {
-    throw UsageError(e.what());
-  }
+  g.scenario =
+      scenarios::LoadScenario(scenarios::ResolveScenario(opt.scenario, assets + "/scenarios"));
   const std::string urdf = opt.urdf.empty() ? assets + "/robots/humanoid.urdf" : opt.urdf;
-  try {
-    g.model = std::make_unique<robot::RobotModel>(robot::RobotModel::Load(urdf));
-  } catch (const robot::RobotModelError& e) {
-    throw UsageError(e.what());
-  }
+  g.model = std::make_unique<robot::RobotModel>(robot::RobotModel::Load(urdf));
 
   // the parameters: the game's defaults, the scenario's [set], then --set
   game::SessionConfig& cfg = g.config;
@@ -70,42 +63,23 @@ GameSetup PrepareGame(const GameOptions& opt) {
   ApplySets(g.scenario.set, where, cfg.learner, cfg.control);
   const auto pairs = SplitSets(opt.sets);
   ApplySets(pairs, std::vector<std::string>(pairs.size(), "--set: "), cfg.learner, cfg.control);
-  try {
-    cfg.learner.Validate();
-    cfg.control.Validate();
-  } catch (const learning::ParamError& e) {
-    throw UsageError(e.what());
-  }
+  cfg.learner.Validate();
+  cfg.control.Validate();
   return g;
 }
 
 std::unique_ptr<game::Session> StartSession(const robot::RobotModel& model,
                                             const game::SessionConfig& config,
                                             const std::string& load_memory) {
-  std::unique_ptr<game::Session> session;
-  try {
-    session = std::make_unique<game::Session>(model, config);
-  } catch (const scenarios::ScenarioError& e) {
-    throw UsageError(e.what());
-  } catch (const io::InputError& e) {
-    throw UsageError(e.what());
-  } catch (const learning::ParamError& e) {
-    throw UsageError(e.what());
-  } catch (const robot::RobotModelError& e) {
-    throw UsageError(e.what());
-  }
+  auto session = std::make_unique<game::Session>(model, config);
   if (!load_memory.empty()) {
     learning::Learner& learner = session->Controller().GetLearner();
-    // the learner's own messages name the file
-    try {
-      learner.Load(load_memory);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
-    }
+    // the learner's own messages name the file; a parameter it refuses is told with it
+    learner.Load(load_memory);
     try {
       learner.SetParams(config.learner);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(load_memory + ": " + e.what());
+    } catch (const core::ParamError& e) {
+      throw core::ParamError(load_memory + ": " + e.what());
     }
   }
   return session;

@@ -32,11 +32,11 @@ struct GameSetup {
   game::SessionConfig config;
 };
 
-/// Throws UsageError (one line naming the file or the option) for any bad input.
+/// Throws a core::Error (one line naming the file or the option) for any bad input.
 GameSetup PrepareGame(const GameOptions& opt);
 
 /// A session of the configuration; with load_memory not empty, its learner starts from that
-/// saved state (with the configuration's parameters). Throws UsageError for bad input.
+/// saved state (with the configuration's parameters). Throws a core::Error for bad input.
 std::unique_ptr<game::Session> StartSession(const robot::RobotModel& model,
                                             const game::SessionConfig& config,
                                             const std::string& load_memory);

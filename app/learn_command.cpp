@@ -65,49 +65,35 @@ int RunLearn(const LearnOptions& opt) {
   // the learner: a saved one, or fresh, with the parameters given
   std::optional<Learner> learner;
   if (!opt.load_memory.empty()) {
-    try {
-      learner.emplace(learning::LearnerParams{});
-      learner->Load(opt.load_memory);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
-    }
+    learner.emplace(learning::LearnerParams{});
+    learner->Load(opt.load_memory);
     const auto params = AssembleParams(learner->params(), opt.params_file, opt.sets);
+    // a parameter the loaded memory refuses is told with the file it came from
     try {
       learner->SetParams(params);
-    } catch (const learning::ParamError& e) {
-      throw UsageError(std::string(e.what()) + " (loaded from " + opt.load_memory + ")");
+    } catch (const core::ParamError& e) {
+      throw core::ParamError(std::string(e.what()) + " (loaded from " + opt.load_memory + ")");
     }
   } else {
     learner.emplace(AssembleParams({}, opt.params_file, opt.sets));
   }
 
-  io::Trajectory input;
-  try {
-    io::Trajectory raw = io::ReadTrajectoryCsv(opt.input);
-    for (double& t : raw.t) t *= opt.time_scale;
-    if (opt.recenter.size() == 3) {
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (const auto& p : raw.p) mean += p;
-      mean /= static_cast<double>(raw.p.size());
-      const Eigen::Vector3d target(opt.recenter[0], opt.recenter[1], opt.recenter[2]);
-      for (auto& p : raw.p) p += target - mean;
-    }
-    input = io::Resample(raw, opt.rate, opt.input);
-  } catch (const io::InputError& e) {
-    throw UsageError(e.what());
+  io::Trajectory raw = io::ReadTrajectoryCsv(opt.input);
+  for (double& t : raw.t) t *= opt.time_scale;
+  if (opt.recenter.size() == 3) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : raw.p) mean += p;
+    mean /= static_cast<double>(raw.p.size());
+    const Eigen::Vector3d target(opt.recenter[0], opt.recenter[1], opt.recenter[2]);
+    for (auto& p : raw.p) p += target - mean;
   }
+  const io::Trajectory input = io::Resample(raw, opt.rate, opt.input);
   std::cerr << "learn: " << input.size() << " samples at " << opt.rate << " Hz from " << opt.input
             << ", variant " << learner->params().Get("variant") << "\n";
 
   // every output is written under a temporary name, opened now (a bad path fails before any
   // work) and renamed into place only when all of them are complete
-  auto open_output = [](const std::string& path) {
-    try {
-      return std::make_unique<io::AtomicFile>(path);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
-    }
-  };
+  auto open_output = [](const std::string& path) { return std::make_unique<io::AtomicFile>(path); };
   std::unique_ptr<io::AtomicFile> pred_file, gen_file, mem_file;
   if (!opt.predictions.empty()) {
     pred_file = open_output(opt.predictions);
@@ -156,11 +142,7 @@ int RunLearn(const LearnOptions& opt) {
     gen_file->Write(text);
   }
   if (mem_file) mem_file->Write(learner->Serialize());
-  try {
-    io::CommitAll({mem_file.get(), gen_file.get(), pred_file.get()});
-  } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
-  }
+  io::CommitAll({mem_file.get(), gen_file.get(), pred_file.get()});
 
   nlohmann::ordered_json j;
   const auto& st = learner->stats();

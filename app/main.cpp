@@ -10,6 +10,7 @@
 #include "learn_command.h"
 #include "play_command.h"
 #include "render_command.h"
+#include "sticky/core/error.h"
 #include "sticky/io/files.h"
 #include "sticky/io/outputs.h"
 #include "sweep_command.h"
@@ -70,11 +71,13 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (gui_cmd->parsed() || app.get_subcommands().empty()) return sticky::gui::RunGui(gui_opt);
-  } catch (const UsageError& e) {
+  } catch (const sticky::core::Error& e) {
+    // every error of the engine and the app: what was wrong, in one line
     std::cerr << "sticky-hands: error: " << OneLine(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "sticky-hands: error: " << OneLine(e.what()) << "\n";
+    // a fault of the program, not of its input
+    std::cerr << "sticky-hands: internal error: " << OneLine(e.what()) << "\n";
     return 1;
   }
   return 0;

@@ -125,11 +125,7 @@ void AddRenderCommand(CLI::App& app, RenderOptions& opt) {
 
 int RunRender(const RenderOptions& opt) {
   learning::Learner learner{learning::LearnerParams{}};
-  try {
-    learner.Load(opt.load_memory);
-  } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
-  }
+  learner.Load(opt.load_memory);
   CheckOutputFile(opt.out, "--out");
 
   const bool both = opt.view == "both";
@@ -161,10 +157,11 @@ int RunRender(const RenderOptions& opt) {
   frame.solids.clear();
 
   std::unique_ptr<render::EglContext> egl;
+  // the message says why nothing was drawn
   try {
     egl = render::EglContext::Create();
   } catch (const render::RenderError& e) {
-    throw UsageError(std::string("cannot render: ") + e.what());
+    throw render::RenderError(std::string("cannot render: ") + e.what());
   }
   render::Image out;
   {
@@ -190,11 +187,7 @@ int RunRender(const RenderOptions& opt) {
         std::copy_n(panels[k].At(0, y), 4 * panel_w,
                     out.rgba.data() + 4 * (static_cast<size_t>(y) * out.width + k * panel_w));
   }
-  try {
-    render::WritePng(opt.out, out);
-  } catch (const render::RenderError& e) {
-    throw UsageError(e.what());
-  }
+  render::WritePng(opt.out, out);
   std::cout << opt.out << ": " << out.width << "x" << out.height << ", "
             << frame.prototypes.points.size() << " prototypes\n";
   return 0;

@@ -3,13 +3,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 #include <iostream>
 #include <set>
+#include <string_view>
 #include <thread>
 
 #include "cli_common.h"
 #include "game_setup.h"
+#include "sticky/core/error.h"
 #include "sticky/io/files.h"
 #include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
@@ -35,7 +38,7 @@ std::string Absolute(const std::string& p) {
 std::string Program() {
   std::error_code ec;
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot find the program's own file: " + ec.message());
+  if (ec) throw core::Error("cannot find the program's own file: " + ec.message());
   return p.string();
 }
 
@@ -58,13 +61,9 @@ sweep::Spec SpecOf(const SweepOptions& opt) {
     s.seconds = opt.seconds;
   }
   s.sets = opt.sets;
-  try {
-    for (const std::string& g : opt.grids) s.grids.push_back(sweep::ParseGrid(g));
-    if (!opt.seeds.empty()) s.seeds = sweep::ParseSeeds(opt.seeds);
-    sweep::CheckSpec(s);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  for (const std::string& g : opt.grids) s.grids.push_back(sweep::ParseGrid(g));
+  if (!opt.seeds.empty()) s.seeds = sweep::ParseSeeds(opt.seeds);
+  sweep::CheckSpec(s);
   return s;
 }
 
@@ -73,11 +72,7 @@ sweep::Spec SpecOf(const SweepOptions& opt) {
 // every combination
 void CheckSettings(const sweep::Spec& spec, const std::vector<sweep::Run>& runs) {
   if (spec.mode == sweep::Mode::kLearn) {
-    try {
-      io::ReadTrajectoryCsv(spec.input);
-    } catch (const io::InputError& e) {
-      throw UsageError(e.what());
-    }
+    io::ReadTrajectoryCsv(spec.input);
   }
   auto check = [&](const std::vector<std::string>& sets, int64_t seed) {
     if (spec.mode == sweep::Mode::kLearn) {
@@ -96,9 +91,10 @@ void CheckSettings(const sweep::Spec& spec, const std::vector<sweep::Run>& runs)
     for (const std::string& v : g.values) {
       std::vector<std::string> sets = spec.sets;
       sets.push_back(g.name + "=" + v);
+      // the message names the grid's value, not the --set it became
       try {
         check(sets, seed);
-      } catch (const UsageError& e) {
+      } catch (const core::Error& e) {
         std::string why = e.what();
         if (why.rfind("--set: ", 0) == 0) why = why.substr(7);
         throw UsageError("--grid " + g.name + "=" + v + ": " + why);
@@ -112,17 +108,14 @@ void CheckSettings(const sweep::Spec& spec, const std::vector<sweep::Run>& runs)
 
 void Shard(const std::string& text, int* shard, int* shards) {
   const size_t slash = text.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("");
-    size_t a = 0, b = 0;
-    *shard = std::stoi(text.substr(0, slash), &a);
-    *shards = std::stoi(text.substr(slash + 1), &b);
-    if (a != slash || b != text.size() - slash - 1 || *shards < 1 || *shard < 0 ||
-        *shard >= *shards)
-      throw std::invalid_argument("");
-  } catch (const std::logic_error&) {
+  auto whole = [](std::string_view s, int* out) {
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
+    return !s.empty() && ec == std::errc() && end == s.data() + s.size();
+  };
+  const std::string_view t = text;
+  if (slash == std::string::npos || !whole(t.substr(0, slash), shard) ||
+      !whole(t.substr(slash + 1), shards) || *shards < 1 || *shard < 0 || *shard >= *shards)
     throw UsageError("--shard " + io::Excerpt(text, 40) + ": expected I/N with 0 <= I < N");
-  }
 }
 
 // plan.json: written by the first process of the sweep, the same for every later one
@@ -179,11 +172,7 @@ bool Collect(const sweep::Spec& spec, const std::vector<sweep::Run>& runs, const
   const sweep::Table table = sweep::ResultsTable(spec, runs, records);
   const std::string rank = rank_by.empty() ? DefaultRank(spec, table) : rank_by;
   // the rank's name checked before anything is written
-  try {
-    sweep::CheckMetric(rank, sweep::Metrics(spec, table));
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  sweep::CheckMetric(rank, sweep::Metrics(spec, table));
   io::WriteFileAtomic(dir + "/results.csv", sweep::Csv(table));
   std::vector<std::string> charts;
   try {
@@ -264,14 +253,10 @@ int RunSweep(const SweepOptions& opt) {
   CheckSettings(spec, runs);
   // a misspelt --rank-by said now, not once every run has played
   if (!opt.rank_by.empty()) {
-    try {
-      // the metrics its runs will report: learn scores the stream's default horizons
-      sweep::CheckMetric(
-          opt.rank_by,
-          sweep::MetricColumns(spec.mode, learning::StreamOptions{}.scored, spec.generate > 0));
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
+    // the metrics its runs will report: learn scores the stream's default horizons
+    sweep::CheckMetric(
+        opt.rank_by,
+        sweep::MetricColumns(spec.mode, learning::StreamOptions{}.scored, spec.generate > 0));
   }
   const std::string dir = Absolute(opt.out);
   {
@@ -294,15 +279,11 @@ int RunSweep(const SweepOptions& opt) {
     so.time = opt.time;
     so.extra = opt.slurm_args;
     so.rank_by = opt.rank_by;
-    try {
-      sweep::Submit(spec, so, opt.wait, [&](const std::string& array, const std::string& collect) {
-        std::cout << "sweep: submitted job array " << array << " (" << so.tasks
-                  << " tasks) and collecting job " << collect << "; logs in " << dir << "/slurm\n";
-        std::cout.flush();
-      });
-    } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
-    }
+    sweep::Submit(spec, so, opt.wait, [&](const std::string& array, const std::string& collect) {
+      std::cout << "sweep: submitted job array " << array << " (" << so.tasks
+                << " tasks) and collecting job " << collect << "; logs in " << dir << "/slurm\n";
+      std::cout.flush();
+    });
     if (!opt.wait) return 0;
     size_t missing = 0;
     for (const sweep::Run& r : runs) missing += sweep::ReadRun(dir, r).recorded ? 0 : 1;

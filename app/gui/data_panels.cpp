@@ -134,8 +134,11 @@ Outcome ClearMemory(game::Session& session) {
 }
 
 Outcome StartLog(CsvRecorder& log, const std::string& path) {
-  std::string error;
-  if (!log.Start(path, &error)) return Failed("log: " + error);
+  try {
+    log.Start(path);
+  } catch (const std::exception& e) {
+    return Failed(std::string("log: ") + e.what());
+  }
   return Ok("logging to " + path + " (written when it stops)");
 }
 
@@ -143,8 +146,11 @@ Outcome StopLog(CsvRecorder& log) {
   if (!log.Recording()) return Ok("");
   const std::string path = log.Path();
   const uint64_t rows = log.Rows();
-  std::string error;
-  if (!log.Stop(&error)) return Failed("log failed: " + error);
+  try {
+    log.Stop();
+  } catch (const std::exception& e) {
+    return Failed(std::string("log failed: ") + e.what());
+  }
   return Ok("wrote " + std::to_string(rows) + " rows to " + path);
 }
 

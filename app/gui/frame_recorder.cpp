@@ -6,6 +6,7 @@
 #include <string>
 
 #include "../frame_output.h"
+#include "sticky/core/error.h"
 #include "sticky/render/offscreen.h"
 
 namespace sticky::gui {
@@ -52,8 +53,8 @@ void FrameRecorder::Write(const render::Image& image) {
   due_ = 0;
   try {
     if (image.width != width_ || image.height != height_)
-      throw std::runtime_error("the window's size changed (the frames are " +
-                               std::to_string(width_) + "x" + std::to_string(height_) + ")");
+      throw core::Error("the window's size changed (the frames are " + std::to_string(width_) +
+                        "x" + std::to_string(height_) + ")");
     for (int i = 0; i < n; ++i) sink_->Write(image);
   } catch (const std::exception& e) {
     error_ = {false, std::string("frames stopped, none kept: ") + e.what()};

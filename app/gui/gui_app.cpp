@@ -34,6 +34,7 @@
 #include "param_panels.h"
 #include "settings.h"
 #include "sim_clock.h"
+#include "sticky/io/outputs.h"
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"
 #include "sticky/scene/builder.h"
@@ -182,10 +183,13 @@ std::optional<IniFile> OpenSettings(const GuiOptions& opt, AppSettings* s) {
     if (opt.smoke_frames > 0 || opt.seconds > 0) return std::nullopt;
     dir = ConfigDirFor(std::getenv("XDG_CONFIG_HOME"), std::getenv("HOME"));
   }
-  std::string why = "no HOME";
   IniFile ini((std::filesystem::path(dir) / "imgui.ini").string());
-  if (dir.empty() || !ini.PrepareFolder(&why)) {
-    std::cerr << "sticky-hands: " << why << ": the window's layout and settings are not kept\n";
+  try {
+    if (dir.empty()) throw io::OutputError("no HOME");
+    ini.PrepareFolder();
+  } catch (const io::OutputError& e) {
+    std::cerr << "sticky-hands: " << e.what()
+              << ": the window's layout and settings are not kept\n";
     return std::nullopt;
   }
   if (const auto text = ini.Read()) ImGui::LoadIniSettingsFromMemory(text->data(), text->size());
@@ -198,9 +202,11 @@ void SaveSettings(std::optional<IniFile>& ini) {
   if (!ini) return;
   size_t size = 0;
   const char* text = ImGui::SaveIniSettingsToMemory(&size);
-  std::string why;
-  if (!ini->Write(std::string_view(text, size), &why)) {
-    std::cerr << "sticky-hands: " << why << ": the window's layout and settings are not kept\n";
+  try {
+    ini->Write(std::string_view(text, size));
+  } catch (const io::OutputError& e) {
+    std::cerr << "sticky-hands: " << e.what()
+              << ": the window's layout and settings are not kept\n";
     ini.reset();
   }
 }

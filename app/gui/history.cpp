@@ -1,4 +1,5 @@
 #include "history.h"
+#include "sticky/core/error.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -32,7 +33,7 @@ void History::Clear() {
 }
 
 const HistorySample& History::At(size_t i) const {
-  if (i >= size_) throw std::out_of_range("History::At: no such sample");
+  if (i >= size_) throw core::ArgumentError("History::At: no such sample");
   // the oldest is head_ once full, else 0
   const size_t oldest = size_ == ring_.size() ? head_ : 0;
   return ring_[(oldest + i) % ring_.size()];

@@ -6,6 +6,7 @@
 #include <regex>
 #include <stdexcept>
 
+#include "sticky/core/error.h"
 #include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 
@@ -14,24 +15,15 @@ namespace sticky::gui {
 CsvRecorder::CsvRecorder() = default;
 CsvRecorder::~CsvRecorder() = default;  // a running log's temporary goes with file_
 
-bool CsvRecorder::Start(const std::string& path, std::string* error) {
-  if (Recording() && !Stop(error)) return false;
-  if (path.empty()) {
-    *error = "no file name for the log";
-    return false;
-  }
-  try {
-    auto file = std::make_unique<io::AtomicFile>(path);
-    file->Write(game::Session::CsvHeader());
-    file_ = std::move(file);
-  } catch (const std::exception& e) {
-    *error = e.what();
-    return false;
-  }
+void CsvRecorder::Start(const std::string& path) {
+  if (Recording()) Stop();
+  if (path.empty()) throw core::ArgumentError("no file name for the log");
+  auto file = std::make_unique<io::AtomicFile>(path);
+  file->Write(game::Session::CsvHeader());
+  file_ = std::move(file);
   path_ = path;
   chunk_.clear();
   rows_ = 0;
-  return true;
 }
 
 void CsvRecorder::Add(const game::LogRow& row) {
@@ -45,23 +37,18 @@ void CsvRecorder::Add(const game::LogRow& row) {
   }
 }
 
-bool CsvRecorder::Stop(std::string* error) {
-  if (!file_) return true;
+void CsvRecorder::Stop() {
+  if (!file_) return;
+  // the recording ends whatever happens: a failed file is dropped with its temporary
   std::unique_ptr<io::AtomicFile> file = std::move(file_);
-  try {
-    file->Write(chunk_);
-    chunk_.clear();
-    file->Commit();
-  } catch (const std::exception& e) {
-    *error = e.what();
-    return false;
-  }
-  return true;
+  file->Write(chunk_);
+  chunk_.clear();
+  file->Commit();
 }
 
 FrameSchedule::FrameSchedule(double hz, double dt)
     : hz_(hz), steps_per_frame_(std::max(1.0, 1.0 / (hz * dt))) {
-  if (!(hz > 0) || !(dt > 0)) throw std::invalid_argument("FrameSchedule: hz and dt must be > 0");
+  if (!(hz > 0) || !(dt > 0)) throw core::ArgumentError("FrameSchedule: hz and dt must be > 0");
 }
 
 bool FrameSchedule::AfterStep() {

@@ -26,14 +26,14 @@ class CsvRecorder {
   CsvRecorder(const CsvRecorder&) = delete;
   CsvRecorder& operator=(const CsvRecorder&) = delete;
 
-  /// Starts a log at path (stopping and keeping any running one first). False, with the
-  /// reason in *error, when the file cannot be written.
-  bool Start(const std::string& path, std::string* error);
+  /// Starts a log at path (stopping and keeping any running one first); io::OutputError when
+  /// the file cannot be written, core::ArgumentError for an empty path.
+  void Start(const std::string& path);
   /// Adds one row (nothing when not recording).
   void Add(const game::LogRow& row);
-  /// Writes the rest and renames the file into place. False, with the reason, when that
-  /// fails (the temporary is removed and an older file at path is left as it was).
-  bool Stop(std::string* error);
+  /// Writes the rest and renames the file into place; io::OutputError when that fails (the
+  /// temporary is removed and an older file at path is left as it was).
+  void Stop();
 
   bool Recording() const { return file_ != nullptr; }
   const std::string& Path() const { return path_; }

@@ -17,6 +17,7 @@
 #include <imgui_internal.h>
 
 #include "sim_clock.h"
+#include "sticky/io/outputs.h"
 
 namespace sticky::gui {
 namespace {
@@ -192,14 +193,13 @@ std::string ConfigDirFor(const char* xdg_config_home, const char* home) {
   return "";
 }
 
-bool IniFile::PrepareFolder(std::string* error) const {
+void IniFile::PrepareFolder() const {
   const fs::path dir = fs::path(path_).parent_path();
   std::error_code ec;
   if (!dir.empty()) fs::create_directories(dir, ec);
-  if (!ec && (dir.empty() || fs::is_directory(dir, ec))) return true;
-  if (error)
-    *error = "cannot create " + dir.string() + (ec ? ": " + ec.message() : ": not a folder");
-  return false;
+  if (!ec && (dir.empty() || fs::is_directory(dir, ec))) return;
+  throw io::OutputError("cannot create " + dir.string() +
+                        (ec ? ": " + ec.message() : ": not a folder"));
 }
 
 std::optional<std::string> IniFile::Read() const {
@@ -211,14 +211,13 @@ std::optional<std::string> IniFile::Read() const {
   return ss.str();
 }
 
-bool IniFile::Write(std::string_view text, std::string* error) const {
+void IniFile::Write(std::string_view text) const {
   const std::string tmp = path_ + ".tmp" + std::to_string(getpid());
   auto fail = [&](const std::string& what) {
-    if (error) *error = what + " " + tmp + ": " + std::strerror(errno);
-    return false;
+    throw io::OutputError(what + " " + tmp + ": " + std::strerror(errno));
   };
   const int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return fail("cannot create");
+  if (fd < 0) fail("cannot create");
   size_t done = 0;
   while (done < text.size()) {
     const ssize_t n = write(fd, text.data() + done, text.size() - done);
@@ -228,7 +227,7 @@ bool IniFile::Write(std::string_view text, std::string* error) const {
       close(fd);
       unlink(tmp.c_str());
       errno = e;
-      return fail("cannot write");
+      fail("cannot write");
     }
     done += static_cast<size_t>(n);
   }
@@ -239,16 +238,14 @@ bool IniFile::Write(std::string_view text, std::string* error) const {
   if (e != 0) {
     unlink(tmp.c_str());
     errno = e;
-    return fail("cannot flush");
+    fail("cannot flush");
   }
   if (std::rename(tmp.c_str(), path_.c_str()) != 0) {
     e = errno;
     unlink(tmp.c_str());
     errno = e;
-    if (error) *error = "cannot rename " + tmp + " to " + path_ + ": " + std::strerror(errno);
-    return false;
+    throw io::OutputError("cannot rename " + tmp + " to " + path_ + ": " + std::strerror(errno));
   }
-  return true;
 }
 
 }  // namespace sticky::gui

@@ -49,13 +49,13 @@ std::string ConfigDirFor(const char* xdg_config_home, const char* home);
 class IniFile {
  public:
   explicit IniFile(std::string path) : path_(std::move(path)) {}
-  /// Creates the folder of the file when missing; false (and why) when it cannot be had.
-  bool PrepareFolder(std::string* error) const;
+  /// Creates the folder of the file when missing; io::OutputError when it cannot be had.
+  void PrepareFolder() const;
   /// The file's text; none when it does not exist or cannot be read.
   std::optional<std::string> Read() const;
   /// Replaces the file with `text` (a temporary file beside it, renamed); on failure the old
-  /// file stays as it was, and false with why.
-  bool Write(std::string_view text, std::string* error) const;
+  /// file stays as it was, and io::OutputError says why.
+  void Write(std::string_view text) const;
   const std::string& Path() const { return path_; }
 
  private:

@@ -1,4 +1,5 @@
 #include "sim_clock.h"
+#include "sticky/core/error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +8,9 @@
 namespace sticky::gui {
 
 SimClock::SimClock(double dt, int max_steps_per_frame) : dt_(dt), max_steps_(max_steps_per_frame) {
-  if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("SimClock: dt must be > 0");
+  if (!(dt > 0) || !std::isfinite(dt)) throw core::ArgumentError("SimClock: dt must be > 0");
   if (max_steps_per_frame < 1)
-    throw std::invalid_argument("SimClock: max_steps_per_frame must be >= 1");
+    throw core::ArgumentError("SimClock: max_steps_per_frame must be >= 1");
 }
 
 int SimClock::Advance(double wall_dt) {

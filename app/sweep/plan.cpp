@@ -1,4 +1,5 @@
 #include "sweep/plan.h"
+#include "sticky/core/error.h"
 
 #include <algorithm>
 #include <charconv>
@@ -14,8 +15,8 @@ int64_t ParseSeed(const std::string& s, const std::string& whole) {
   const char* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(s.data(), end, v);
   if (s.empty() || ec != std::errc() || ptr != end || v < 0)
-    throw std::invalid_argument("--seeds " + whole + ": '" + s +
-                                "' is not a seed (a whole number from 0)");
+    throw core::ArgumentError("--seeds " + whole + ": '" + s +
+                              "' is not a seed (a whole number from 0)");
   return v;
 }
 
@@ -42,18 +43,17 @@ std::vector<int64_t> ParseSeeds(const std::string& text) {
     const size_t dash = part.find('-', 1);
     const int64_t lo = ParseSeed(dash == std::string::npos ? part : part.substr(0, dash), text);
     const int64_t hi = dash == std::string::npos ? lo : ParseSeed(part.substr(dash + 1), text);
-    if (hi < lo)
-      throw std::invalid_argument("--seeds " + text + ": the range " + part + " is empty");
+    if (hi < lo) throw core::ArgumentError("--seeds " + text + ": the range " + part + " is empty");
     if (hi - lo >= static_cast<int64_t>(kMaxRuns))
-      throw std::invalid_argument("--seeds " + text + ": more than " + std::to_string(kMaxRuns) +
-                                  " seeds");
+      throw core::ArgumentError("--seeds " + text + ": more than " + std::to_string(kMaxRuns) +
+                                " seeds");
     if (out.size() + static_cast<size_t>(hi - lo) >= kMaxRuns)
-      throw std::invalid_argument("--seeds " + text + ": more than " + std::to_string(kMaxRuns) +
-                                  " seeds");
+      throw core::ArgumentError("--seeds " + text + ": more than " + std::to_string(kMaxRuns) +
+                                " seeds");
     for (int64_t s = lo; s <= hi; ++s) {
       if (!seen.insert(s).second)
-        throw std::invalid_argument("--seeds " + text + ": seed " + std::to_string(s) +
-                                    " is given twice");
+        throw core::ArgumentError("--seeds " + text + ": seed " + std::to_string(s) +
+                                  " is given twice");
       out.push_back(s);
     }
   }
@@ -63,14 +63,14 @@ std::vector<int64_t> ParseSeeds(const std::string& text) {
 Grid ParseGrid(const std::string& text) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw std::invalid_argument("--grid " + text + ": expected NAME=V1,V2,...");
+    throw core::ArgumentError("--grid " + text + ": expected NAME=V1,V2,...");
   Grid g{text.substr(0, eq), Split(text.substr(eq + 1), ',')};
   for (const std::string& v : g.values)
-    if (v.empty()) throw std::invalid_argument("--grid " + text + ": an empty value");
+    if (v.empty()) throw core::ArgumentError("--grid " + text + ": an empty value");
   for (size_t i = 0; i < g.values.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (g.values[i] == g.values[j])
-        throw std::invalid_argument("--grid " + text + ": " + g.values[i] + " is given twice");
+        throw core::ArgumentError("--grid " + text + ": " + g.values[i] + " is given twice");
   return g;
 }
 
@@ -78,20 +78,20 @@ void CheckSpec(const Spec& spec) {
   size_t runs = std::max<size_t>(spec.seeds.size(), 1);
   for (size_t i = 0; i < spec.grids.size(); ++i) {
     const Grid& g = spec.grids[i];
-    if (g.values.empty()) throw std::invalid_argument("--grid " + g.name + ": no values");
+    if (g.values.empty()) throw core::ArgumentError("--grid " + g.name + ": no values");
     for (size_t j = 0; j < i; ++j)
       if (spec.grids[j].name == g.name)
-        throw std::invalid_argument("--grid " + g.name + " is given twice");
+        throw core::ArgumentError("--grid " + g.name + " is given twice");
     for (const std::string& s : spec.sets)
       if (s.compare(0, g.name.size() + 1, g.name + "=") == 0)
-        throw std::invalid_argument("--set " + s + " and --grid " + g.name +
-                                    " set the same parameter");
+        throw core::ArgumentError("--set " + s + " and --grid " + g.name +
+                                  " set the same parameter");
     runs *= g.values.size();
     if (runs > kMaxRuns)
-      throw std::invalid_argument("the plan has more than " + std::to_string(kMaxRuns) + " runs");
+      throw core::ArgumentError("the plan has more than " + std::to_string(kMaxRuns) + " runs");
   }
   if (spec.mode == Mode::kLearn && !spec.seeds.empty())
-    throw std::invalid_argument("--seeds: learn has no seed (it is deterministic)");
+    throw core::ArgumentError("--seeds: learn has no seed (it is deterministic)");
 }
 
 std::vector<Run> Expand(const Spec& spec) {
@@ -173,7 +173,7 @@ Spec SpecFromPlan(const nlohmann::json& j) {
   Spec s;
   try {
     const std::string command = j.at("command").get<std::string>();
-    if (command != "play" && command != "learn") throw std::invalid_argument("command " + command);
+    if (command != "play" && command != "learn") throw core::ArgumentError("command " + command);
     s.mode = command == "play" ? Mode::kPlay : Mode::kLearn;
     if (s.mode == Mode::kPlay) {
       s.scenario = j.at("scenario").get<std::string>();
@@ -188,10 +188,10 @@ Spec SpecFromPlan(const nlohmann::json& j) {
           {g.at("name").get<std::string>(), g.at("values").get<std::vector<std::string>>()});
     s.seeds = j.at("seeds").get<std::vector<int64_t>>();
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(std::string("not a sweep's plan: ") + e.what());
+    throw core::ArgumentError(std::string("not a sweep's plan: ") + e.what());
   }
   if (nlohmann::json::parse(PlanJson(s, Expand(s)).dump()) != j)
-    throw std::invalid_argument("not a sweep's plan: its runs are not its grids' and seeds'");
+    throw core::ArgumentError("not a sweep's plan: its runs are not its grids' and seeds'");
   return s;
 }
 
@@ -245,8 +245,7 @@ void CheckMetric(const std::string& metric, const std::vector<std::string>& metr
   if (std::find(metrics.begin(), metrics.end(), metric) != metrics.end()) return;
   std::string names;
   for (const auto& m : metrics) names += (names.empty() ? "" : ", ") + m;
-  throw std::invalid_argument("--rank-by " + metric + ": not a metric of this sweep (" + names +
-                              ")");
+  throw core::ArgumentError("--rank-by " + metric + ": not a metric of this sweep (" + names + ")");
 }
 
 int Better(const std::string& m) {

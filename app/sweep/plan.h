@@ -40,13 +40,13 @@ struct Run {
 };
 
 /// "1-5", "1,3,7" or a mix ("1-3,8"), in the order given, no repeats; throws
-/// std::invalid_argument with the reason.
+/// core::ArgumentError with the reason.
 std::vector<int64_t> ParseSeeds(const std::string& text);
-/// "NAME=V1,V2,..."; throws std::invalid_argument with the reason.
+/// "NAME=V1,V2,..."; throws core::ArgumentError with the reason.
 Grid ParseGrid(const std::string& text);
 
 /// Checks the spec (a name in two grids or in a grid and a --set, a grid without values);
-/// throws std::invalid_argument.
+/// throws core::ArgumentError.
 void CheckSpec(const Spec& spec);
 
 /// The runs: the first grid outermost, the seeds innermost.
@@ -63,7 +63,7 @@ std::vector<std::string> RunArgs(const Spec& spec, const Run& run, const std::st
 nlohmann::ordered_json PlanJson(const Spec& spec, const std::vector<Run>& runs);
 
 /// The spec a plan.json holds (its runs re-expanded must equal the file's); throws
-/// std::invalid_argument when it is not a plan.
+/// core::ArgumentError when it is not a plan.
 Spec SpecFromPlan(const nlohmann::json& plan);
 
 /// The `sweep` command line that plays the spec into `dir` (for a batch script), after the
@@ -74,7 +74,7 @@ std::vector<std::string> SweepArgs(const Spec& spec, const std::string& dir);
 /// one per horizon, named error_m_H).
 std::vector<std::string> MetricColumns(Mode mode, const std::vector<int>& horizons, bool generated);
 
-/// Throws std::invalid_argument naming the metrics when `metric` is not one of them.
+/// Throws core::ArgumentError naming the metrics when `metric` is not one of them.
 void CheckMetric(const std::string& metric, const std::vector<std::string>& metrics);
 
 /// The largest plan.json read back (100,000 runs of a few grids fit many times over).

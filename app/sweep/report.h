@@ -28,7 +28,7 @@ std::vector<std::string> Metrics(const Spec& spec, const Table& table);
 
 /// summary.md: the plan, then the grid points ranked by `rank_by` (the mean over the seeds,
 /// best first), each with its spread and the other metrics' means; `charts` are the PNG
-/// files' names to list. Throws std::invalid_argument for a metric the table lacks.
+/// files' names to list. Throws core::ArgumentError for a metric the table lacks.
 std::string SummaryMarkdown(const Spec& spec, const Table& table, const std::string& rank_by,
                             const std::vector<std::string>& charts);
 

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "sticky/core/error.h"
 #include "sticky/io/files.h"
 #include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
@@ -131,7 +132,7 @@ pid_t Spawn(const std::string& program, const std::vector<std::string>& args,
   const int rc = ::posix_spawn(&pid, program.c_str(), &fa, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&attr);
-  if (rc != 0) throw std::runtime_error("cannot start " + program + ": " + std::strerror(rc));
+  if (rc != 0) throw core::Error("cannot start " + program + ": " + std::strerror(rc));
   return pid;
 }
 
@@ -330,7 +331,7 @@ ShardOutcome RunShard(const Spec& spec, const std::vector<Run>& runs, const Shar
       ++out.failed;
     }
     fs::rename(c.temp, folder, ec);
-    if (ec) throw std::runtime_error("cannot record run " + c.run->id + ": " + ec.message());
+    if (ec) throw io::OutputError("cannot record run " + c.run->id + ": " + ec.message());
     io::ForgetTemporary(c.temp);
     locks.Unlock(c.run->index);
     ++out.played;

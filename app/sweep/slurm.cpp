@@ -10,6 +10,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "sticky/core/error.h"
 #include "sticky/io/files.h"
 #include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
@@ -35,7 +36,7 @@ std::string Header(const std::string& name, const std::string& output, const Slu
 std::string Sbatch(const std::vector<std::string>& args, const std::string& log,
                    const std::function<void(const std::string&)>& on_id = {}) {
   int out[2];
-  if (::pipe(out) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (::pipe(out) != 0) throw core::Error(std::string("pipe: ") + std::strerror(errno));
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, out[1], 1);
@@ -51,8 +52,8 @@ std::string Sbatch(const std::vector<std::string>& args, const std::string& log,
   ::close(out[1]);
   if (rc != 0) {
     ::close(out[0]);
-    throw std::runtime_error(std::string("--slurm: cannot run sbatch (is Slurm installed?): ") +
-                             std::strerror(rc));
+    throw core::Error(std::string("--slurm: cannot run sbatch (is Slurm installed?): ") +
+                      std::strerror(rc));
   }
   std::string text;
   char buf[4096];
@@ -75,8 +76,7 @@ std::string Sbatch(const std::vector<std::string>& args, const std::string& log,
     const size_t last = why.find_last_not_of("\n");
     why = why.substr(0, last + 1);
     why = why.substr(why.rfind('\n') == std::string::npos ? 0 : why.rfind('\n') + 1);
-    throw std::runtime_error("--slurm: sbatch failed: " + io::Excerpt(why, 300) + " (log " + log +
-                             ")");
+    throw core::Error("--slurm: sbatch failed: " + io::Excerpt(why, 300) + " (log " + log + ")");
   }
   // --parsable prints "ID" or "ID;CLUSTER"
   const size_t end = text.find_first_of(";\n");

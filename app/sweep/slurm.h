@@ -26,7 +26,7 @@ std::string CollectScript(const SlurmOptions& opt);
 
 /// Writes both scripts, submits the array and then the collecting job with sbatch; returns
 /// their ids, told to `submitted` as soon as both are known. With `wait`, returns once the
-/// collecting job has ended. Throws std::runtime_error when sbatch cannot be run or refuses
+/// collecting job has ended. Throws core::Error when sbatch cannot be run or refuses
 /// (its message in one line).
 std::pair<std::string, std::string> Submit(
     const Spec& spec, const SlurmOptions& opt, bool wait,

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "sticky/core/error.h"
 #include "sticky/core/math.h"
 #include "sticky/robot/ik.h"
 
@@ -45,9 +46,9 @@ Session::Session(const robot::RobotModel& model, const SessionConfig& config)
   config_.control.Validate();
   config_.learner.Validate();
   if (!(config_.tremor >= 0 && config_.tremor < 0.05))
-    throw learning::ParamError("tremor = " + std::to_string(config_.tremor) +
-                               " m is out of range [0, 0.05)");
-  if (config_.log_every < 1) throw learning::ParamError("log_every must be at least 1");
+    throw core::ParamError("tremor = " + std::to_string(config_.tremor) +
+                           " m is out of range [0, 0.05)");
+  if (config_.log_every < 1) throw core::ParamError("log_every must be at least 1");
   world_ = std::make_unique<sim::World>(model_, config_.world);
   script_ = std::make_unique<scenarios::PartnerScript>(
       config_.scenario, config_.partner.radius, config_.partner.stiffness, config_.partner_csv);
@@ -315,8 +316,8 @@ double Session::PartnerPush() const {
 
 void Session::SetScenarioSpeed(double speed) {
   if (!(speed > 0 && speed <= kMaxScenarioSpeed))
-    throw std::invalid_argument("scenario speed " + std::to_string(speed) +
-                                " is out of range (0, " + std::to_string(kMaxScenarioSpeed) + "]");
+    throw core::ArgumentError("scenario speed " + std::to_string(speed) + " is out of range (0, " +
+                              std::to_string(kMaxScenarioSpeed) + "]");
   scenario_speed_ = speed;
 }
 

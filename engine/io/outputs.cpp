@@ -243,7 +243,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   if (!f_) {
     const std::string why = std::strerror(errno);
     ForgetTemporary(tmp_);
-    throw std::runtime_error(path_ + ": cannot write its temporary " + tmp_ + " (" + why + ")");
+    throw OutputError(path_ + ": cannot write its temporary " + tmp_ + " (" + why + ")");
   }
 }
 
@@ -269,21 +269,20 @@ void AtomicFile::Commit() {
 }
 
 void AtomicFile::Finish() {
-  if (!f_) throw std::runtime_error(path_ + ": already finished");
+  if (!f_) throw OutputError(path_ + ": already finished");
   const bool ok = !failed_ && std::fflush(f_) == 0;
   if (!ok && !failed_) errno_ = errno;
   const bool closed = std::fclose(f_) == 0;
   if (ok && !closed) errno_ = errno;
   f_ = nullptr;
-  if (!ok || !closed)
-    throw std::runtime_error(path_ + ": write failed (" + std::strerror(errno_) + ")");
+  if (!ok || !closed) throw OutputError(path_ + ": write failed (" + std::strerror(errno_) + ")");
 }
 
 void AtomicFile::Rename() {
-  if (f_ || tmp_.empty()) throw std::runtime_error(path_ + ": not finished, or renamed already");
+  if (f_ || tmp_.empty()) throw OutputError(path_ + ": not finished, or renamed already");
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
-  if (ec) throw std::runtime_error(path_ + ": cannot rename into place: " + ec.message());
+  if (ec) throw OutputError(path_ + ": cannot rename into place: " + ec.message());
   ForgetTemporary(tmp_);
   tmp_.clear();
 }

@@ -103,9 +103,7 @@ class Reader {
     return n;
   }
   bool AtEnd() const { return pos_ == end_; }
-  [[noreturn]] void Fail(const std::string& why) const {
-    throw std::runtime_error(what_ + ": " + why);
-  }
+  [[noreturn]] void Fail(const std::string& why) const { throw io::InputError(what_ + ": " + why); }
 
  private:
   void Need(size_t n) const {
@@ -188,7 +186,7 @@ std::string Learner::Serialize() const {
 }
 
 Learner Learner::Deserialize(const std::string& b, const std::string& what) {
-  auto fail = [&](const std::string& why) { throw std::runtime_error(what + ": " + why); };
+  auto fail = [&](const std::string& why) { throw io::InputError(what + ": " + why); };
   if (b.size() < sizeof kMagic || std::memcmp(b.data(), kMagic, sizeof kMagic) != 0)
     fail("not a sticky-hands memory file (bad magic)");
   if (b.size() < kHeader + 4) fail("truncated header");

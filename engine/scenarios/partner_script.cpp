@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "sticky/core/error.h"
 #include "sticky/core/math.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/scenarios/paths.h"
@@ -50,9 +51,9 @@ PartnerScript::PartnerScript(const Scenario& s, double hand_radius, double stiff
                              const std::string& csv_override)
     : scenario_(s), radius_(hand_radius), stiffness_(stiffness) {
   if (!(std::isfinite(hand_radius) && hand_radius > 0))
-    throw std::invalid_argument("partner hand radius must be positive and finite");
+    throw core::ArgumentError("partner hand radius must be positive and finite");
   if (!(std::isfinite(stiffness) && stiffness > 0))
-    throw std::invalid_argument("partner coupling stiffness must be positive and finite");
+    throw core::ArgumentError("partner coupling stiffness must be positive and finite");
   // a scenario built in code rather than parsed: what the arithmetic below relies on
   if (scenario_.segments.empty()) throw ScenarioError(scenario_.source + ": no segments");
   for (size_t k = 0; k < scenario_.segments.size(); ++k) {
@@ -197,11 +198,11 @@ Eigen::Vector3d PartnerScript::RecordingAt(const Recording& rec, const PathSpec&
 
 Eigen::Vector3d PartnerScript::PathPoint(int segment, double t) const {
   if (segment < 0 || segment >= static_cast<int>(plan_.size()))
-    throw std::invalid_argument("no segment " + std::to_string(segment));
+    throw core::ArgumentError("no segment " + std::to_string(segment));
   const Segment& seg = scenario_.segments[static_cast<size_t>(segment)];
   if (seg.mode != PartnerMode::kLead)
-    throw std::invalid_argument("segment " + std::to_string(segment) + " is " +
-                                std::string(ModeName(seg.mode)) + ", not lead: it has no path");
+    throw core::ArgumentError("segment " + std::to_string(segment) + " is " +
+                              std::string(ModeName(seg.mode)) + ", not lead: it has no path");
   return PathAt(segment, t, Phase(t) + plan_[static_cast<size_t>(segment)].shift);
 }
 
@@ -363,8 +364,8 @@ void PartnerScript::Recentre(const PartnerSense& s, const Eigen::Vector3d& n, do
 
 void PartnerScript::SetPushOverride(double push_n) {
   if (std::isnan(push_n) || push_n > kMaxPush)
-    throw std::invalid_argument("push = " + std::to_string(push_n) + " N is out of range [0, " +
-                                std::to_string(kMaxPush) + "]");
+    throw core::ArgumentError("push = " + std::to_string(push_n) + " N is out of range [0, " +
+                              std::to_string(kMaxPush) + "]");
   push_override_ = push_n >= 0 ? push_n : -1.0;
 }
 

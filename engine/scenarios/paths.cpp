@@ -1,4 +1,5 @@
 #include "sticky/scenarios/paths.h"
+#include "sticky/core/error.h"
 
 #include <cmath>
 #include <cstdio>
@@ -72,8 +73,8 @@ io::Trajectory Builtin(const std::string& name, double seconds, double rate, dou
   if (name == "torsion-loop") return Sample(TorsionLoop{}, seconds, rate, noise, seed);
   if (name == "circle") return Sample(Circle{}, seconds, rate, noise, seed);
   if (name == "wander") return Sample(Wander{}, seconds, rate, noise, seed);
-  throw std::invalid_argument("unknown built-in trajectory '" + name +
-                              "' (torsion-loop, circle, wander)");
+  throw core::ArgumentError("unknown built-in trajectory '" + name +
+                            "' (torsion-loop, circle, wander)");
 }
 
 std::string ToCsv(const io::Trajectory& tr) {

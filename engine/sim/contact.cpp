@@ -8,6 +8,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "bullet_convert.h"
+#include "sticky/core/error.h"
 #include "sticky/sim/partner.h"
 
 namespace sticky::sim {
@@ -60,8 +61,8 @@ ContactReading MeasureContact(World& world, const btCollisionObject& a,
 const btCollisionObject& LinkCollider(const World& world, int link) {
   const btCollisionObject* col = world.Collider(link);
   if (!col)
-    throw std::invalid_argument("link " + world.Model().GetLink(link).name +
-                                " has no collider (it is welded and has no shape)");
+    throw core::ArgumentError("link " + world.Model().GetLink(link).name +
+                              " has no collider (it is welded and has no shape)");
   return *col;
 }
 

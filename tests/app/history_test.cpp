@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "humanoid.h"
+#include "sticky/core/error.h"
 #include "sticky/robot/robot_model.h"
 #include "sticky/scenarios/scenario.h"
 
@@ -30,7 +31,7 @@ TEST(History, KeepsItsCapacityInOrder) {
   ASSERT_EQ(h.Size(), 3u);
   for (size_t i = 0; i < 3; ++i) EXPECT_EQ(h.At(i).t, static_cast<double>(i));
   EXPECT_EQ(h.Newest().t, 2.0);
-  EXPECT_THROW(h.At(3), std::out_of_range);
+  EXPECT_THROW(h.At(3), sticky::core::ArgumentError);
 }
 
 TEST(History, AfterWrappingItKeepsTheNewestOldestFirst) {

@@ -14,6 +14,8 @@
 #include <imgui.h>
 #include <imgui_internal.h>
 
+#include "sticky/io/outputs.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -145,6 +147,17 @@ TEST(ConfigDir, FromXdgConfigHomeElseHome) {
   EXPECT_EQ(ConfigDirFor(nullptr, ""), "");
 }
 
+// what a call of the ini file refused, "" when it went through
+template <class F>
+std::string Why(F call) {
+  try {
+    call();
+  } catch (const sticky::io::OutputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 class IniFileTest : public ::testing::Test {
  protected:
   IniFileTest() {
@@ -158,14 +171,13 @@ class IniFileTest : public ::testing::Test {
 TEST_F(IniFileTest, TheFolderIsMadeAndTheFileReplacedWhole) {
   const IniFile ini((dir_ / "a" / "b" / "imgui.ini").string());
   EXPECT_FALSE(ini.Read()) << "none yet";
-  std::string why;
-  ASSERT_TRUE(ini.PrepareFolder(&why)) << why;
+  ASSERT_EQ(Why([&] { ini.PrepareFolder(); }), "");
   EXPECT_TRUE(fs::is_directory(dir_ / "a" / "b"));
-  ASSERT_TRUE(ini.Write("first\n", &why)) << why;
+  ASSERT_EQ(Why([&] { ini.Write("first\n"); }), "");
   EXPECT_EQ(ini.Read().value_or("?"), "first\n");
-  ASSERT_TRUE(ini.Write("second, longer\n", &why)) << why;
+  ASSERT_EQ(Why([&] { ini.Write("second, longer\n"); }), "");
   EXPECT_EQ(ini.Read().value_or("?"), "second, longer\n");
-  ASSERT_TRUE(ini.Write("3\n", &why)) << why;
+  ASSERT_EQ(Why([&] { ini.Write("3\n"); }), "");
   EXPECT_EQ(ini.Read().value_or("?"), "3\n") << "no tail of the longer text left";
   // no temporary left beside it
   int files = 0;
@@ -181,17 +193,14 @@ TEST_F(IniFileTest, AFolderThatCannotBeMadeIsSaidAndTheOldFileStays) {
   // a file where the folder should be
   std::ofstream(dir_ / "blocker") << "x";
   const IniFile blocked((dir_ / "blocker" / "imgui.ini").string());
-  std::string why;
-  EXPECT_FALSE(blocked.PrepareFolder(&why));
+  std::string why = Why([&] { blocked.PrepareFolder(); });
   EXPECT_NE(why.find("blocker"), std::string::npos) << why;
-  EXPECT_FALSE(blocked.Write("x", &why));
-  EXPECT_FALSE(why.empty());
+  EXPECT_FALSE(Why([&] { blocked.Write("x"); }).empty());
 
   // a write that cannot be renamed into place (the name is a folder) keeps what is there
   fs::create_directories(dir_ / "imgui.ini" / "inside");
   const IniFile onto_folder((dir_ / "imgui.ini").string());
-  why.clear();
-  EXPECT_FALSE(onto_folder.Write("new", &why));
+  why = Why([&] { onto_folder.Write("new"); });
   EXPECT_NE(why.find("rename"), std::string::npos) << why;
   EXPECT_TRUE(fs::is_directory(dir_ / "imgui.ini" / "inside"));
   for (const auto& e : fs::directory_iterator(dir_))

@@ -1,6 +1,7 @@
 // SimClock: the steps each frame takes at various speeds, pause, single steps, the cap on a
 // slow frame, and no drift over a minute of frames.
 #include "sim_clock.h"
+#include "sticky/core/error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -144,8 +145,8 @@ TEST(SimClock, ResetStartsAtZeroKeepingSpeedAndPause) {
 }
 
 TEST(SimClock, RefusesABadStep) {
-  EXPECT_THROW(SimClock(0.0), std::invalid_argument);
-  EXPECT_THROW(SimClock(kDt, 0), std::invalid_argument);
+  EXPECT_THROW(SimClock(0.0), sticky::core::ArgumentError);
+  EXPECT_THROW(SimClock(kDt, 0), sticky::core::ArgumentError);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sticky/core/error.h"
 #include "sweep/plan.h"
 #include "sweep/report.h"
 #include "sweep/slurm.h"
@@ -19,7 +20,7 @@ TEST(SweepPlan, SeedsAreRangesAndListsInTheOrderGiven) {
   EXPECT_EQ(ParseSeeds("9,1-3"), (std::vector<int64_t>{9, 1, 2, 3}));
   EXPECT_EQ(ParseSeeds("0"), (std::vector<int64_t>{0}));
   for (const char* bad : {"", "x", "1,", "3-1", "-1", "1-", "1,1", "1-3,2", "1.5", "0-100000"})
-    EXPECT_THROW(ParseSeeds(bad), std::invalid_argument) << bad;
+    EXPECT_THROW(ParseSeeds(bad), sticky::core::ArgumentError) << bad;
 }
 
 TEST(SweepPlan, AGridIsANameAndDistinctValues) {
@@ -27,7 +28,7 @@ TEST(SweepPlan, AGridIsANameAndDistinctValues) {
   EXPECT_EQ(g.name, "gp");
   EXPECT_EQ(g.values, (std::vector<std::string>{"0.05", "0.1", "0.2"}));
   for (const char* bad : {"gp", "=1", "gp=", "gp=1,,2", "gp=1,1"})
-    EXPECT_THROW(ParseGrid(bad), std::invalid_argument) << bad;
+    EXPECT_THROW(ParseGrid(bad), sticky::core::ArgumentError) << bad;
 }
 
 Spec TwoGrids() {
@@ -62,17 +63,17 @@ TEST(SweepPlan, TheFirstGridIsOutermostAndTheSeedsInnermost) {
 TEST(SweepPlan, ConflictsAreRefused) {
   Spec s = TwoGrids();
   s.sets.push_back("gp=0.3");
-  EXPECT_THROW(CheckSpec(s), std::invalid_argument);
+  EXPECT_THROW(CheckSpec(s), sticky::core::ArgumentError);
   s = TwoGrids();
   s.grids.push_back(ParseGrid("gp=1,2"));
-  EXPECT_THROW(CheckSpec(s), std::invalid_argument);
+  EXPECT_THROW(CheckSpec(s), sticky::core::ArgumentError);
   s = TwoGrids();
   s.mode = Mode::kLearn;
-  EXPECT_THROW(CheckSpec(s), std::invalid_argument);  // learn has no seed
+  EXPECT_THROW(CheckSpec(s), sticky::core::ArgumentError);  // learn has no seed
   // a plan of more than 100000 runs
   s = TwoGrids();
   s.seeds = ParseSeeds("1-99999");
-  EXPECT_THROW(CheckSpec(s), std::invalid_argument);
+  EXPECT_THROW(CheckSpec(s), sticky::core::ArgumentError);
 }
 
 TEST(SweepPlan, ThePlanFileReadsBackAsTheSameSpec) {
@@ -83,8 +84,8 @@ TEST(SweepPlan, ThePlanFileReadsBackAsTheSameSpec) {
   // a plan whose runs were edited is not one
   auto edited = j;
   edited["runs"][3]["gp"] = "0.07";
-  EXPECT_THROW(SpecFromPlan(edited), std::invalid_argument);
-  EXPECT_THROW(SpecFromPlan(nlohmann::json::object()), std::invalid_argument);
+  EXPECT_THROW(SpecFromPlan(edited), sticky::core::ArgumentError);
+  EXPECT_THROW(SpecFromPlan(nlohmann::json::object()), sticky::core::ArgumentError);
   // the batch script's command line is the same plan
   const std::vector<std::string> a = SweepArgs(s, "/d");
   EXPECT_EQ(a, (std::vector<std::string>{"sweep", "--scenario", "circle", "--seconds", "20.0",
@@ -159,7 +160,7 @@ TEST(SweepReport, TheSummaryRanksTheGridPointsByTheMetric) {
   EXPECT_NE(by_force.find("| 1 | 0.05 | 80 | 5.5 [5, 6] | 2/2 |"), std::string::npos) << by_force;
   EXPECT_NE(by_force.find("| 2 | 0.2 | 80 | 5.5 [5, 6] | 2/2 |"), std::string::npos) << by_force;
   EXPECT_NE(by_force.find("| 6 | 0.1 | 80 | 5 | 1/2 |"), std::string::npos) << by_force;
-  EXPECT_THROW(SummaryMarkdown(s, t, "nosuch", {}), std::invalid_argument);
+  EXPECT_THROW(SummaryMarkdown(s, t, "nosuch", {}), sticky::core::ArgumentError);
 }
 
 TEST(SweepReport, AChartHasOneSeriesPerOtherGridValueWithTheSeedsSpread) {

@@ -6,6 +6,7 @@
 #include <exception>
 #include <stdexcept>
 
+#include "sticky/core/error.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/learning/learner.h"
 #include "sticky/learning/params.h"
@@ -61,7 +62,7 @@ void Scenario(const uint8_t* data, size_t size) {
 }
 
 void Params(const uint8_t* data, size_t size) {
-  Expect<learning::ParamError>("params", [&] {
+  Expect<core::Error>("params", [&] {
     const learning::LearnerParams p = learning::ParseParams(Text(data, size), "fuzz.toml");
     p.Validate();
   });
@@ -70,9 +71,9 @@ void Params(const uint8_t* data, size_t size) {
 void Memory(const uint8_t* data, size_t size) {
   // the bytes as they are (the checksum refuses almost all), and with the checksum repaired
   // (the decoder's own checks then meet every mutation)
-  Expect<std::runtime_error>(
-      "memory", [&] { (void)learning::Learner::Deserialize(Text(data, size), "fuzz.bin"); });
-  Expect<std::runtime_error>("memory", [&] {
+  Expect<core::Error>("memory",
+                      [&] { (void)learning::Learner::Deserialize(Text(data, size), "fuzz.bin"); });
+  Expect<core::Error>("memory", [&] {
     learning::Learner l = learning::Learner::Deserialize(
         learning::WithRepairedChecksum(Text(data, size)), "fuzz.bin");
     // a memory that loads must play on: a few samples in, finite predictions out

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "humanoid.h"
+#include "sticky/core/error.h"
 #include "sticky/game/session.h"
 
 namespace sticky::game {
@@ -95,7 +96,7 @@ TEST_F(ControllerData, ALearnerShapedOtherwiseIsRefused) {
   const std::string before = c.GetLearner().Serialize();
   learning::LearnerParams other = c.GetLearner().params();
   other.voxel *= 2;
-  EXPECT_THROW(c.ReplaceLearner(learning::Learner(other)), learning::ParamError);
+  EXPECT_THROW(c.ReplaceLearner(learning::Learner(other)), sticky::core::ParamError);
   EXPECT_EQ(c.GetLearner().Serialize(), before);
 }
 

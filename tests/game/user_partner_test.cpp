@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "humanoid.h"
+#include "sticky/core/error.h"
 #include "sticky/game/session.h"
 #include "test_support.h"
 
@@ -335,9 +336,9 @@ TEST_F(UserPartnerTest, TheScenariosClockCanRunFasterOrSlower) {
   EXPECT_NEAR(laps1, 2.0, 0.2);
   EXPECT_NEAR(laps15, 3.0, 0.3);
   EXPECT_NEAR(quick.ScenarioTime(), 2.0 + 1.5 * 12.0, 1e-6);
-  EXPECT_THROW(quick.SetScenarioSpeed(0.0), std::invalid_argument);
-  EXPECT_THROW(quick.SetScenarioSpeed(std::nan("")), std::invalid_argument);
-  EXPECT_THROW(quick.SetScenarioSpeed(Session::kMaxScenarioSpeed * 2), std::invalid_argument);
+  EXPECT_THROW(quick.SetScenarioSpeed(0.0), sticky::core::ArgumentError);
+  EXPECT_THROW(quick.SetScenarioSpeed(std::nan("")), sticky::core::ArgumentError);
+  EXPECT_THROW(quick.SetScenarioSpeed(Session::kMaxScenarioSpeed * 2), sticky::core::ArgumentError);
 }
 
 // a leading partner's spring pulls toward a path fixed in depth, so the robot's yielding takes
@@ -361,8 +362,8 @@ TEST_F(UserPartnerTest, AFollowerPressesWithThePushItIsGiven) {
   EXPECT_NEAR(b.Force(), 6.0, 1.0);
   EXPECT_GE(b.Contact(), 0.98);
   EXPECT_FALSE(b.frozen) << firm.Controller().Status().freeze.Describe();
-  EXPECT_THROW(firm.SetPartnerPush(std::nan("")), std::invalid_argument);
-  EXPECT_THROW(firm.SetPartnerPush(100.0), std::invalid_argument);
+  EXPECT_THROW(firm.SetPartnerPush(std::nan("")), sticky::core::ArgumentError);
+  EXPECT_THROW(firm.SetPartnerPush(100.0), sticky::core::ArgumentError);
   // the scenario's push again
   firm.SetPartnerPush(-1);
   EXPECT_DOUBLE_EQ(firm.PartnerPush(), cfg.scenario.push);

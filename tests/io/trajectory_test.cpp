@@ -295,7 +295,7 @@ TEST_F(Files, AtomicFileCommitReplacesTheTarget) {
     f.Write("");
     f.Write(std::string("with a \0 byte\n", 14));
     f.Commit();
-    EXPECT_THROW(f.Commit(), std::runtime_error);  // once only
+    EXPECT_THROW(f.Commit(), sticky::io::OutputError);  // once only
   }
   EXPECT_EQ(Read(path), std::string("line 1\nwith a \0 byte\n", 21));
   EXPECT_EQ(Listing(), std::set<std::string>{"out.txt"});
@@ -304,14 +304,14 @@ TEST_F(Files, AtomicFileCommitReplacesTheTarget) {
   EXPECT_EQ(Read(Path("other.txt")), "content");
   EXPECT_EQ(Listing(), (std::set<std::string>{"out.txt", "other.txt"}));
   // a folder that does not exist
-  EXPECT_THROW(AtomicFile{Path("no/such/file")}, std::runtime_error);
-  EXPECT_THROW(WriteFileAtomic(Path("no/such/file"), "x"), std::runtime_error);
+  EXPECT_THROW(AtomicFile{Path("no/such/file")}, sticky::io::OutputError);
+  EXPECT_THROW(WriteFileAtomic(Path("no/such/file"), "x"), sticky::io::OutputError);
   // a target that is a folder cannot be replaced: Commit throws and cleans up
   fs::create_directories(dir_ / "sub" / "keep");
   {
     AtomicFile f(Path("sub"));
     f.Write("x");
-    EXPECT_THROW(f.Commit(), std::runtime_error);
+    EXPECT_THROW(f.Commit(), sticky::io::OutputError);
   }
   EXPECT_TRUE(fs::is_directory(dir_ / "sub" / "keep"));
   EXPECT_EQ(Listing(), (std::set<std::string>{"out.txt", "other.txt", "sub"}));

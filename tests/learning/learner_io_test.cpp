@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "sticky/core/error.h"
+#include "sticky/io/outputs.h"
 #include "sticky/learning/learner.h"
 #include "sticky/scenarios/paths.h"
 
@@ -78,7 +80,7 @@ class LearnerIo : public ::testing::Test {
     try {
       copy.Load(path);
       ADD_FAILURE() << "a bad file of " << bytes.size() << " bytes loaded";
-    } catch (const std::runtime_error& e) {
+    } catch (const sticky::core::Error& e) {
       msg = e.what();
       EXPECT_NE(msg.find(path), std::string::npos) << msg;
     }
@@ -176,11 +178,11 @@ TEST_F(LearnerIo, SaveIsAtomic) {
   EXPECT_EQ(ReadBytes(path), M.Serialize());
   EXPECT_EQ(Listing(), std::set<std::string>{"memory.bin"});
   // a folder that does not exist: an error, nothing written
-  EXPECT_THROW(L.Save(Path("absent/memory.bin")), std::runtime_error);
+  EXPECT_THROW(L.Save(Path("absent/memory.bin")), sticky::io::OutputError);
   EXPECT_EQ(Listing(), std::set<std::string>{"memory.bin"});
   // a target that cannot be replaced (a folder): an error, the folder kept, no temporary left
   fs::create_directories(dir_ / "taken" / "inside");
-  EXPECT_THROW(L.Save(Path("taken")), std::runtime_error);
+  EXPECT_THROW(L.Save(Path("taken")), sticky::io::OutputError);
   EXPECT_TRUE(fs::is_directory(dir_ / "taken" / "inside"));
   EXPECT_EQ(Listing(), (std::set<std::string>{"memory.bin", "taken"}));
 }
@@ -193,7 +195,7 @@ TEST_F(LearnerIo, EveryTruncationIsRefused) {
     try {
       Learner::Deserialize(bytes.substr(0, n), "cut.mem");
       ADD_FAILURE() << "a file cut to " << n << " bytes loaded";
-    } catch (const std::runtime_error& e) {
+    } catch (const sticky::core::Error& e) {
       const std::string msg = e.what();
       ASSERT_EQ(msg.rfind("cut.mem: ", 0), 0u) << msg;
       ASSERT_GT(msg.size(), 12u);
@@ -223,7 +225,7 @@ TEST_F(LearnerIo, EveryFlippedByteIsRefused) {
       Learner::Deserialize(bad);
       ADD_FAILURE() << "a file with byte " << i << " flipped loaded";
       continue;
-    } catch (const std::runtime_error& e) {
+    } catch (const sticky::core::Error& e) {
       msg = e.what();
     }
     // each part of the file is checked by what guards it
@@ -265,10 +267,10 @@ TEST_F(LearnerIo, ForeignEmptyMissingAndOtherVersionFilesAreRefused) {
   EXPECT_NE(msg.find("version 2"), std::string::npos) << msg;
   // no file at all
   Learner copy = L;
-  EXPECT_THROW(copy.Load(Path("absent.mem")), std::runtime_error);
+  EXPECT_THROW(copy.Load(Path("absent.mem")), sticky::core::Error);
   EXPECT_TRUE(copy == L);
   // a folder
-  EXPECT_THROW(copy.Load(dir_.string()), std::runtime_error);
+  EXPECT_THROW(copy.Load(dir_.string()), sticky::core::Error);
   EXPECT_TRUE(copy == L);
 }
 

@@ -16,6 +16,7 @@
 #include <unistd.h>
 #include <Eigen/Geometry>
 
+#include "sticky/core/error.h"
 #include "sticky/scenarios/paths.h"
 
 namespace sticky::scenarios {
@@ -413,8 +414,8 @@ TEST(PartnerScript, DeterministicAndNeverNaN) {
 
 TEST(PartnerScript, RejectsBadArguments) {
   const Scenario s = Asset("circle");
-  EXPECT_THROW(PartnerScript(s, 0.0, kK), std::invalid_argument);
-  EXPECT_THROW(PartnerScript(s, kR, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(PartnerScript(s, 0.0, kK), sticky::core::ArgumentError);
+  EXPECT_THROW(PartnerScript(s, kR, std::nan("")), sticky::core::ArgumentError);
   // a scenario built in code is checked for what the arithmetic needs
   Scenario bad = s;
   bad.segments[0].path.period = 0;
@@ -425,8 +426,8 @@ TEST(PartnerScript, RejectsBadArguments) {
   bad.segments.clear();
   EXPECT_THROW(PartnerScript(bad, kR, kK), ScenarioError);
   const PartnerScript ps(Asset("lead-then-follow"), kR, kK);
-  EXPECT_THROW(ps.PathPoint(1, 70), std::invalid_argument);  // follow: no path
-  EXPECT_THROW(ps.PathPoint(2, 0), std::invalid_argument);
+  EXPECT_THROW(ps.PathPoint(1, 70), sticky::core::ArgumentError);  // follow: no path
+  EXPECT_THROW(ps.PathPoint(2, 0), sticky::core::ArgumentError);
 }
 
 // recordings in a fresh temporary folder, removed at the end

@@ -4,9 +4,9 @@
 #pragma once
 
 #include <memory>
-#include <stdexcept>
 #include <string>
 
+#include "sticky/core/error.h"
 #include "sticky/scene/camera.h"
 #include "sticky/scene/scene.h"
 
@@ -14,9 +14,9 @@ namespace sticky::render {
 
 /// Anything the GL side cannot do (a shader that does not compile, no context, a bad size),
 /// with a message meant for the user.
-class RenderError : public std::runtime_error {
+class RenderError : public core::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using core::Error::Error;
 };
 
 struct RenderStyle {

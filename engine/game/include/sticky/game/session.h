@@ -91,7 +91,7 @@ class Session {
   /// Builds the world, places the robot at its rest posture (the posture IK: the palm at the
   /// first segment's centre, facing forward, far from the joint limits) and the partner's
   /// hand on the palm. Throws ScenarioError / io::InputError for a bad recording,
-  /// learning::ParamError for bad parameters. The model must outlive the session.
+  /// core::ParamError for bad parameters. The model must outlive the session.
   Session(const robot::RobotModel& model, const SessionConfig& config);
   ~Session();
   Session(const Session&) = delete;
@@ -144,14 +144,14 @@ class Session {
   const Eigen::Vector3d& UserFiltered() const { return user_filtered_; }
 
   /// The push (N) the partner presses with, the script's and the user's, from now on:
-  /// [0, PartnerScript::kMaxPush], or < 0 for the scenario's own. std::invalid_argument for NaN
+  /// [0, PartnerScript::kMaxPush], or < 0 for the scenario's own. core::ArgumentError for NaN
   /// or more.
   void SetPartnerPush(double push_n);
   /// The push of the segment running now (the override, or the scenario's).
   double PartnerPush() const;
   /// How fast the scenario's clock runs against the game's, (0, kMaxScenarioSpeed]: its paths
   /// go round faster or slower, its segments come sooner or later. 1 (the default) leaves a run
-  /// bit-identical to one that never called this. std::invalid_argument out of range.
+  /// bit-identical to one that never called this. core::ArgumentError out of range.
   void SetScenarioSpeed(double speed);
   double ScenarioSpeed() const { return scenario_speed_; }
   /// The scenario's own time (s): the game's time when its speed was always 1.

@@ -6,16 +6,17 @@
 #pragma once
 
 #include <cstddef>
-#include <stdexcept>
 #include <string>
 #include <string_view>
+
+#include "sticky/core/error.h"
 
 namespace sticky::io {
 
 /// A malformed input: the message names the file, the line and the problem.
-class InputError : public std::runtime_error {
+class InputError : public core::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using core::Error::Error;
 };
 
 // size caps, bytes

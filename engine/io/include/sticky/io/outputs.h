@@ -11,7 +11,15 @@
 #include <string_view>
 #include <vector>
 
+#include "sticky/core/error.h"
+
 namespace sticky::io {
+
+/// An output that cannot be written: the message names the file and the reason.
+class OutputError : public core::Error {
+ public:
+  using core::Error::Error;
+};
 
 /// The temporary a run writes `path` under: path + ".tmp-" + its process id.
 std::string TemporaryName(const std::string& path);
@@ -23,7 +31,7 @@ void ForgetTemporary(const std::string& path);
 std::unique_lock<std::recursive_mutex> LockTemporaries();
 
 /// One output of a run's transaction: Finish() checks every write went through (throwing
-/// std::runtime_error, the path untouched), Rename() moves it into place.
+/// OutputError, the path untouched), Rename() moves it into place.
 class Output {
  public:
   virtual ~Output() = default;
@@ -85,10 +93,10 @@ class AtomicFile : public Output {
   void Write(std::string_view data);
   /// Finish() then Rename().
   void Commit();
-  /// Flushes and closes the temporary; throws std::runtime_error (with the reason) if any
+  /// Flushes and closes the temporary; throws OutputError (with the reason) if any
   /// write failed. The path is not touched yet.
   void Finish() override;
-  /// Renames the finished temporary into place; throws std::runtime_error on failure.
+  /// Renames the finished temporary into place; throws OutputError on failure.
   void Rename() override;
 
  private:

@@ -92,14 +92,14 @@ class Learner {
   /// Bytes held by the learner (memory, buffers).
   size_t MemoryBytes() const;
 
-  /// Writes the whole state to path (temporary file, then rename). Throws std::runtime_error.
+  /// Writes the whole state to path (temporary file, then rename). Throws core::Error.
   void Save(const std::string& path) const;
   /// Replaces the whole state (parameters included) by the file's. A truncated, corrupted,
-  /// foreign or inconsistent file throws std::runtime_error and leaves this learner as it was.
+  /// foreign or inconsistent file throws core::Error and leaves this learner as it was.
   void Load(const std::string& path);
   /// The serialised state (the file's content).
   std::string Serialize() const;
-  /// Builds a learner from serialised state; throws std::runtime_error naming the problem.
+  /// Builds a learner from serialised state; throws core::Error naming the problem.
   static Learner Deserialize(const std::string& bytes, const std::string& what = "memory");
 
   bool operator==(const Learner& o) const;

@@ -2,7 +2,6 @@
 // with joint limits, masses and colliders. Immutable once loaded; no Bullet, no GL.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,13 +9,15 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "sticky/core/error.h"
+
 namespace sticky::robot {
 
 /// A URDF that cannot be used: the message reads "file:line: problem" where the line is
 /// known, "file: problem" otherwise (urdfdom's own errors carry no line).
-class RobotModelError : public std::runtime_error {
+class RobotModelError : public core::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using core::Error::Error;
 };
 
 enum class JointType { kFixed, kRevolute };

@@ -66,7 +66,7 @@ class PartnerScript {
   /// Loads the recordings (csv_override stands in for an empty csv field; GetScenario() shows
   /// the file used) and plans the phase. Throws ScenarioError "scenario:line: ..." for a recording
   /// that is missing, malformed (the CSV's own file:line follows), too short or out of reach, and
-  /// std::invalid_argument for a radius or stiffness that is not positive and finite.
+  /// core::ArgumentError for a radius or stiffness that is not positive and finite.
   PartnerScript(const Scenario& s, double hand_radius, double stiffness,
                 const std::string& csv_override = "");
 
@@ -77,14 +77,14 @@ class PartnerScript {
   PartnerCommand Step(const PartnerSense& sense, double dt);
 
   /// The contact-point path of lead segment `segment` at time t (drift applied), for tests
-  /// and drawing; std::invalid_argument for another segment.
+  /// and drawing; core::ArgumentError for another segment.
   Eigen::Vector3d PathPoint(int segment, double t) const;
   /// The partner's phase at time t, in laps.
   double Phase(double t) const;
 
   const Scenario& GetScenario() const { return scenario_; }
   /// The push (N) every segment uses from now on instead of its own (>= 0, finite; the
-  /// window's Partner panel), or < 0: the scenario's again. std::invalid_argument for NaN or
+  /// window's Partner panel), or < 0: the scenario's again. core::ArgumentError for NaN or
   /// more than kMaxPush.
   void SetPushOverride(double push_n);
   double PushOverride() const { return push_override_; }

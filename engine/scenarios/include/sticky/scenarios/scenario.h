@@ -51,13 +51,14 @@
 
 #include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "sticky/core/error.h"
 
 namespace sticky::scenarios {
 
@@ -163,9 +164,9 @@ struct Scenario {
 };
 
 /// A malformed scenario: the message reads "file:line: problem" (the line where known).
-class ScenarioError : public std::runtime_error {
+class ScenarioError : public core::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using core::Error::Error;
 };
 
 /// Reads and checks a scenario file; a missing file gives "path: cannot open ...".

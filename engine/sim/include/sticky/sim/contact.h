@@ -41,7 +41,7 @@ struct ContactReading {
 ContactReading MeasureContact(World& world, const btCollisionObject& a, const btCollisionObject& b);
 
 /// The collider of model link `link` (the palm's btMultiBodyLinkCollider); throws
-/// std::invalid_argument for a welded link without shapes, which has none.
+/// core::ArgumentError for a welded link without shapes, which has none.
 const btCollisionObject& LinkCollider(const World& world, int link);
 
 /// The contact between the robot's link `link` (the palm) and the partner's hand.
