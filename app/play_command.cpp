@@ -90,12 +90,13 @@ PlayFrames StartFrames(const PlayOptions& opt, const robot::RobotModel& model,
     if (opt.frames > 0) frame_cfg.frames_dir = opt.out + "/frames";
     frame_cfg.video = opt.video;
     frames.steps_per_frame = std::max(1.0, 1.0 / (frame_cfg.hz * session.World().Params().dt));
+    // a folder made for the run goes again with it; the message says why nothing was drawn
     try {
       frames.output = std::make_unique<FrameOutput>(model, frame_cfg, scenario_name);
     } catch (const render::RenderError& e) {
       remove_made_out();
-      throw UsageError(std::string("cannot render frames: ") + e.what());
-    } catch (const UsageError&) {
+      throw render::RenderError(std::string("cannot render frames: ") + e.what());
+    } catch (const core::Error&) {
       remove_made_out();
       throw;
     }
@@ -111,13 +112,7 @@ struct PlayFiles {
 PlayFiles OpenPlayFiles(const PlayOptions& opt, const std::string& log_path,
                         const std::string& summary_path) {
   namespace fs = std::filesystem;
-  auto open_output = [](const std::string& path) {
-    try {
-      return std::make_unique<io::AtomicFile>(path);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
-    }
-  };
+  auto open_output = [](const std::string& path) { return std::make_unique<io::AtomicFile>(path); };
   {
     std::error_code ec;
     fs::create_directories(opt.out, ec);
@@ -185,11 +180,7 @@ int FinishPlay(const game::Session& session, double wall, FrameOutput* frames,
   const std::string text = j.dump(2) + "\n";
   if (files.memory) files.memory->Write(session.Controller().GetLearner().Serialize());
   files.summary->Write(text);
-  try {
-    io::CommitAll({frames, files.memory.get(), files.log.get(), files.summary.get()});
-  } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
-  }
+  io::CommitAll({frames, files.memory.get(), files.log.get(), files.summary.get()});
   std::cout << text;
   if (!s.finite) {
     std::cerr << "sticky-hands: error: the simulation's state became non-finite (NaN or "

@@ -823,7 +823,7 @@ bool GuiApp::EndFrame(double wall_dt, int steps) {
     try {
       render::WritePng(opt_.screenshot, ReadBackBuffer(fb_w_, fb_h_));
     } catch (const render::RenderError& e) {
-      throw UsageError(std::string("--screenshot: ") + e.what());
+      throw render::RenderError(std::string("--screenshot: ") + e.what());
     }
   }
   glfwSwapBuffers(window_.get());
