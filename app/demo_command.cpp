@@ -61,7 +61,7 @@ int RunDemo(const DemoOptions& opt) {
     double worst = 0.0;
     for (double d : dist) worst = std::max(worst, d);
     std::printf("%-10s %10zu %8.1f%% %11.2f %11.2f %9.2f cm %9.2f cm %8.0f%%\n",
-                v == Variant::kPaper ? "paper" : "improved", learner.memory().Size(),
+                v == Variant::kPaper ? "paper" : "improved", learner.Memory().Size(),
                 100.0 * res.MatchedFraction(), 100.0 * res.MeanError(10), res.MeanError(10) / cv,
                 100.0 * Quantile(dist, 0.5), 100.0 * worst, 100.0 * speed / loop.MeanSpeed());
   }

@@ -73,7 +73,7 @@ std::unique_ptr<game::Session> StartSession(const robot::RobotModel& model,
                                             const std::string& load_memory) {
   auto session = std::make_unique<game::Session>(model, config);
   if (!load_memory.empty()) {
-    learning::Learner& learner = session->Controller().GetLearner();
+    learning::Learner& learner = session->Controller().Learner();
     // the learner's own messages name the file; a parameter it refuses is told with it
     learner.Load(load_memory);
     try {
@@ -92,7 +92,7 @@ std::string ScenarioList() {
 }
 
 nlohmann::ordered_json SummaryJson(const game::Session& session, double wall) {
-  const game::Summary s = session.GetSummary();
+  const game::Summary s = session.Summarize();
   const game::SessionConfig& cfg = session.Config();
   nlohmann::ordered_json j;
   j["scenario"] = cfg.scenario.name;
@@ -127,7 +127,7 @@ nlohmann::ordered_json SummaryJson(const game::Session& session, double wall) {
   j["prototypes"] = s.prototypes;
   j["matched_fraction"] = s.matched_fraction;
   j["finite"] = s.finite;
-  j["memory_bytes"] = session.Controller().GetLearner().MemoryBytes();
+  j["memory_bytes"] = session.Controller().Learner().MemoryBytes();
   return j;
 }
 

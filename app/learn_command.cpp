@@ -67,7 +67,7 @@ int RunLearn(const LearnOptions& opt) {
   if (!opt.load_memory.empty()) {
     learner.emplace(learning::LearnerParams{});
     learner->Load(opt.load_memory);
-    const auto params = AssembleParams(learner->params(), opt.params_file, opt.sets);
+    const auto params = AssembleParams(learner->Params(), opt.params_file, opt.sets);
     // a parameter the loaded memory refuses is told with the file it came from
     try {
       learner->SetParams(params);
@@ -89,7 +89,7 @@ int RunLearn(const LearnOptions& opt) {
   }
   const io::Trajectory input = io::Resample(raw, opt.rate, opt.input);
   std::cerr << "learn: " << input.size() << " samples at " << opt.rate << " Hz from " << opt.input
-            << ", variant " << learner->params().Get("variant") << "\n";
+            << ", variant " << learner->Params().Get("variant") << "\n";
 
   // every output is written under a temporary name, opened now (a bad path fails before any
   // work) and renamed into place only when all of them are complete
@@ -145,9 +145,9 @@ int RunLearn(const LearnOptions& opt) {
   io::CommitAll({mem_file.get(), gen_file.get(), pred_file.get()});
 
   nlohmann::ordered_json j;
-  const auto& st = learner->stats();
+  const auto& st = learner->Stats();
   j["samples"] = res.samples;
-  j["prototypes"] = learner->memory().Size();
+  j["prototypes"] = learner->Memory().Size();
   j["matched_fraction"] = res.MatchedFraction();
   j["us_per_sample"] = {{"median", learning::Quantile(res.sample_us, 0.5)},
                         {"p99", learning::Quantile(res.sample_us, 0.99)}};
@@ -157,10 +157,10 @@ int RunLearn(const LearnOptions& opt) {
     if (res.error_count.count(h) && res.error_count.at(h) > 0)
       err[std::to_string(h)] = res.MeanError(h);
   j["error_m"] = err;
-  j["variant"] = learner->params().Get("variant");
+  j["variant"] = learner->Params().Get("variant");
   j["inserted"] = st.inserted;
   j["blended"] = st.blended;
-  j["deleted"] = learner->memory().Deletions();
+  j["deleted"] = learner->Memory().Deletions();
   j["outside"] = st.outside;
   if (!opt.generated.empty()) {
     // the Fig. 5 experiment: how the second half of the generated path sits on the input

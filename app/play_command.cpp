@@ -171,14 +171,14 @@ double PlaySteps(const PlayOptions& opt, const std::string& scenario_name, doubl
 // the summary and the saved state written, every output committed; the exit code
 int FinishPlay(const game::Session& session, double wall, FrameOutput* frames,
                const PlayFiles& files) {
-  const game::Summary s = session.GetSummary();
+  const game::Summary s = session.Summarize();
   nlohmann::ordered_json j = SummaryJson(session, wall);
   if (frames) {
     j["frames"] = frames->Frames();
     j["frame_seconds"] = frames->RenderSeconds();
   }
   const std::string text = j.dump(2) + "\n";
-  if (files.memory) files.memory->Write(session.Controller().GetLearner().Serialize());
+  if (files.memory) files.memory->Write(session.Controller().Learner().Serialize());
   files.summary->Write(text);
   io::CommitAll({frames, files.memory.get(), files.log.get(), files.summary.get()});
   std::cout << text;

@@ -146,7 +146,7 @@ int RunRender(const RenderOptions& opt) {
   Eigen::AlignedBox3d box;
   for (const scene::CloudPoint& p : frame.prototypes.points) box.extend(p.p.cast<double>());
   if (box.isEmpty()) {
-    const learning::LearnerParams& lp = learner.params();
+    const learning::LearnerParams& lp = learner.Params();
     const Eigen::Vector3d c(lp.center_x, lp.center_y, lp.center_z);
     const double half = 0.5 * lp.grid * lp.voxel;
     box.extend(c - Eigen::Vector3d::Constant(half));

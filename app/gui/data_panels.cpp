@@ -89,44 +89,44 @@ void Plot(const char* name, const std::vector<float>& v, const char* format, flo
 
 Outcome SaveMemory(const game::Session& session, const std::string& path) {
   if (path.empty()) return Failed("save: no file name");
-  const learning::Learner& learner = session.Controller().GetLearner();
+  const learning::Learner& learner = session.Controller().Learner();
   try {
     learner.Save(path);
   } catch (const std::exception& e) {
     return Failed(std::string("save failed: ") + e.what());
   }
-  return Ok("saved " + Prototypes(learner.memory().Size()) + " to " + path);
+  return Ok("saved " + Prototypes(learner.Memory().Size()) + " to " + path);
 }
 
 Outcome LoadMemory(game::Session& session, const std::string& path) {
   if (path.empty()) return Failed("load: no file name");
   control::Controller& c = session.Controller();
   try {
-    learning::Learner loaded(c.GetLearner().params());
+    learning::Learner loaded(c.Learner().Params());
     loaded.Load(path);  // the whole state, parameters included; ReplaceLearner puts ours back
     c.ReplaceLearner(std::move(loaded));
   } catch (const std::exception& e) {
     return Failed(std::string("load failed (memory kept): ") + e.what());
   }
-  return Ok("loaded " + Prototypes(c.GetLearner().memory().Size()) + " from " + path);
+  return Ok("loaded " + Prototypes(c.Learner().Memory().Size()) + " from " + path);
 }
 
 Outcome CarryMemory(const game::Session& from, game::Session& to) {
   control::Controller& c = to.Controller();
   try {
-    c.ReplaceLearner(learning::Learner::Deserialize(from.Controller().GetLearner().Serialize(),
+    c.ReplaceLearner(learning::Learner::Deserialize(from.Controller().Learner().Serialize(),
                                                     "the running memory"));
   } catch (const std::exception& e) {
     return Failed(std::string("reset: the memory could not be kept: ") + e.what());
   }
-  return Ok("reset, keeping " + Prototypes(c.GetLearner().memory().Size()));
+  return Ok("reset, keeping " + Prototypes(c.Learner().Memory().Size()));
 }
 
 Outcome ClearMemory(game::Session& session) {
   control::Controller& c = session.Controller();
-  const size_t before = c.GetLearner().memory().Size();
+  const size_t before = c.Learner().Memory().Size();
   try {
-    c.ReplaceLearner(learning::Learner(c.GetLearner().params()));
+    c.ReplaceLearner(learning::Learner(c.Learner().Params()));
   } catch (const std::exception& e) {
     return Failed(std::string("clear failed: ") + e.what());
   }
@@ -215,8 +215,8 @@ void MemoryPanel(game::Session& session, MemoryPanelState& state) {
     return;
   }
   KeepOnScreen();
-  const learning::Learner& learner = session.Controller().GetLearner();
-  ImGui::Text("%s, %.1f MB", Prototypes(learner.memory().Size()).c_str(),
+  const learning::Learner& learner = session.Controller().Learner();
+  ImGui::Text("%s, %.1f MB", Prototypes(learner.Memory().Size()).c_str(),
               static_cast<double>(learner.MemoryBytes()) / (1 << 20));
   ImGui::SetNextItemWidth(220);
   ImGui::InputText("file##memory", &state.path);

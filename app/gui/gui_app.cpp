@@ -450,7 +450,7 @@ int GuiApp::Run() {
     PanelRequests req;
     DrawPanels(req);
     ApplyKeys(req);
-    ResetDialog(session_->Controller().GetLearner().memory().Size(), req);
+    ResetDialog(session_->Controller().Learner().Memory().Size(), req);
     PointerInput pointer = ReadPointer();
     ApplyMouse(pointer);
     camera_.Apply(pointer);
@@ -470,7 +470,7 @@ int GuiApp::Run() {
   // the layout and settings as they are at the end
   SaveSettings(ini_);
   // a state gone non-finite is an error, as in play
-  return session_->GetSummary().finite ? 0 : 1;
+  return session_->Summarize().finite ? 0 : 1;
 }
 
 // the events, the framebuffer's size, the wall time since the last frame (the first frame's

@@ -101,8 +101,8 @@ ParamEdit EditLearnerParam(game::Session& session, learning::LearnerParams& pend
   pending = next;
   r.ok = true;
   // the running learner takes what does not shape its memory; the rest waits for the reset
-  learning::Learner& learner = session.Controller().GetLearner();
-  learning::LearnerParams live = learner.params();
+  learning::Learner& learner = session.Controller().Learner();
+  learning::LearnerParams live = learner.Params();
   try {
     live.Set(name, value);
     learner.SetParams(live);
@@ -140,18 +140,18 @@ void LearnerPanel(game::Session& session, ParamPanelState& state, PanelRequests&
     return;
   }
   // live figures
-  const learning::Learner& l = session.Controller().GetLearner();
+  const learning::Learner& l = session.Controller().Learner();
   const control::ControlStatus& st = session.Controller().Status();
-  ImGui::Text("prototypes %zu of %d", l.memory().Size(), l.params().max_prototypes);
+  ImGui::Text("prototypes %zu of %d", l.Memory().Size(), l.Params().max_prototypes);
   ImGui::Text("matched %.0f%% of %d steps",
               st.learner_steps > 0 ? 100.0 * st.matched_steps / st.learner_steps : 0.0,
               st.learner_steps);
   ImGui::Text("memory %.1f MB, searches %llu (cut %llu)", l.MemoryBytes() / 1e6,
-              static_cast<unsigned long long>(l.stats().searches),
-              static_cast<unsigned long long>(l.stats().cut));
+              static_cast<unsigned long long>(l.Stats().searches),
+              static_cast<unsigned long long>(l.Stats().cut));
   ImGui::Text("learner step %.0f us, budget %s", st.learner_us,
-              l.params().search_budget > 0
-                  ? (std::to_string(l.params().search_budget) + " voxels").c_str()
+              l.Params().search_budget > 0
+                  ? (std::to_string(l.Params().search_budget) + " voxels").c_str()
                   : "none");
   // the blending gains on fine logarithmic sliders (Ctrl+click types a value, 0 included),
   // with kGainStep steps either side; applied at once

@@ -191,7 +191,7 @@ void Controller::Start(double t, const Eigen::Vector3d& hand) {
 }
 
 void Controller::ReplaceLearner(learning::Learner learner) {
-  learner.SetParams(learner_.params());  // throws, changing nothing
+  learner.SetParams(learner_.Params());  // throws, changing nothing
   learner_ = std::move(learner);
   learner_.Restart();
   has_next_ = false;

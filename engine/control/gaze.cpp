@@ -27,8 +27,8 @@ PanTilt FindPair(const robot::RobotModel& m, const char* pan, const char* tilt) 
 
 Eigen::Vector2d PointAt(const robot::RobotModel& model, const robot::LinkFrames& X_WL,
                         const PanTilt& pair, const Eigen::Vector3d& p_W) {
-  const robot::Link& pan = model.GetLink(pair.pan_link);
-  const robot::Link& tilt = model.GetLink(pair.tilt_link);
+  const robot::Link& pan = model.LinkAt(pair.pan_link);
+  const robot::Link& tilt = model.LinkAt(pair.tilt_link);
   // the pan joint's frame before its rotation, and the direction from the tilt joint
   const Eigen::Isometry3d X_WJ = X_WL[static_cast<size_t>(pan.parent)] * pan.X_PJ;
   const Eigen::Vector3d d_J =

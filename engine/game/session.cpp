@@ -139,7 +139,7 @@ bool Session::Step() {
   world_->Step();
   contact_ = sim::MeasureContact(*world_, palm_link_, *hand_);
 
-  // totals (the derived ones are worked out in GetSummary)
+  // totals (the derived ones are worked out in Summarize)
   Summary& s = summary_;
   ++s.steps;
   if (!q.allFinite() || !qd.allFinite() || !hand_->Position().allFinite() ||
@@ -176,7 +176,7 @@ bool Session::Step() {
   row_.knot_shift = window_shifts_;
   row_.gaze = st.gaze;
   row_.mode = st.mode;
-  row_.prototypes = controller_->GetLearner().memory().Size();
+  row_.prototypes = controller_->Learner().Memory().Size();
   row_.push = st.push;
   window_steps_ = window_contact_ = window_shifts_ = 0;
   window_force_ = 0;
@@ -325,7 +325,7 @@ double Session::ScenarioTime() const {
   return world_->Time() + scenario_offset_;
 }
 
-Summary Session::GetSummary() const {
+Summary Session::Summarize() const {
   Summary s = summary_;
   const control::ControlStatus& st = controller_->Status();
   s.seconds = world_->Time();
@@ -337,7 +337,7 @@ Summary Session::GetSummary() const {
   s.knot_shifts = st.shifts;
   s.freezes = st.freezes;
   s.losses = st.losses;
-  s.prototypes = controller_->GetLearner().memory().Size();
+  s.prototypes = controller_->Learner().Memory().Size();
   s.matched_fraction =
       st.learner_steps > 0 ? static_cast<double>(st.matched_steps) / st.learner_steps : 0.0;
   return s;

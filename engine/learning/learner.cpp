@@ -86,7 +86,7 @@ Learner::Candidates Learner::Proposed(const TrajectoryState& s, bool* searched, 
   const SearchResult r = memory_.Search(query, u, Bounds::kPredict, params_.search_budget);
   *searched = true;
   *cut = r.cut;
-  if (!r.found()) return c;
+  if (!r.Found()) return c;
 
   const Prototype P = memory_.Get(r.slot).proto;
   const double vi = P.v.norm();
@@ -291,7 +291,7 @@ void Learner::Store(const Prototype& proto) {
   ++stats_.searches;
   if (r.cut) ++stats_.cut;
   const uint64_t clock = stats_.samples;
-  if (r.found()) {
+  if (r.Found()) {
     const StoredPrototype old = memory_.Get(r.slot);
     // eqs 12-13: the stored prototype already incorporates blends + 1 samples
     const double D = BlendDenominator(params_, old.blends + 1.0);

@@ -96,7 +96,7 @@ uint32_t PrototypeMemory::Insert(const Prototype& proto, uint64_t deletion) {
   EncodeHot(proto, pu);
   EncodeCold(slot, proto);
   cold_[slot].blends = 0;
-  cold_[slot].set_deletion(deletion);
+  cold_[slot].SetDeletion(deletion);
   Place(slot, pu);
   heap_.push_back(slot);
   cold_[slot].heap_pos = static_cast<uint32_t>(heap_.size() - 1);
@@ -120,7 +120,7 @@ void PrototypeMemory::Update(uint32_t slot, const Prototype& proto, uint32_t ble
   }
   EncodeCold(slot, proto);
   cold_[slot].blends = blends;
-  cold_[slot].set_deletion(deletion);
+  cold_[slot].SetDeletion(deletion);
   HeapFix(cold_[slot].heap_pos);
 }
 
@@ -148,7 +148,7 @@ StoredPrototype PrototypeMemory::Get(uint32_t slot) const {
   s.proto.a = c.a;
   s.proto.T = Quat(c.q[0], c.q[1], c.q[2], c.q[3]).normalized();
   s.blends = c.blends;
-  s.deletion = c.deletion();
+  s.deletion = c.Deletion();
   return s;
 }
 

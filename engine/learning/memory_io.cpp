@@ -19,7 +19,7 @@ std::vector<PrototypeMemory::RawSlot> PrototypeMemory::ExportSlots() const {
     r.f[9] = c.a;
     for (int k = 0; k < 4; ++k) r.f[10 + k] = c.q[k];
     r.blends = c.blends;
-    r.deletion = c.deletion();
+    r.deletion = c.Deletion();
   }
   return out;
 }
@@ -72,7 +72,7 @@ bool PrototypeMemory::Import(const std::vector<RawSlot>& slots, const std::vecto
     c.a = r.f[9];
     for (int k = 0; k < 4; ++k) c.q[k] = r.f[10 + k];
     c.blends = r.blends;
-    c.set_deletion(r.deletion);
+    c.SetDeletion(r.deletion);
     m.Place(s, r.f);
   }
   m.heap_ = heap;

@@ -4,7 +4,7 @@
 namespace sticky::learning {
 
 bool PrototypeMemory::Less(uint32_t a, uint32_t b) const {
-  const uint64_t da = cold_[a].deletion(), db = cold_[b].deletion();
+  const uint64_t da = cold_[a].Deletion(), db = cold_[b].Deletion();
   return da < db || (da == db && a < b);
 }
 

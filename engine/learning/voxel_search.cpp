@@ -33,7 +33,7 @@ std::vector<VoxelOffset> MakeOffsetList(double voxel, double bound) {
 
 SearchResult PrototypeMemory::Search(const Vec3& p, const Vec3& u, Bounds bounds,
                                      int budget) const {
-  switch ((bounds == Bounds::kPredict ? predict_metric_ : merge_metric_).doublings()) {
+  switch ((bounds == Bounds::kPredict ? predict_metric_ : merge_metric_).Doublings()) {
     case 0:
       return SearchImpl<0>(p, u, bounds, budget);
     case 1:
@@ -106,7 +106,7 @@ SearchResult PrototypeMemory::SearchImpl(const Vec3& p, const Vec3& u, Bounds bo
       gap2[k][d + reach] = static_cast<float>(g * g * (1.0 - 1e-6));
     }
   }
-  const float mp2 = static_cast<float>(metric.mp() * metric.mp());
+  const float mp2 = static_cast<float>(metric.MatchBound() * metric.MatchBound());
   float best = 1.0f;  // only d <= 1 matches
   float prune2 = mp2 * 1.0001f;
   uint32_t best_slot = kNone;
@@ -115,7 +115,7 @@ SearchResult PrototypeMemory::SearchImpl(const Vec3& p, const Vec3& u, Bounds bo
   const __m128 qx = _mm_set1_ps(qp[0]), qy = _mm_set1_ps(qp[1]), qz = _mm_set1_ps(qp[2]);
   const __m128 qux = _mm_set1_ps(qu[0]), quy = _mm_set1_ps(qu[1]), quz = _mm_set1_ps(qu[2]);
   // the same float as the metric's own 1 / M_p
-  const __m128 inv_mp = _mm_set1_ps(static_cast<float>(1.0 / metric.mp()));
+  const __m128 inv_mp = _mm_set1_ps(static_cast<float>(1.0 / metric.MatchBound()));
   __m128 best4 = _mm_set1_ps(best);
 #endif
   const Chunk* const chunks = chunks_.data();

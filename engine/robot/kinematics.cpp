@@ -52,8 +52,8 @@ void Kinematics::PointJacobian(const LinkFrames& X_WL, int link, const Eigen::Ve
   J->setZero(6, model_.NumDofs());
   const Eigen::Vector3d p_WP = X_WL[static_cast<size_t>(link)] * p_LP;
   // each joint on the way to the root: its axis and its origin (the child frame's origin)
-  for (int i = link; i >= 0; i = model_.GetLink(i).parent) {
-    const Link& l = model_.GetLink(i);
+  for (int i = link; i >= 0; i = model_.LinkAt(i).parent) {
+    const Link& l = model_.LinkAt(i);
     if (l.dof < 0) continue;
     const Eigen::Isometry3d& X_WJ = X_WL[static_cast<size_t>(i)];
     const Eigen::Vector3d a_W = X_WJ.linear() * l.axis;

@@ -400,15 +400,15 @@ int RobotModel::DofIndex(std::string_view joint_name) const {
 
 std::vector<int> RobotModel::ChainDofs(int link) const {
   std::vector<int> dofs;
-  for (int i = link; i >= 0; i = GetLink(i).parent)
-    if (GetLink(i).dof >= 0) dofs.push_back(GetLink(i).dof);
+  for (int i = link; i >= 0; i = LinkAt(i).parent)
+    if (LinkAt(i).dof >= 0) dofs.push_back(LinkAt(i).dof);
   std::reverse(dofs.begin(), dofs.end());
   return dofs;
 }
 
 bool RobotModel::DofMovesLink(int k, int link) const {
   const int j = DofLinkIndex(k);
-  for (int i = link; i >= 0; i = GetLink(i).parent)
+  for (int i = link; i >= 0; i = LinkAt(i).parent)
     if (i == j) return true;
   return false;
 }

@@ -123,7 +123,7 @@ ArmPose PartnerArm(const Eigen::Vector3d& shoulder_W, const Eigen::Vector3d& han
 
 SceneBuilder::SceneBuilder(const robot::RobotModel& model) {
   for (int i = 0; i < model.NumLinks(); ++i) {
-    const robot::Link& link = model.GetLink(i);
+    const robot::Link& link = model.LinkAt(i);
     const auto& shapes = link.visuals.empty() ? link.collisions : link.visuals;
     for (const robot::Shape& g : shapes) shapes_.push_back(FromUrdf(i, g));
   }
@@ -201,10 +201,10 @@ void SceneBuilder::Fill(const game::Session& s, const SceneOptions& o, SceneFram
     if (!o.robot) s.World().Frames(&X_WL_);
     AddGaze(st.gaze_point, f);
   }
-  const learning::Learner& l = c.GetLearner();
+  const learning::Learner& l = c.Learner();
   if (o.predicted) AddPredicted(l, o.predicted_steps, f);
   if (o.prototypes) AddCloud(l, f);
-  if (o.workspace) AddWorkspace(l.params(), f);
+  if (o.workspace) AddWorkspace(l.Params(), f);
   if (o.grid) AddGrid(f);
   End(f);
 }
@@ -212,7 +212,7 @@ void SceneBuilder::Fill(const game::Session& s, const SceneOptions& o, SceneFram
 void SceneBuilder::FillMemory(const learning::Learner& l, const SceneOptions& o, SceneFrame* f) {
   Begin(f);
   if (o.prototypes) AddCloud(l, f);
-  if (o.workspace) AddWorkspace(l.params(), f);
+  if (o.workspace) AddWorkspace(l.Params(), f);
   if (o.grid) AddGrid(f);
   End(f);
 }
@@ -311,7 +311,7 @@ void SceneBuilder::AddPredicted(const learning::Learner& l, int steps, SceneFram
 
 void SceneBuilder::AddCloud(const learning::Learner& l, SceneFrame* f) const {
   // the heap array holds exactly the live slots: no dead slots to skip, unlike SlotCount()
-  const learning::PrototypeMemory& m = l.memory();
+  const learning::PrototypeMemory& m = l.Memory();
   f->prototypes.points.reserve(m.Size());
   for (const uint32_t slot : m.HeapArray()) {
     const learning::StoredPrototype sp = m.Get(slot);

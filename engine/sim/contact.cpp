@@ -61,7 +61,7 @@ ContactReading MeasureContact(World& world, const btCollisionObject& a,
 const btCollisionObject& LinkCollider(const World& world, int link) {
   const btCollisionObject* col = world.Collider(link);
   if (!col)
-    throw core::ArgumentError("link " + world.Model().GetLink(link).name +
+    throw core::ArgumentError("link " + world.Model().LinkAt(link).name +
                               " has no collider (it is welded and has no shape)");
   return *col;
 }

@@ -144,7 +144,7 @@ World::World(const RobotModel& model, const WorldParams& params)
   s.X_LC.resize(N);
   std::vector<Eigen::Vector3d> inertia(N);
   for (int i = 0; i < n; ++i)
-    PrincipalFrame(model.GetLink(i), params.min_inertia, &s.X_LC[static_cast<size_t>(i)],
+    PrincipalFrame(model.LinkAt(i), params.min_inertia, &s.X_LC[static_cast<size_t>(i)],
                    &inertia[static_cast<size_t>(i)]);
   for (const auto& X : s.X_LC) s.X_CL.push_back(X.inverse());
 
@@ -160,7 +160,7 @@ World::World(const RobotModel& model, const WorldParams& params)
   std::vector<std::vector<int>> tree_links;
   std::vector<Eigen::Isometry3d> X_WL_static(N, Eigen::Isometry3d::Identity());
   for (int i = 1; i < n; ++i) {
-    const Link& l = model.GetLink(i);
+    const Link& l = model.LinkAt(i);
     const auto I = static_cast<size_t>(i), P = static_cast<size_t>(l.parent);
     if (params.branch_bodies && s.tree_of[P] < 0 && l.joint_type != JointType::kRevolute) {
       X_WL_static[I] = X_WL_static[P] * l.X_PJ;
@@ -181,13 +181,13 @@ World::World(const RobotModel& model, const WorldParams& params)
 
   for (size_t t = 0; t < tree_base.size(); ++t) {
     const auto base = static_cast<size_t>(tree_base[t]);
-    const Link& b = model.GetLink(tree_base[t]);
+    const Link& b = model.LinkAt(tree_base[t]);
     auto body = std::make_unique<btMultiBody>(static_cast<int>(tree_links[t].size()),
                                               b.mass > 0.0 ? b.mass : 1.0, Bt(inertia[base]),
                                               /*fixedBase=*/true, /*canSleep=*/false);
     body->setBaseWorldTransform(BtTransform(s.X_WC_static[base]));
     for (const int i : tree_links[t]) {
-      const Link& l = model.GetLink(i);
+      const Link& l = model.LinkAt(i);
       const Eigen::Isometry3d& X_PCp = s.X_LC[static_cast<size_t>(l.parent)];
       const Eigen::Isometry3d& X_LC = s.X_LC[static_cast<size_t>(i)];
       // at q = 0: the child's COM frame in the parent's, the pivot (joint origin) from the
@@ -241,15 +241,15 @@ World::World(const RobotModel& model, const WorldParams& params)
       auto c = std::make_unique<btMultiBodyLinkCollider>(body, s.index_of[static_cast<size_t>(i)]);
       body->getLink(s.index_of[static_cast<size_t>(i)]).m_collider = c.get();
       add(std::move(c),
-          LinkShape(model.GetLink(i), s.X_CL[static_cast<size_t>(i)], placeholder, &s.shapes), i);
+          LinkShape(model.LinkAt(i), s.X_CL[static_cast<size_t>(i)], placeholder, &s.shapes), i);
     }
   }
   for (int i = 0; i < n; ++i) {
     const auto I = static_cast<size_t>(i);
-    if (s.tree_of[I] >= 0 || model.GetLink(i).collisions.empty()) continue;
+    if (s.tree_of[I] >= 0 || model.LinkAt(i).collisions.empty()) continue;
     auto col = std::make_unique<btCollisionObject>();
     col->setWorldTransform(BtTransform(s.X_WC_static[I]));
-    add(std::move(col), LinkShape(model.GetLink(i), s.X_CL[I], placeholder, &s.shapes), i);
+    add(std::move(col), LinkShape(model.LinkAt(i), s.X_CL[I], placeholder, &s.shapes), i);
   }
 
   for (int k = 0; k < model.NumDofs(); ++k) {
@@ -344,7 +344,7 @@ void World::Frames(LinkFrames* X_WL) const {
     const btMultiBody& body = *s.trees[static_cast<size_t>(s.tree_of[i])];
     const int b = s.index_of[i];
     const Eigen::Isometry3d& X_WCp =
-        X[static_cast<size_t>(s.model.GetLink(static_cast<int>(i)).parent)];
+        X[static_cast<size_t>(s.model.LinkAt(static_cast<int>(i)).parent)];
     X[i].setIdentity();
     X[i].linear() = X_WCp.linear() * EigRot(body.getParentToLocalRot(b)).transpose();
     X[i].translation() = X_WCp.translation() + X[i].linear() * Eig(body.getRVector(b));

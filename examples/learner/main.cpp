@@ -47,6 +47,6 @@ int main() {
   std::printf(
       "prototypes %zu, generated 30 s: median %.2f cm, max %.2f cm off the circle, "
       "%.0f%% of its speed\n",
-      learner.memory().Size(), 100 * median, 100 * worst, 100 * speed);
+      learner.Memory().Size(), 100 * median, 100 * worst, 100 * speed);
   return std::isfinite(worst) && median < 0.02 && std::abs(speed - 1.0) < 0.2 ? 0 : 1;
 }

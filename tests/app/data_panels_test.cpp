@@ -70,7 +70,7 @@ class DataPanels : public ::testing::Test {
   void Run(double seconds) {
     while (session_->Time() < seconds - 1e-9) session_->Step();
   }
-  size_t Prototypes() const { return session_->Controller().GetLearner().memory().Size(); }
+  size_t Prototypes() const { return session_->Controller().Learner().Memory().Size(); }
 
   sticky::robot::RobotModel model_ = sticky::testing::Humanoid();
   sticky::game::SessionConfig cfg_;
@@ -87,7 +87,7 @@ TEST_F(DataPanels, SaveWritesALoadableFile) {
   EXPECT_NE(o.message.find(path), std::string::npos) << o.message;
   Learner loaded(cfg_.learner);
   loaded.Load(path);
-  EXPECT_TRUE(loaded.memory() == session_->Controller().GetLearner().memory());
+  EXPECT_TRUE(loaded.Memory() == session_->Controller().Learner().Memory());
   EXPECT_EQ(Listing(), std::set<std::string>{"memory.bin"}) << "no temporary left";
 }
 
@@ -118,25 +118,25 @@ TEST_F(DataPanels, LoadReplacesTheMemoryAndKeepsTheRunningParameters) {
   Run(8.0);
   const std::string path = Path("memory.bin");
   ASSERT_TRUE(SaveMemory(*session_, path).ok);
-  const Learner saved = session_->Controller().GetLearner();
-  ASSERT_GT(saved.memory().Size(), 0u);
+  const Learner saved = session_->Controller().Learner();
+  ASSERT_GT(saved.Memory().Size(), 0u);
   // a new game with a live edit of a parameter
   session_ = std::make_unique<sticky::game::Session>(model_, cfg_);
   Run(1.0);
-  auto live = session_->Controller().GetLearner().params();
+  auto live = session_->Controller().Learner().Params();
   live.gp = 0.125;
-  session_->Controller().GetLearner().SetParams(live);
+  session_->Controller().Learner().SetParams(live);
   const Outcome o = LoadMemory(*session_, path);
   EXPECT_TRUE(o.ok) << o.message;
-  EXPECT_TRUE(session_->Controller().GetLearner().memory() == saved.memory());
-  EXPECT_EQ(session_->Controller().GetLearner().params(), live) << "the running parameters";
+  EXPECT_TRUE(session_->Controller().Learner().Memory() == saved.Memory());
+  EXPECT_EQ(session_->Controller().Learner().Params(), live) << "the running parameters";
   Run(3.0);
-  EXPECT_TRUE(session_->GetSummary().finite);
+  EXPECT_TRUE(session_->Summarize().finite);
 }
 
 TEST_F(DataPanels, AMissingOrMalformedFileKeepsTheMemory) {
   Run(3.0);
-  const std::string before = session_->Controller().GetLearner().Serialize();
+  const std::string before = session_->Controller().Learner().Serialize();
   const Outcome missing = LoadMemory(*session_, Path("none.bin"));
   EXPECT_FALSE(missing.ok);
   EXPECT_NE(missing.message.find("none.bin"), std::string::npos) << missing.message;
@@ -147,7 +147,7 @@ TEST_F(DataPanels, AMissingOrMalformedFileKeepsTheMemory) {
   const std::string good = ReadBytes(Path("good.bin"));
   WriteBytes(Path("cut.bin"), good.substr(0, good.size() / 2));
   EXPECT_FALSE(LoadMemory(*session_, Path("cut.bin")).ok);
-  EXPECT_EQ(session_->Controller().GetLearner().Serialize(), before);
+  EXPECT_EQ(session_->Controller().Learner().Serialize(), before);
 }
 
 // Reset's "keep what it learnt": the new game starts from the old one's memory, with the
@@ -157,17 +157,17 @@ TEST_F(DataPanels, AResetCanCarryTheLearntMemoryIntoTheNewGame) {
   const size_t learnt = Prototypes();
   ASSERT_GT(learnt, 10u);
   sticky::game::Session next(model_, cfg_);
-  EXPECT_EQ(next.Controller().GetLearner().memory().Size(), 0u);
+  EXPECT_EQ(next.Controller().Learner().Memory().Size(), 0u);
   const Outcome o = CarryMemory(*session_, next);
   ASSERT_TRUE(o.ok) << o.message;
-  EXPECT_EQ(next.Controller().GetLearner().memory().Size(), learnt);
+  EXPECT_EQ(next.Controller().Learner().Memory().Size(), learnt);
   EXPECT_NE(o.message.find(std::to_string(learnt)), std::string::npos) << o.message;
   // other voxels: refused, nothing changed
   sticky::game::SessionConfig other = cfg_;
   other.learner.voxel *= 2;
   sticky::game::Session odd(model_, other);
   EXPECT_FALSE(CarryMemory(*session_, odd).ok);
-  EXPECT_EQ(odd.Controller().GetLearner().memory().Size(), 0u);
+  EXPECT_EQ(odd.Controller().Learner().Memory().Size(), 0u);
 }
 
 TEST_F(DataPanels, ClearForgetsEveryPrototype) {

@@ -41,19 +41,19 @@ TEST(ParamEdits, ALearnerParameterAppliesAtOnceWhereItCan) {
   EXPECT_TRUE(e.ok) << e.message;
   EXPECT_FALSE(e.needs_reset);
   EXPECT_EQ(pending.gp, 0.125);
-  EXPECT_EQ(g.session.Controller().GetLearner().params().gp, 0.125) << "the running learner";
+  EXPECT_EQ(g.session.Controller().Learner().Params().gp, 0.125) << "the running learner";
 }
 
 TEST(ParamEdits, OneThatShapesTheMemoryWaitsForTheReset) {
   Game g;
   sticky::learning::LearnerParams pending = g.cfg.learner;
-  const double voxel = g.session.Controller().GetLearner().params().voxel;
+  const double voxel = g.session.Controller().Learner().Params().voxel;
   const ParamEdit e = EditLearnerParam(g.session, pending, "voxel", "0.05");
   EXPECT_TRUE(e.ok) << e.message;
   EXPECT_TRUE(e.needs_reset);
   EXPECT_NE(e.message.find("reset"), std::string::npos) << e.message;
   EXPECT_EQ(pending.voxel, 0.05);
-  EXPECT_EQ(g.session.Controller().GetLearner().params().voxel, voxel) << "unchanged for now";
+  EXPECT_EQ(g.session.Controller().Learner().Params().voxel, voxel) << "unchanged for now";
 }
 
 TEST(ParamEdits, ABadValueChangesNothingAndSaysWhy) {
@@ -271,14 +271,14 @@ TEST_F(Panels, TheGainsHaveOneFineLogarithmicSliderEachAndStepButtons) {
   params.learner = g.cfg.learner;
   params.control = g.cfg.control;
   for (int i = 0; i < 3; ++i) LearnerFrame(g, params);
-  const double gp = g.session.Controller().GetLearner().params().gp;
+  const double gp = g.session.Controller().Learner().Params().gp;
   LearnerFrame(g, params, "+");
   LearnerFrame(g, params);
-  EXPECT_NEAR(g.session.Controller().GetLearner().params().gp, gp * kGainStep, 1e-9)
+  EXPECT_NEAR(g.session.Controller().Learner().Params().gp, gp * kGainStep, 1e-9)
       << "+ takes 10% more, at once";
   LearnerFrame(g, params, "-");
   LearnerFrame(g, params);
-  EXPECT_NEAR(g.session.Controller().GetLearner().params().gp, gp, 1e-9);
+  EXPECT_NEAR(g.session.Controller().Learner().Params().gp, gp, 1e-9);
   // a decade every 55 px: 50 px of drag is at most a factor of 10^(50/55), not 33
   EXPECT_LT(std::pow(kGainMax / kGainMin, 50.0 / kGainSliderPx), 8.5);
 }

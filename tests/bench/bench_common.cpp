@@ -60,7 +60,7 @@ std::vector<Eigen::Vector3d> DriftingSession(size_t count, uint32_t seed, double
 
 bool FillTo(learning::Learner& learner, const std::vector<Eigen::Vector3d>& session, size_t target,
             size_t* next) {
-  while (learner.memory().Size() < target) {
+  while (learner.Memory().Size() < target) {
     if (*next >= session.size()) return false;
     learner.Observe(session[(*next)++]);
   }

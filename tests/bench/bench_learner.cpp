@@ -70,7 +70,7 @@ const Filled* GetFilled(int n, Variant v, int spread) {
       return nullptr;
     std::fprintf(stderr, "[fill] %s, spread %d, max %d: full after %zu samples (%.0f min): %s\n",
                  v == Variant::kPaper ? "paper" : "improved", spread, n, f->next, f->next / 600.0,
-                 sticky::bench::Describe(f->learner.memory(), p).c_str());
+                 sticky::bench::Describe(f->learner.Memory(), p).c_str());
     slot = std::move(f);
   }
   return slot.get();
@@ -136,8 +136,8 @@ void BM_Sample(benchmark::State& state) {
   Learner learner = f->learner;  // every run continues from the same full memory
   const auto& session = Session(spread);
   size_t next = f->next;
-  const auto stats0 = learner.stats();
-  const uint64_t deletions0 = learner.memory().Deletions();
+  const auto stats0 = learner.Stats();
+  const uint64_t deletions0 = learner.Memory().Deletions();
   std::vector<double> total, observe, predict;
   total.reserve(kBlock * kBlocks);
   observe.reserve(kBlock * kBlocks);
@@ -156,7 +156,7 @@ void BM_Sample(benchmark::State& state) {
   }
   if (total.empty()) return;
   const double samples = static_cast<double>(total.size());
-  const auto& st = learner.stats();
+  const auto& st = learner.Stats();
   double mean = 0.0;
   for (double t : total) mean += t;
   mean /= samples;
@@ -174,9 +174,9 @@ void BM_Sample(benchmark::State& state) {
   state.counters["ins/s"] = static_cast<double>(st.inserted - stats0.inserted) / samples;
   state.counters["blend/s"] = static_cast<double>(st.blended - stats0.blended) / samples;
   state.counters["del/s"] =
-      static_cast<double>(learner.memory().Deletions() - deletions0) / samples;
-  state.counters["size"] = static_cast<double>(learner.memory().Size());
-  state.counters["mem_kB"] = static_cast<double>(learner.memory().MemoryBytes()) / 1024.0;
+      static_cast<double>(learner.Memory().Deletions() - deletions0) / samples;
+  state.counters["size"] = static_cast<double>(learner.Memory().Size());
+  state.counters["mem_kB"] = static_cast<double>(learner.Memory().MemoryBytes()) / 1024.0;
   state.counters["fill"] = static_cast<double>(f->next);
   state.SetLabel(std::string(v == Variant::kPaper ? "paper" : "improved") +
                  (spread == 2 ? ", wide" : ", compact"));
@@ -253,7 +253,7 @@ void BM_Bytes(benchmark::State& state) {
     state.SkipWithError("the session ended before the memory was full");
     return;
   }
-  CountBytes(state, f->learner.memory(), f->learner.params());
+  CountBytes(state, f->learner.Memory(), f->learner.Params());
   state.counters["learner_kB"] = static_cast<double>(f->learner.MemoryBytes()) / 1024.0;
   state.SetLabel(spread == 2 ? "improved, wide" : "improved, compact");
 }

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
   }
   if (!save_memory.empty()) {
     filled.Save(save_memory);
-    std::printf("bench_render: %zu prototypes saved to %s\n", filled.memory().Size(),
+    std::printf("bench_render: %zu prototypes saved to %s\n", filled.Memory().Size(),
                 save_memory.c_str());
     return 0;
   }

@@ -511,7 +511,7 @@ const Setup& Get(int spread) {
     std::fprintf(stderr, "the session ended before the memory held %zu prototypes\n", kPrototypes);
     std::exit(1);
   }
-  s->memory = std::make_unique<PrototypeMemory>(learner.memory());
+  s->memory = std::make_unique<PrototypeMemory>(learner.Memory());
   s->slots = s->memory->ExportSlots();
   s->whatif = std::make_unique<WhatIfGrid>(s->slots, s->params);
   std::fprintf(stderr, "[memory] spread %d, improved learner after %zu samples: %s\n", spread, next,
@@ -587,10 +587,10 @@ void BM_Voxel(benchmark::State& state) {
   double compared = 0.0, voxels = 0.0, d = 0.0;
   for (size_t j = 0; j < full.size(); ++j) {
     agree += Same(full[j], brute[j]);
-    found += brute[j].found();
+    found += brute[j].Found();
     compared += full[j].compared;
     voxels += full[j].voxels;
-    if (brute[j].found()) d += brute[j].d;
+    if (brute[j].Found()) d += brute[j].d;
   }
   const double n = static_cast<double>(full.size());
   state.counters["agree"] = double(agree) / n;
@@ -806,11 +806,11 @@ void BM_Budget(benchmark::State& state) {
     const bool same = r.slot == s.full[k][j].slot;
     agree += same;
     cut += r.cut;
-    if (s.full[k][j].found()) {
+    if (s.full[k][j].Found()) {
       ++found;
       agree_found += same;
     }
-    found_cut += r.found();
+    found_cut += r.Found();
   }
   const double n = static_cast<double>(qs.size());
   state.counters["agree"] = double(agree) / n;

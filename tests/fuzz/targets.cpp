@@ -90,7 +90,7 @@ void Urdf(const uint8_t* data, size_t size) {
   Expect<robot::RobotModelError>("urdf", [&] {
     const robot::RobotModel m = robot::RobotModel::Parse(Text(data, size), "fuzz.urdf");
     for (int i = 0; i < m.NumLinks(); ++i)
-      if (!std::isfinite(m.GetLink(i).mass)) Defect("urdf", "a mass that is not finite");
+      if (!std::isfinite(m.LinkAt(i).mass)) Defect("urdf", "a mass that is not finite");
   });
 }
 

@@ -74,18 +74,18 @@ TEST_F(ControllerData, AFreshLearnerClearsTheMemoryAndKeepsTheRunningParameters)
   Session s(model_, cfg_);
   while (s.Time() < 8.0) s.Step();
   control::Controller& c = s.Controller();
-  learning::LearnerParams live = c.GetLearner().params();
+  learning::LearnerParams live = c.Learner().Params();
   live.gp = 0.125;  // a running edit (it does not shape the memory)
-  c.GetLearner().SetParams(live);
-  ASSERT_GT(c.GetLearner().memory().Size(), 0u);
+  c.Learner().SetParams(live);
+  ASSERT_GT(c.Learner().Memory().Size(), 0u);
   learning::LearnerParams other = live;
   other.gp = 0.01;
   c.ReplaceLearner(learning::Learner(other));
-  EXPECT_EQ(c.GetLearner().memory().Size(), 0u);
-  EXPECT_EQ(c.GetLearner().params(), live);
+  EXPECT_EQ(c.Learner().Memory().Size(), 0u);
+  EXPECT_EQ(c.Learner().Params(), live);
   while (s.Time() < 15.0) s.Step();
-  EXPECT_TRUE(s.GetSummary().finite);
-  EXPECT_GT(c.GetLearner().memory().Size(), 0u) << "learning again";
+  EXPECT_TRUE(s.Summarize().finite);
+  EXPECT_GT(c.Learner().Memory().Size(), 0u) << "learning again";
 }
 
 // a learner whose memory is shaped otherwise is refused and nothing changes
@@ -93,25 +93,25 @@ TEST_F(ControllerData, ALearnerShapedOtherwiseIsRefused) {
   Session s(model_, cfg_);
   while (s.Time() < 3.0) s.Step();
   control::Controller& c = s.Controller();
-  const std::string before = c.GetLearner().Serialize();
-  learning::LearnerParams other = c.GetLearner().params();
+  const std::string before = c.Learner().Serialize();
+  learning::LearnerParams other = c.Learner().Params();
   other.voxel *= 2;
   EXPECT_THROW(c.ReplaceLearner(learning::Learner(other)), sticky::core::ParamError);
-  EXPECT_EQ(c.GetLearner().Serialize(), before);
+  EXPECT_EQ(c.Learner().Serialize(), before);
 }
 
 // a saved memory replaces the running one, which then has exactly the saved prototypes
 TEST_F(ControllerData, ASavedLearnerReplacesTheRunningOne) {
   Session a(model_, cfg_);
   while (a.Time() < 8.0) a.Step();
-  const learning::Learner saved = a.Controller().GetLearner();
-  ASSERT_GT(saved.memory().Size(), 0u);
+  const learning::Learner saved = a.Controller().Learner();
+  ASSERT_GT(saved.Memory().Size(), 0u);
   Session b(model_, cfg_);
   while (b.Time() < 1.0) b.Step();
   b.Controller().ReplaceLearner(saved);
-  EXPECT_TRUE(b.Controller().GetLearner().memory() == saved.memory());
+  EXPECT_TRUE(b.Controller().Learner().Memory() == saved.Memory());
   while (b.Time() < 3.0) b.Step();
-  EXPECT_TRUE(b.GetSummary().finite);
+  EXPECT_TRUE(b.Summarize().finite);
 }
 
 }  // namespace

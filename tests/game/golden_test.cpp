@@ -56,7 +56,7 @@ TEST(Golden, SixtySecondsOfPaperSessionAreTheCommittedBytes) {
   const Eigen::VectorXd q = s.World().JointPositions(), qd = s.World().JointVelocities();
   joints.Add(q.data(), sizeof(double) * static_cast<size_t>(q.size()));
   joints.Add(qd.data(), sizeof(double) * static_cast<size_t>(qd.size()));
-  memory.Add(s.Controller().GetLearner().Serialize());
+  memory.Add(s.Controller().Learner().Serialize());
   EXPECT_EQ(rows, 600);
   const std::string now = "log " + Hex(log.h) + ", joints " + Hex(joints.h) + ", memory " +
                           Hex(memory.h) + " (" + std::to_string(rows) + " rows)";

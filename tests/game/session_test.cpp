@@ -35,7 +35,7 @@ class SessionTest : public ::testing::Test {
 TEST_F(SessionTest, TheTaughtCircleKeepsALightContact) {
   Session s(model_, Config("circle"));
   while (s.Time() < 120.0 - 1e-9) s.Step();
-  const Summary sum = s.GetSummary();
+  const Summary sum = s.Summarize();
   std::printf(
       "circle, 120 s: contact %.4f, force mean %.2f N, rms %.2f N, max %.2f N, "
       "matched %.3f, %zu prototypes\n",
@@ -74,9 +74,9 @@ TEST_F(SessionTest, AShoveFreezesTheRobotWithin10ms) {
   EXPECT_LE(frozen_at - shove_at, 0.010 + 1e-9);
   EXPECT_NE(e.limit, control::SafetyLimit::kNone);
   EXPECT_GT(e.value, e.threshold);
-  EXPECT_EQ(s.GetSummary().freezes, 1);
+  EXPECT_EQ(s.Summarize().freezes, 1);
   EXPECT_TRUE(finite);
-  EXPECT_TRUE(s.GetSummary().finite);
+  EXPECT_TRUE(s.Summarize().finite);
   // and it stays frozen, holding: the hand moves little while the shove goes on
   EXPECT_EQ(s.Controller().Status().mode, control::Mode::kFrozen);
 }
@@ -156,8 +156,8 @@ TEST_F(SessionTest, APartnerThatLetsGoIsNotChasedAndTheGameResumes) {
   // the game takes up again once the partner is back on the hand (from 35 s, 1.5 s blend)
   EXPECT_GT(resumed_at, 35.0);
   EXPECT_LT(resumed_at, 40.0);
-  EXPECT_EQ(s.GetSummary().losses, 1);
-  EXPECT_EQ(s.GetSummary().freezes, 0);
+  EXPECT_EQ(s.Summarize().losses, 1);
+  EXPECT_EQ(s.Summarize().freezes, 0);
   EXPECT_GT(static_cast<double>(contact_late) / steps_late, 0.98);
 }
 
@@ -207,7 +207,7 @@ center = [0.18, 0.22, 0.30]
   // 1.5 mm in a cycle (0.75 m/s: it follows the jerked hand, at about its speed)
   EXPECT_LT(max_step, 1.5e-3);
   EXPECT_LT(max_step_at_shift, 1e-3);
-  EXPECT_EQ(s.GetSummary().freezes, 0);
+  EXPECT_EQ(s.Summarize().freezes, 0);
 }
 
 // The partner leads the torsion loop for 60 s, then follows: the hand within 2 cm (median) of
@@ -235,7 +235,7 @@ TEST_F(SessionTest, WhenThePartnerFollowsTheRobotCarriesTheLoopOn) {
     const double median = testing::Quantile(d, 0.5), p90 = testing::Quantile(d, 0.9);
     const double v_taught = testing::PathSpeed(taught, 0.1);
     const double v_follow = testing::PathSpeed(followed, 0.1);
-    const Summary sum = s.GetSummary();
+    const Summary sum = s.Summarize();
     std::printf(
         "lead-then-follow, a %.1f N press: from the taught loop median %.1f cm, p90 %.1f cm; "
         "speed %.3f m/s against %.3f taught (%.0f%%); contact %.4f\n",
@@ -258,7 +258,7 @@ TEST_F(SessionTest, WhenThePartnerFollowsTheRobotCarriesTheLoopOn) {
 TEST_F(SessionTest, ThePaperSessionFollowsTheDriftWithFewTranslations) {
   Session s(model_, Config("paper-session"));
   while (s.Time() < 300.0 - 1e-9) s.Step();
-  const Summary sum = s.GetSummary();
+  const Summary sum = s.Summarize();
   std::printf(
       "paper-session, 300 s: contact %.4f, force mean %.2f N, max %.2f N, %d knot "
       "translations, %d losses, %d freezes\n",

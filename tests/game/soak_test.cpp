@@ -60,14 +60,14 @@ TEST_P(Soak, HalfAnHourHoldsTheContactInFlatMemory) {
     s.Step();
     if (!halfway && s.Time() >= kHalf - 1e-9) {
       halfway = true;
-      bytes_half = s.Controller().GetLearner().MemoryBytes();
-      protos_half = s.Controller().GetLearner().memory().Size();
+      bytes_half = s.Controller().Learner().MemoryBytes();
+      protos_half = s.Controller().Learner().Memory().Size();
       rss_half = ResidentBytes();
     }
   }
-  const Summary sum = s.GetSummary();
-  const size_t bytes_end = s.Controller().GetLearner().MemoryBytes();
-  const size_t protos_end = s.Controller().GetLearner().memory().Size();
+  const Summary sum = s.Summarize();
+  const size_t bytes_end = s.Controller().Learner().MemoryBytes();
+  const size_t protos_end = s.Controller().Learner().Memory().Size();
   const double rss_growth = ResidentBytes() - rss_half;
   std::printf(
       "%s: contact %.5f, force mean %.2f N, max %.2f N, losses %d, freezes %d; prototypes "

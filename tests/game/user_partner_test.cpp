@@ -252,7 +252,7 @@ void ExpectTheUserTaughtLoopCarriedOn(const robot::RobotModel& model, const std:
   s.UserFollow();
   EXPECT_EQ(s.Driver(), PartnerDriver::kUser);
   EXPECT_FALSE(s.UserLeading());
-  const int losses0 = s.GetSummary().losses;
+  const int losses0 = s.Summarize().losses;
   const Eigen::Vector3d centre = cfg.scenario.segments[0].path.center;
   steps = contact = 0;
   double force = 0, laps = 0, last = std::nan("");
@@ -281,7 +281,7 @@ void ExpectTheUserTaughtLoopCarriedOn(const robot::RobotModel& model, const std:
   EXPECT_EQ(s.Partner().mode, scenarios::PartnerMode::kFollow);
   EXPECT_GE(static_cast<double>(contact) / steps, 0.98);
   EXPECT_FALSE(frozen) << s.Controller().Status().freeze.Describe();
-  EXPECT_EQ(s.GetSummary().losses, losses0);
+  EXPECT_EQ(s.Summarize().losses, losses0);
   // the loop goes on at its speed, led by the robot, near where the user taught it
   EXPECT_GT(std::abs(laps), 0.85 * seconds / period);
   EXPECT_LT(std::abs(laps), 1.15 * seconds / period);
@@ -379,7 +379,7 @@ TEST_F(UserPartnerTest, ANonFinitePointIsIgnored) {
   s.UserLead(Eigen::Vector3d(0, std::numeric_limits<double>::infinity(), 0));
   EXPECT_EQ(s.UserPoint(), c);
   RunUntil(s, 2.0);
-  EXPECT_TRUE(s.GetSummary().finite);
+  EXPECT_TRUE(s.Summarize().finite);
 }
 
 }  // namespace

@@ -188,9 +188,9 @@ TEST(Behaviour, PaperVariantReproducesItsFlaws) {
   Stream(paper, input.p, opt);
   double a_sum = 0.0;
   size_t n = 0;
-  for (uint32_t s = 0; s < paper.memory().SlotCount(); ++s) {
-    if (!paper.memory().Alive(s)) continue;
-    a_sum += paper.memory().Get(s).proto.a;
+  for (uint32_t s = 0; s < paper.Memory().SlotCount(); ++s) {
+    if (!paper.Memory().Alive(s)) continue;
+    a_sum += paper.Memory().Get(s).proto.a;
     ++n;
   }
   ASSERT_GT(n, 20u);

@@ -92,11 +92,11 @@ class LearnerIo : public ::testing::Test {
 
 TEST_F(LearnerIo, MidStreamStateIsRealistic) {
   const Learner L = MidStream();
-  EXPECT_EQ(L.memory().Size(), 60u);
-  EXPECT_GT(L.memory().Deletions(), 50u);
-  EXPECT_GT(L.stats().blended, 100u);
-  EXPECT_GT(L.stats().rejected, 0u);
-  EXPECT_TRUE(L.memory().CheckInvariants());
+  EXPECT_EQ(L.Memory().Size(), 60u);
+  EXPECT_GT(L.Memory().Deletions(), 50u);
+  EXPECT_GT(L.Stats().blended, 100u);
+  EXPECT_GT(L.Stats().rejected, 0u);
+  EXPECT_TRUE(L.Memory().CheckInvariants());
 }
 
 TEST_F(LearnerIo, RoundTripIsExact) {
@@ -115,8 +115,8 @@ TEST_F(LearnerIo, RoundTripIsExact) {
     Learner N{LearnerParams()};
     N.Load(path);
     EXPECT_TRUE(N == L);
-    EXPECT_EQ(N.params(), L.params());
-    EXPECT_EQ(N.params().max_prototypes, 60);
+    EXPECT_EQ(N.Params(), L.Params());
+    EXPECT_EQ(N.Params().max_prototypes, 60);
     // continuing all three gives identical predictions and states
     for (const Vec3& x : Continuation()) {
       L.Observe(x);
@@ -131,7 +131,7 @@ TEST_F(LearnerIo, RoundTripIsExact) {
         ASSERT_EQ(pl[h].matched, pn[h].matched) << h;
       }
     }
-    EXPECT_TRUE(L.memory() == N.memory());
+    EXPECT_TRUE(L.Memory() == N.Memory());
     EXPECT_TRUE(M == L);
     EXPECT_TRUE(N == L);
   }
@@ -161,7 +161,7 @@ TEST_F(LearnerIo, SavedWithACachedPredictionContinuesAlike) {
     const auto pl = L.Predict(10), pm = M.Predict(10);
     for (size_t h = 0; h < pl.size(); ++h) ASSERT_EQ(pl[h].p, pm[h].p) << h;
   }
-  EXPECT_TRUE(L.memory() == M.memory());
+  EXPECT_TRUE(L.Memory() == M.Memory());
 }
 
 TEST_F(LearnerIo, SaveIsAtomic) {

@@ -58,29 +58,29 @@ TEST_P(DelayBuffer, FreshTrajectoryCannotMatchItselfBeforeTheDelay) {
     const auto rollout = L.Predict(10);
     ASSERT_EQ(rollout.size(), 10u);
     if (k < first) {
-      ASSERT_EQ(L.memory().Size(), 0u) << "sample " << k;
-      ASSERT_EQ(L.stats().inserted + L.stats().blended, 0u) << "sample " << k;
+      ASSERT_EQ(L.Memory().Size(), 0u) << "sample " << k;
+      ASSERT_EQ(L.Stats().inserted + L.Stats().blended, 0u) << "sample " << k;
       for (const auto& p : rollout) ASSERT_FALSE(p.matched) << "sample " << k;
     } else if (k == first) {
       // exactly one prototype now: the smoothed one around samples 2..smoothing+1
-      ASSERT_EQ(L.memory().Size(), 1u);
-      ASSERT_EQ(L.stats().inserted, 1u);
+      ASSERT_EQ(L.Memory().Size(), 1u);
+      ASSERT_EQ(L.Stats().inserted, 1u);
       const auto w = SmoothingWeights(params.smoothing, params.sg_smoothing);
       Vec3 p = Vec3::Zero();
       for (int i = 0; i < params.smoothing; ++i)
         p += w[static_cast<size_t>(i)] * samples[static_cast<size_t>(i + 1)];
-      EXPECT_LT((L.memory().Get(L.memory().HeapTop()).proto.p - p).norm(), 1e-6);
+      EXPECT_LT((L.Memory().Get(L.Memory().HeapTop()).proto.p - p).norm(), 1e-6);
     } else {
       // from then on one prototype leaves the delay buffer per sample
-      ASSERT_EQ(L.stats().inserted + L.stats().blended + L.stats().outside,
+      ASSERT_EQ(L.Stats().inserted + L.Stats().blended + L.Stats().outside,
                 static_cast<uint64_t>(k - first + 1));
       for (const auto& p : rollout) matched_later += p.matched;
     }
   }
   // once memory holds the earlier laps, the loop is recognised
   EXPECT_GT(matched_later, samples.size() * 5);
-  EXPECT_EQ(L.stats().samples, samples.size());
-  EXPECT_EQ(L.stats().at_rest, 0u);
+  EXPECT_EQ(L.Stats().samples, samples.size());
+  EXPECT_EQ(L.Stats().at_rest, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Buffers, DelayBuffer,
@@ -114,7 +114,7 @@ TEST(Learner, ShiftMovesTheTrajectoryNotTheMemory) {
     a.Observe(samples[k]);
     b.Observe(samples[k]);
   }
-  ASSERT_EQ(a.memory().Size(), 0u);
+  ASSERT_EQ(a.Memory().Size(), 0u);
   const Vec3 d(0.01, -0.02, 0.03);
   b.Shift(d);
   const std::vector<Prediction> ra = a.Rollout(5), rb = b.Rollout(5);
@@ -134,7 +134,7 @@ TEST(Learner, GapRestartsTheBuffers) {
   Learner L(params);
   const auto samples = Loop(10.0, 0.0, 1);
   size_t k = 0;
-  auto stored = [&] { return L.stats().inserted + L.stats().blended; };
+  auto stored = [&] { return L.Stats().inserted + L.Stats().blended; };
   for (; k < 6; ++k) L.Observe(samples[k]);
   EXPECT_EQ(stored(), 0u);
   L.Observe(samples[k++]);  // sample 7 = 2 + smoothing
@@ -143,23 +143,23 @@ TEST(Learner, GapRestartsTheBuffers) {
   EXPECT_EQ(stored(), 2u);
   // a lost sample: refused and counted, and learning restarts from scratch
   EXPECT_FALSE(L.Observe(Vec3(std::nan(""), 0.3, 0.3)));
-  EXPECT_EQ(L.stats().rejected, 1u);
+  EXPECT_EQ(L.Stats().rejected, 1u);
   for (int i = 0; i < 6; ++i) L.Observe(samples[k++]);
   EXPECT_EQ(stored(), 2u);
   L.Observe(samples[k++]);
   EXPECT_EQ(stored(), 3u);
-  EXPECT_EQ(L.stats().samples, k);
+  EXPECT_EQ(L.Stats().samples, k);
   // a hand at rest for one step empties the smoothing buffer too, and the next sample's
   // incoming step is the rest step: no prototype either
   L.Observe(samples[k - 1]);
-  EXPECT_EQ(L.stats().at_rest, 1u);
+  EXPECT_EQ(L.Stats().at_rest, 1u);
   L.Observe(samples[k++]);
-  EXPECT_EQ(L.stats().at_rest, 2u);
+  EXPECT_EQ(L.Stats().at_rest, 2u);
   for (int i = 0; i < 4; ++i) L.Observe(samples[k++]);
   EXPECT_EQ(stored(), 3u);
   L.Observe(samples[k++]);
   EXPECT_EQ(stored(), 4u);
-  EXPECT_EQ(L.stats().at_rest, 2u);
+  EXPECT_EQ(L.Stats().at_rest, 2u);
 }
 
 // degenerate motion of every kind, with non-finite samples mixed in
@@ -222,18 +222,18 @@ TEST_P(Variants, DegenerateInputNeverGivesNaN) {
     }
   }
   // NaN, Inf and absurd coordinates are refused and counted; everything else is a sample
-  EXPECT_EQ(L.stats().rejected, nonfinite);
-  EXPECT_EQ(L.stats().samples, accepted);
-  EXPECT_GT(L.stats().at_rest, 50u);
-  EXPECT_GT(L.stats().outside, 20u);
-  EXPECT_GT(L.stats().inserted + L.stats().blended, 300u);
-  EXPECT_TRUE(L.memory().CheckInvariants());
+  EXPECT_EQ(L.Stats().rejected, nonfinite);
+  EXPECT_EQ(L.Stats().samples, accepted);
+  EXPECT_GT(L.Stats().at_rest, 50u);
+  EXPECT_GT(L.Stats().outside, 20u);
+  EXPECT_GT(L.Stats().inserted + L.Stats().blended, 300u);
+  EXPECT_TRUE(L.Memory().CheckInvariants());
   // stored prototypes are all finite and inside the cube
-  for (uint32_t s = 0; s < L.memory().SlotCount(); ++s) {
-    if (!L.memory().Alive(s)) continue;
-    const StoredPrototype sp = L.memory().Get(s);
+  for (uint32_t s = 0; s < L.Memory().SlotCount(); ++s) {
+    if (!L.Memory().Alive(s)) continue;
+    const StoredPrototype sp = L.Memory().Get(s);
     ASSERT_TRUE(sp.proto.p.allFinite() && sp.proto.v.allFinite() && std::isfinite(sp.proto.a));
-    ASSERT_TRUE(L.memory().Inside(sp.proto.p));
+    ASSERT_TRUE(L.Memory().Inside(sp.proto.p));
     ASSERT_GT(sp.proto.a, 0.0);
   }
 }
@@ -296,7 +296,7 @@ TEST(Learner, MatchedStepFollowsEqs6And7) {
     SCOPED_TRACE(params.bend_scale ? "improved, undamped" : "paper");
     Learner L(params);
     for (const Vec3& x : Loop(30.0, 0.002, 7)) L.Observe(x);
-    ASSERT_GT(L.memory().Size(), 25u);
+    ASSERT_GT(L.Memory().Size(), 25u);
     // states near the loop at several speeds
     const auto loop = Loop(12.0, 0.0, 1);
     size_t matched = 0;
@@ -308,7 +308,7 @@ TEST(Learner, MatchedStepFollowsEqs6And7) {
         const Prediction got = L.Step(s);
         if (!got.matched) continue;
         ++matched;
-        const Prototype P = L.memory().Get(got.slot).proto;
+        const Prototype P = L.Memory().Get(got.slot).proto;
         const Vec3 step = s.p0 - s.p1;
         const Vec3 u = step.normalized();
         const double vi = P.v.norm();
@@ -320,7 +320,7 @@ TEST(Learner, MatchedStepFollowsEqs6And7) {
         ASSERT_LT((got.p - expect).norm(), 1e-12) << k << " at speed " << speed;
         ASSERT_LE(got.d, 1.0f);
         // the match is the memory's best prototype for (p'_j, direction of p'_j - p'_{j-1})
-        const SearchResult r = L.memory().BruteForce(s.p0, u, Bounds::kPredict);
+        const SearchResult r = L.Memory().BruteForce(s.p0, u, Bounds::kPredict);
         ASSERT_EQ(r.slot, got.slot);
         ASSERT_EQ(r.d, got.d);
       }
@@ -352,7 +352,7 @@ TEST_P(Variants, LearnedLoopIsPredicted) {
   }
   // (nearly) every step of a repeated loop finds a stored prototype
   EXPECT_GT(matched, 0.97 * n);
-  EXPECT_GT(L.stats().blended, L.stats().inserted);  // laps merge into the first lap's prototypes
+  EXPECT_GT(L.Stats().blended, L.Stats().inserted);  // laps merge into the first lap's prototypes
   if (improved) {
     // measured: 0.54 one sample ahead, 0.11 one second ahead (EQUATIONS.md 9: 0.04-0.10)
     EXPECT_LT(err1, 0.7 * cv1) << err1 / n << " m vs " << cv1 / n << " m";
@@ -389,13 +389,13 @@ TEST(Learner, MemoryStaysWithinASmallBound) {
   size_t largest = 0;
   for (const Vec3& x : samples) {
     L.Observe(x);
-    ASSERT_LE(L.memory().Size(), 50u);
-    largest = std::max(largest, L.memory().Size());
+    ASSERT_LE(L.Memory().Size(), 50u);
+    largest = std::max(largest, L.Memory().Size());
   }
   EXPECT_EQ(largest, 50u);
-  EXPECT_GT(L.memory().Deletions(), 500u);
-  EXPECT_EQ(L.stats().inserted, L.memory().Size() + L.memory().Deletions());
-  EXPECT_TRUE(L.memory().CheckInvariants());
+  EXPECT_GT(L.Memory().Deletions(), 500u);
+  EXPECT_EQ(L.Stats().inserted, L.Memory().Size() + L.Memory().Deletions());
+  EXPECT_TRUE(L.Memory().CheckInvariants());
 }
 
 TEST(Learner, IsDeterministic) {
@@ -421,7 +421,7 @@ TEST(Learner, IsDeterministic) {
     }
     ASSERT_TRUE(a == b) << k;
   }
-  EXPECT_GT(a.memory().Deletions(), 0u);
+  EXPECT_GT(a.Memory().Deletions(), 0u);
   // a copy made mid-stream continues in step; a different input parts them
   Learner c = a;
   EXPECT_TRUE(c == a);
@@ -458,7 +458,7 @@ TEST_P(Variants, RolloutIsPredictWithoutTheSideEffects) {
     ++compared;
     matched += r.back().matched ? 1 : 0;
     // Predict itself does count its searches (so the comparison above means something)
-    counted += copy.stats().searches > L.stats().searches ? 1 : 0;
+    counted += copy.Stats().searches > L.Stats().searches ? 1 : 0;
   }
   EXPECT_GT(compared, 50);
   EXPECT_GT(matched, 0);  // memory was used along the rollouts
@@ -474,7 +474,7 @@ TEST(Learner, SetParamsRefusesStructuralChanges) {
   for (const char* name :
        {"voxel", "grid", "center_x", "center_y", "center_z", "mp", "ma", "mp_merge", "ma_merge",
         "smoothing", "delay", "max_prototypes", "literal_match"}) {
-    LearnerParams p = L.params();
+    LearnerParams p = L.Params();
     const std::string old = p.Get(name);
     p.Set(name, name == std::string("literal_match") ? "1"
                 : name == std::string("grid")        ? "40"
@@ -492,33 +492,33 @@ TEST(Learner, SetParamsRefusesStructuralChanges) {
     EXPECT_TRUE(L == before) << name;
   }
   // an out-of-range value is refused too
-  LearnerParams bad = L.params();
+  LearnerParams bad = L.Params();
   bad.gp = -1;
   EXPECT_THROW(L.SetParams(bad), ParamError);
   EXPECT_TRUE(L == before);
   // g_p can change: the next matched step pulls toward the stored position with the new g_p
   const Prediction p0 = L.PredictNext();
   ASSERT_TRUE(p0.matched);
-  LearnerParams p = L.params();
+  LearnerParams p = L.Params();
   p.gp = 0.01;
   p.tracker_alpha = 0.3;
   L.SetParams(p);
-  EXPECT_EQ(L.params().gp, 0.01);
-  EXPECT_EQ(L.params().tracker_alpha, 0.3);
+  EXPECT_EQ(L.Params().gp, 0.01);
+  EXPECT_EQ(L.Params().tracker_alpha, 0.3);
   const Prediction p1 = L.PredictNext();
   ASSERT_TRUE(p1.matched);
   ASSERT_EQ(p1.slot, p0.slot);
   // eq 6: the difference is (g_p' - g_p)(p_i - p'_j)
-  const Vec3 pull = L.memory().Get(p0.slot).proto.p - L.Start().p0;
+  const Vec3 pull = L.Memory().Get(p0.slot).proto.p - L.Start().p0;
   EXPECT_LT(((p1.p - p0.p) - (0.01 - 0.0025) * pull).norm(), 1e-12);
   EXPECT_GT(pull.norm(), 1e-4);
   // the time bound can change too
   p.search_budget = 8;
   L.SetParams(p);
-  const uint64_t cut = L.stats().cut;
+  const uint64_t cut = L.Stats().cut;
   L.Observe(samples[0]);
   L.PredictNext();
-  EXPECT_GT(L.stats().cut, cut);
+  EXPECT_GT(L.Stats().cut, cut);
 }
 
 TEST(Learner, ConstructorValidates) {
@@ -550,7 +550,7 @@ TEST(LearnerRegression, AbsurdSampleIsRefusedAndPoisonsNothing) {
   const auto loop = scenarios::Sample(scenarios::TorsionLoop{}, 10.0, 10.0, 0.002, 1).p;
   for (const Vec3& x : loop) L.Observe(x);
   EXPECT_FALSE(L.Observe(Vec3(1e200, 0.4, 0.6)));
-  EXPECT_EQ(L.stats().rejected, 1u);
+  EXPECT_EQ(L.Stats().rejected, 1u);
   for (const Vec3& x : loop) L.Observe(x);
   EXPECT_TRUE(L.PredictNext().p.allFinite());
   EXPECT_TRUE(L.Start().p0.allFinite());
@@ -569,7 +569,7 @@ TEST(LearnerRegression, EqualLearnersStayEqualAfterLoadWithACachedPrediction) {
     L.Observe(loop[static_cast<size_t>(k)]);
     M.Observe(loop[static_cast<size_t>(k)]);
     EXPECT_TRUE(M == L);
-    EXPECT_EQ(M.stats().searches, L.stats().searches);
+    EXPECT_EQ(M.Stats().searches, L.Stats().searches);
   }
 }
 
@@ -599,9 +599,9 @@ TEST(Learner, AFullMemoryMovesToTheLoopPlayedNow) {
     for (const Vec3& x : FlatCircle(1800, moved)) L.Observe(x);
     // the prototypes within 2 cm of the new circle's rim
     int near_new = 0;
-    for (uint32_t s = 0; s < L.memory().SlotCount(); ++s) {
-      if (!L.memory().Alive(s)) continue;
-      const Vec3 q = L.memory().Get(s).proto.p - moved;
+    for (uint32_t s = 0; s < L.Memory().SlotCount(); ++s) {
+      if (!L.Memory().Alive(s)) continue;
+      const Vec3 q = L.Memory().Get(s).proto.p - moved;
       if (std::abs(std::hypot(q.x(), q.y()) - 0.1) < 0.02 && std::abs(q.z()) < 0.02) ++near_new;
     }
     return near_new;

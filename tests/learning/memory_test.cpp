@@ -103,7 +103,7 @@ TEST(Memory, EmptyGridHas125000Heads) {
   EXPECT_LT(m.MemoryBytes(), 700000u);
   EXPECT_TRUE(m.CheckInvariants());
   const SearchResult r = m.Search(Vec3(0, 0.4, 0.6), Vec3::UnitX(), Bounds::kPredict, 0);
-  EXPECT_FALSE(r.found());
+  EXPECT_FALSE(r.Found());
   EXPECT_FALSE(r.cut);
 }
 
@@ -117,7 +117,7 @@ TEST(Metric, BoundsGiveDistanceOne) {
                                std::pair{0.15, 0.6}, std::pair{0.1, kPi / 2}}) {
     SCOPED_TRACE(ma);
     const Metric m(mp, ma);
-    EXPECT_EQ(m.mp(), mp);
+    EXPECT_EQ(m.MatchBound(), mp);
     // equal positions, theta = M_a
     EXPECT_NEAR(m(0.0f, static_cast<float>(std::cos(ma))), 1.0f, 1e-6);
     // equal directions, |dp| = M_p
@@ -237,7 +237,7 @@ TEST(Memory, VoxelSearchEqualsBruteForce) {
       EXPECT_EQ(brute.compared, static_cast<int>(m.Size()));
       // the voxel search looks at a small part of memory
       EXPECT_LE(fast.voxels, static_cast<int>(bounds == Bounds::kPredict ? 613 : 27));
-      if (fast.found()) {
+      if (fast.Found()) {
         ++found[kind];
         EXPECT_LE(fast.d, 1.0f);
         if (!m.Inside(p)) ++outside_found;
@@ -264,7 +264,7 @@ TEST(Memory, SearchFindsAStoredPrototypeAtDistanceZero) {
     // the stored position and incoming direction, rounded as the memory stores them
     const StoredPrototype s = m.Get(f.slots[i]);
     const SearchResult r = m.Search(s.proto.p, P.VIn().normalized(), Bounds::kMerge, 0);
-    ASSERT_TRUE(r.found());
+    ASSERT_TRUE(r.Found());
     EXPECT_LT(r.d, 1e-5f);
     EXPECT_EQ(s.proto.p, P.p.cast<float>().cast<double>());
     EXPECT_LT((s.proto.v - P.v).norm(), 1e-8);
@@ -350,8 +350,8 @@ TEST(Memory, MatchDirectionIsIncomingOrLiteralOutgoing) {
     const SearchResult in = m.Search(P.p, Vec3::UnitX(), Bounds::kPredict, 0);
     const SearchResult out = m.Search(P.p, Vec3::UnitY(), Bounds::kPredict, 0);
     // the matching direction scores 0; the other one is M_a * 2 away: d = 2
-    EXPECT_EQ(in.found(), !literal);
-    EXPECT_EQ(out.found(), literal);
+    EXPECT_EQ(in.Found(), !literal);
+    EXPECT_EQ(out.Found(), literal);
     EXPECT_NEAR((literal ? out : in).d, 0.0f, 1e-6);
   }
 }
@@ -389,7 +389,7 @@ TEST(Memory, InsideAndInsertOutsideTheCube) {
   // a query far outside the cube finds nothing and reads no memory out of bounds
   for (const Vec3& q : {Vec3(50, 0.4, 0.6), Vec3(-50, -50, -50), Vec3(1e9, 1e9, -1e9)}) {
     const SearchResult r = m.Search(q, Vec3::UnitX(), Bounds::kPredict, 0);
-    EXPECT_FALSE(r.found());
+    EXPECT_FALSE(r.Found());
     EXPECT_EQ(r.slot, m.BruteForce(q, Vec3::UnitX(), Bounds::kPredict).slot);
   }
 }
@@ -486,14 +486,14 @@ void RunHeapOps(const LearnerParams& params, int ops, int check_every, uint32_t 
       auto it = model.entries().begin();
       std::advance(it, static_cast<long>(u01(rng) * model.entries().size()));
       const uint32_t slot = it->first;
-      Prototype P = model.memory().Get(slot).proto;
+      Prototype P = model.Memory().Get(slot).proto;
       if (u01(rng) < 0.5) {
         P.p += 0.03 * RandomUnit(rng);
         P.p = P.p.cwiseMax(lo).cwiseMin(hi);
       } else {
         P = RandomInside(rng, lo, hi);
       }
-      const Vec3 before = model.memory().Get(slot).proto.p;
+      const Vec3 before = model.Memory().Get(slot).proto.p;
       model.Update(slot, P, it->second.blends + 1, del(rng) + static_cast<uint64_t>(i));
       ++updates;
       const double v = params.voxel;
@@ -502,13 +502,13 @@ void RunHeapOps(const LearnerParams& params, int ops, int check_every, uint32_t 
     if (::testing::Test::HasFatalFailure()) return;
     model.Check(i % check_every == 0);
     if (::testing::Test::HasFatalFailure()) return;
-    deletions_seen = model.memory().Deletions();
+    deletions_seen = model.Memory().Deletions();
   }
   model.Check(true);
   EXPECT_GT(updates, static_cast<size_t>(ops / 4));
   EXPECT_GT(moved, updates / 4);
   EXPECT_GT(deletions_seen, static_cast<size_t>(ops / 10));  // inserts went beyond the bound
-  EXPECT_EQ(model.memory().Size(), static_cast<size_t>(params.max_prototypes));
+  EXPECT_EQ(model.Memory().Size(), static_cast<size_t>(params.max_prototypes));
 }
 
 TEST(Memory, HeapInvariantsUnderRandomOperationsSmallGrid) {
@@ -564,7 +564,7 @@ TEST(Memory, FullMemoryDeletesSmallestDeletionIndex) {
   // the deleted ones are gone from the search too: the prototype with index 10 was slot 3
   const Prototype& gone = protos[3];
   const SearchResult r = m.BruteForce(gone.p, gone.VIn().normalized(), Bounds::kMerge);
-  EXPECT_TRUE(!r.found() || m.Get(r.slot).deletion >= 200);
+  EXPECT_TRUE(!r.Found() || m.Get(r.slot).deletion >= 200);
   // a new prototype (deletion index = clock, R(0) = 0) is the first to go after a blend
   // has pushed the others' indices up: reinforce 60, then insert two at a low clock
   uint32_t s60 = kNone;
@@ -593,9 +593,9 @@ TEST(Memory, UpdateMovesAPrototypeBetweenVoxels) {
   m.Update(s, b, 3, 700);
   EXPECT_TRUE(m.CheckInvariants());
   const Vec3 u = a.VIn().normalized();
-  EXPECT_FALSE(m.Search(a.p, u, Bounds::kPredict, 0).found());
+  EXPECT_FALSE(m.Search(a.p, u, Bounds::kPredict, 0).Found());
   const SearchResult r = m.Search(b.p, u, Bounds::kPredict, 0);
-  ASSERT_TRUE(r.found());
+  ASSERT_TRUE(r.Found());
   EXPECT_EQ(r.slot, s);
   EXPECT_EQ(m.Get(s).blends, 3u);
   EXPECT_EQ(m.Get(s).deletion, 700u);

@@ -136,7 +136,7 @@ TEST_F(KinematicsTest, JacobianMatchesKdlAndFiniteDifferences) {
   };
   std::vector<Point> points{{model_.LinkIndex("l_palm_center"), Eigen::Vector3d::Zero()},
                             {model_.LinkIndex("l_eye"), Eigen::Vector3d(0, 0, 0.5)}};
-  for (int i = 0; i < model_.NumLinks(); ++i) points.push_back({i, model_.GetLink(i).p_LCm});
+  for (int i = 0; i < model_.NumLinks(); ++i) points.push_back({i, model_.LinkAt(i).p_LCm});
 
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::VectorXd q = RandomConfig(model_, rng);
@@ -147,7 +147,7 @@ TEST_F(KinematicsTest, JacobianMatchesKdlAndFiniteDifferences) {
       const Eigen::Isometry3d& X_WB = X_WL[static_cast<size_t>(pt.link)];
 
       // KDL: the chain's Jacobian moved to the point
-      const auto c = testing::BuildKdlChain(*urdf_, model_.GetLink(pt.link).name);
+      const auto c = testing::BuildKdlChain(*urdf_, model_.LinkAt(pt.link).name);
       if (!c.joints.empty()) {
         KDL::ChainJntToJacSolver solver(c.chain);
         KDL::Jacobian jk(static_cast<unsigned>(c.joints.size()));
@@ -213,7 +213,7 @@ TEST_F(KinematicsTest, GravityCompensationIsTheSumOfComJacobiansAndMatchesKdl) {
 
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(model_.NumDofs());
     for (int i = 0; i < model_.NumLinks(); ++i) {
-      const Link& l = model_.GetLink(i);
+      const Link& l = model_.LinkAt(i);
       sum -= kin_.PointJacobian(X_WL, i, l.p_LCm).topRows<3>().transpose() * (l.mass * g);
     }
     worst_sum = std::max(worst_sum, (tau - sum).cwiseAbs().maxCoeff());

@@ -17,7 +17,7 @@ const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 TEST(HumanoidModel, ThirteenJointsInOrder) {
   const RobotModel m = RobotModel::Load(kHumanoid);
   EXPECT_EQ(m.Name(), "sticky_humanoid");
-  EXPECT_EQ(m.GetLink(0).name, "pelvis");
+  EXPECT_EQ(m.LinkAt(0).name, "pelvis");
   // torso and right arm are fixed: neck 2 + eyes 4 + left arm 7
   const std::vector<std::string> expected = {
       "neck_pan",    "neck_tilt",       "l_eye_pan",      "l_eye_tilt",    "r_eye_pan",
@@ -30,10 +30,10 @@ TEST(HumanoidModel, ThirteenJointsInOrder) {
   }
   EXPECT_EQ(m.NumLinks(), 19);
   // parents before children
-  for (int i = 1; i < m.NumLinks(); ++i) EXPECT_LT(m.GetLink(i).parent, i);
-  EXPECT_EQ(m.GetLink(m.LinkIndex("torso")).joint_type, JointType::kFixed);
-  EXPECT_EQ(m.GetLink(m.LinkIndex("r_upper_arm")).joint_type, JointType::kFixed);
-  EXPECT_EQ(m.GetLink(m.LinkIndex("r_hand")).joint_type, JointType::kFixed);
+  for (int i = 1; i < m.NumLinks(); ++i) EXPECT_LT(m.LinkAt(i).parent, i);
+  EXPECT_EQ(m.LinkAt(m.LinkIndex("torso")).joint_type, JointType::kFixed);
+  EXPECT_EQ(m.LinkAt(m.LinkIndex("r_upper_arm")).joint_type, JointType::kFixed);
+  EXPECT_EQ(m.LinkAt(m.LinkIndex("r_hand")).joint_type, JointType::kFixed);
 
   // the palm moves with exactly the seven arm joints
   const std::vector<int> arm = m.ChainDofs(m.LinkIndex("l_palm_center"));
@@ -66,7 +66,7 @@ TEST(HumanoidModel, LimitsAndMassesAreHuman) {
   EXPECT_EQ(m.DofLink(m.DofIndex("l_elbow")).lower, 0.0);
   EXPECT_NEAR(m.DofLink(m.DofIndex("l_elbow")).upper, 2.5, 1e-12);
 
-  auto mass = [&](const char* name) { return m.GetLink(m.LinkIndex(name)).mass; };
+  auto mass = [&](const char* name) { return m.LinkAt(m.LinkIndex(name)).mass; };
   EXPECT_NEAR(mass("l_upper_arm"), 2.0, 1e-12);
   EXPECT_NEAR(mass("l_forearm"), 1.2, 1e-12);
   EXPECT_NEAR(mass("l_palm"), 0.45, 1e-12);
@@ -83,8 +83,8 @@ TEST(HumanoidModel, LimitsAndMassesAreHuman) {
   EXPECT_NEAR(left, 0.05 * 75.0, 0.5);  // an arm is about 5% of the body
 
   // segment lengths: upper arm 0.30 m, forearm 0.26 m
-  EXPECT_NEAR(m.GetLink(m.LinkIndex("l_forearm")).X_PJ.translation().norm(), 0.30, 1e-12);
-  EXPECT_NEAR(m.GetLink(m.LinkIndex("l_wrist_rot_link")).X_PJ.translation().norm(), 0.26, 1e-12);
+  EXPECT_NEAR(m.LinkAt(m.LinkIndex("l_forearm")).X_PJ.translation().norm(), 0.30, 1e-12);
+  EXPECT_NEAR(m.LinkAt(m.LinkIndex("l_wrist_rot_link")).X_PJ.translation().norm(), 0.26, 1e-12);
 
   // only the palm collides: a flat box, thin along its normal (+z)
   for (const Link& l : m.Links()) {
@@ -141,7 +141,7 @@ TEST(MalformedUrdf, TheValidBaselineParses) {
   const RobotModel m = RobotModel::Parse(Robot(kLimit), "test.urdf");
   EXPECT_EQ(m.NumDofs(), 1);
   EXPECT_EQ(m.NumLinks(), 2);
-  EXPECT_EQ(m.GetLink(1).line, 8);
+  EXPECT_EQ(m.LinkAt(1).line, 8);
 }
 
 TEST(MalformedUrdf, MissingFile) {

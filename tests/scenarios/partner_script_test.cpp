@@ -42,7 +42,7 @@ void ExpectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol) 
 // a palm exactly where the partner leads it (or still, off a lead), the hand on it
 PartnerSense OnPath(const PartnerScript& ps, double t,
                     const Eigen::Vector3d& n = Eigen::Vector3d::UnitZ()) {
-  const Scenario& s = ps.GetScenario();
+  const Scenario& s = ps.ScenarioPlayed();
   int k = s.SegmentAt(t);
   while (k > 0 && s.segments[static_cast<size_t>(k)].mode != PartnerMode::kLead) --k;
   PartnerSense sense;
@@ -354,11 +354,11 @@ TEST(PartnerScript, DriftStartsWithoutAJump) {
   // lap speed plus drift speed bounds every step's move, across both drift starts
   const double lap = 2 * kPi * 0.1 / 6.0;
   for (int k = 1; k <= 2; ++k) {
-    const double at = ps.GetScenario().segments[static_cast<size_t>(k)].at;
-    const Segment& seg = ps.GetScenario().segments[static_cast<size_t>(k)];
+    const double at = ps.ScenarioPlayed().segments[static_cast<size_t>(k)].at;
+    const Segment& seg = ps.ScenarioPlayed().segments[static_cast<size_t>(k)];
     const double drift = (*seg.drift_to - seg.path.center).norm() / seg.drift_seconds;
     for (double t = at - 0.01; t < at + 0.01; t += kDt) {
-      const int a = ps.GetScenario().SegmentAt(t), b = ps.GetScenario().SegmentAt(t + kDt);
+      const int a = ps.ScenarioPlayed().SegmentAt(t), b = ps.ScenarioPlayed().SegmentAt(t + kDt);
       EXPECT_LE((ps.PathPoint(b, t + kDt) - ps.PathPoint(a, t)).norm(),
                 (lap + drift) * kDt * (1 + 1e-6))
           << t;
@@ -367,8 +367,8 @@ TEST(PartnerScript, DriftStartsWithoutAJump) {
   // the circle stays a circle about the moving centre, and ends at the right shoulder's side
   for (double t = 60; t < 300; t += 1.3)
     EXPECT_NEAR(
-        (ps.PathPoint(ps.GetScenario().SegmentAt(t), t) -
-         ps.GetScenario().segments[static_cast<size_t>(ps.GetScenario().SegmentAt(t))].CenterAt(t))
+        (ps.PathPoint(ps.ScenarioPlayed().SegmentAt(t), t) -
+         ps.ScenarioPlayed().segments[static_cast<size_t>(ps.ScenarioPlayed().SegmentAt(t))].CenterAt(t))
             .norm(),
         0.10, 1e-12);
   EXPECT_NEAR(ps.PathPoint(2, 300).z(), 0.32, 1e-12);
@@ -471,7 +471,7 @@ TEST_F(Recording, ResolvedAgainstTheScenarioAndMoved) {
   const std::string path =
       Write("s.toml", kCsvLead + "csv = \"rec/hand.csv\"\nscale = 2\ntime_scale = 2\n");
   const PartnerScript ps(LoadScenario(path), kR, kK);
-  EXPECT_EQ(ps.GetScenario().segments[0].path.csv, (dir_ / "rec" / "hand.csv").string());
+  EXPECT_EQ(ps.ScenarioPlayed().segments[0].path.csv, (dir_ / "rec" / "hand.csv").string());
   // recentred on the default centre, twice as large, twice as slow (a lap of 3.99 s * 2)
   const Eigen::Vector3d c(0.18, 0.28, 0.30);
   const double lap = 3.99 * 2;
@@ -506,7 +506,7 @@ TEST_F(Recording, FromTheCommandLine) {
   const Scenario recorded = Asset("recorded");
   const std::string csv = (dir_ / "rec" / "hand.csv").string();
   const PartnerScript ps(recorded, kR, kK, csv);
-  EXPECT_EQ(ps.GetScenario().segments[0].path.csv, csv);
+  EXPECT_EQ(ps.ScenarioPlayed().segments[0].path.csv, csv);
   EXPECT_NEAR((ps.PathPoint(0, 0.5) - Eigen::Vector3d(0.18, 0.28, 0.30)).norm(), 0.05, 1e-3);
   // without it, the message says where to give one
   try {
@@ -520,7 +520,7 @@ TEST_F(Recording, FromTheCommandLine) {
   // a csv named in the file wins over the command line
   const std::string path = Write("s.toml", kCsvLead + "csv = \"rec/hand.csv\"\n");
   EXPECT_EQ(
-      PartnerScript(LoadScenario(path), kR, kK, "/no/such.csv").GetScenario().segments[0].path.csv,
+      PartnerScript(LoadScenario(path), kR, kK, "/no/such.csv").ScenarioPlayed().segments[0].path.csv,
       csv);
 }
 

@@ -183,8 +183,8 @@ TEST_F(BuilderTest, ThePartnersHandAndArm) {
   EXPECT_LT((End(upper, -1) - stance.shoulder).norm(), 1e-9);
   EXPECT_LT((End(fore, +1) - session_->Hand().Position()).norm(), 1e-9);
   EXPECT_LT((End(upper, +1) - End(fore, -1)).norm(), 1e-9);
-  EXPECT_NEAR(upper.scale.z(), builder_.marks().upper_arm, 1e-9);
-  EXPECT_NEAR(fore.scale.z(), builder_.marks().forearm, 1e-9);
+  EXPECT_NEAR(upper.scale.z(), builder_.Sizes().upper_arm, 1e-9);
+  EXPECT_NEAR(fore.scale.z(), builder_.Sizes().forearm, 1e-9);
   EXPECT_LT(End(upper, +1).y(), 0.5 * (stance.shoulder.y() + session_->Hand().Position().y()));
   // the body behind the face (away from the robot), the head on top of it
   const Solid &torso = f.solids[1], &head = f.solids[2];
@@ -243,7 +243,7 @@ TEST_F(BuilderTest, TheCloudIsTheLearnersMemory) {
   SceneOptions o = Nothing();
   o.prototypes = true;
   const SceneFrame f = Fill(o);
-  const learning::PrototypeMemory& m = session_->Controller().GetLearner().memory();
+  const learning::PrototypeMemory& m = session_->Controller().Learner().Memory();
   ASSERT_GT(m.Size(), 0u);
   ASSERT_EQ(f.prototypes.points.size(), m.Size());
   EXPECT_TRUE(f.solids.empty());
@@ -297,7 +297,7 @@ TEST_F(BuilderTest, KnotsSuggestionGazeWorkspaceAndGrid) {
   ASSERT_EQ(f.lines.size(), 1u);
   EXPECT_EQ(f.lines[0].points.size(), knots);
   EXPECT_TRUE(f.solids.back().X_WS.translation().isApprox(c.Status().suggested));
-  EXPECT_EQ(f.solids.back().colour, builder_.palette().suggested);
+  EXPECT_EQ(f.solids.back().colour, builder_.Colours().suggested);
   EXPECT_NE(f.solids.front().colour, f.solids.back().colour);
 
   o = Nothing();
@@ -322,7 +322,7 @@ TEST_F(BuilderTest, KnotsSuggestionGazeWorkspaceAndGrid) {
   const Polyline& cube = f.lines[0];
   EXPECT_TRUE(cube.segments);
   ASSERT_EQ(cube.points.size(), 24u);
-  const learning::LearnerParams& p = c.GetLearner().params();
+  const learning::LearnerParams& p = c.Learner().Params();
   const Eigen::Vector3d centre(p.center_x, p.center_y, p.center_z);
   const double h = 0.5 * p.grid * p.voxel;
   for (size_t i = 0; i < 24; i += 2) {
@@ -398,10 +398,10 @@ TEST_F(BuilderTest, FillingTwiceRefillsInPlace) {
 }
 
 TEST_F(BuilderTest, AMemoryAloneDrawsItsCloudAndCube) {
-  const learning::Learner& l = session_->Controller().GetLearner();
+  const learning::Learner& l = session_->Controller().Learner();
   SceneFrame f = Fill(SceneOptions{});  // a full frame first: FillMemory clears it
   builder_.FillMemory(l, SceneOptions{}, &f);
-  EXPECT_EQ(f.prototypes.points.size(), l.memory().Size());
+  EXPECT_EQ(f.prototypes.points.size(), l.Memory().Size());
   EXPECT_TRUE(f.solids.empty());
   EXPECT_EQ(f.lines.size(), 2u);  // the cube and the floor
   SceneFrame g;
@@ -413,7 +413,7 @@ TEST_F(BuilderTest, AMemoryAloneDrawsItsCloudAndCube) {
   o.prototypes = true;
   builder_.FillMemory(l, o, &f);
   EXPECT_TRUE(f.lines.empty());
-  EXPECT_EQ(f.prototypes.points.size(), l.memory().Size());
+  EXPECT_EQ(f.prototypes.points.size(), l.Memory().Size());
 }
 
 TEST(Builder, AShoveFreezesWithABannerNamingTheLimit) {

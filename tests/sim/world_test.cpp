@@ -79,15 +79,15 @@ TEST_F(WorldTest, SetUpAsThePlatformNotesSay) {
     const btCollisionObject* col = world.Collider(i);
     if (!world.TreeOf(i)) {
       // a welded link without shapes needs none
-      EXPECT_EQ(col, nullptr) << model_.GetLink(i).name;
+      EXPECT_EQ(col, nullptr) << model_.LinkAt(i).name;
       continue;
     }
-    ASSERT_NE(col, nullptr) << model_.GetLink(i).name;
+    ASSERT_NE(col, nullptr) << model_.LinkAt(i).name;
     const int mask = col->getBroadphaseHandle()->m_collisionFilterMask;
-    if (model_.GetLink(i).name == "l_palm") {
+    if (model_.LinkAt(i).name == "l_palm") {
       EXPECT_NE(mask, 0);
     } else {
-      EXPECT_EQ(mask, 0) << model_.GetLink(i).name;
+      EXPECT_EQ(mask, 0) << model_.LinkAt(i).name;
     }
   }
   // moving links are heavy enough to rotate for a PD loop at 500 Hz

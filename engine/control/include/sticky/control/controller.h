@@ -126,13 +126,13 @@ class Controller {
   const ControlParams& Params() const { return params_; }
   /// Live tuning; throws ParamError (and changes nothing) for bad values.
   void SetParams(const ControlParams& p);
-  learning::Learner& GetLearner() { return learner_; }
+  learning::Learner& Learner() { return learner_; }
   /// Replaces the learner (a loaded or a fresh memory) keeping the running learner
   /// parameters: the new one takes them, and its trajectory starts again from the next
   /// sample. A learner whose memory those parameters cannot shape (voxel, grid, ...) throws
   /// ParamError and changes nothing.
   void ReplaceLearner(learning::Learner learner);
-  const learning::Learner& GetLearner() const { return learner_; }
+  const learning::Learner& Learner() const { return learner_; }
   const KnotPath& Knots() const { return knots_; }
   /// The degrees of freedom of the arm (those that move the palm), in q's order.
   const std::vector<int>& ArmDofs() const { return arm_; }

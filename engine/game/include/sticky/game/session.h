@@ -101,7 +101,7 @@ class Session {
   bool Step();
   double Time() const;
   const LogRow& LastRow() const { return row_; }
-  Summary GetSummary() const;
+  Summary Summarize() const;
 
   const SessionConfig& Config() const { return config_; }
   control::Controller& Controller() { return *controller_; }

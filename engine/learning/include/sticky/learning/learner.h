@@ -81,14 +81,14 @@ class Learner {
   /// Where the rollout starts: the tracker's filtered state, or the last raw samples.
   TrajectoryState Start() const;
 
-  const LearnerParams& params() const { return params_; }
+  const LearnerParams& Params() const { return params_; }
   /// Changes the parameters of a running learner. Those that shape the memory or the buffers
   /// (voxel, grid, center_*, mp, ma, mp_merge, ma_merge, smoothing, delay, max_prototypes,
   /// literal_match) must stay as they are: a difference throws ParamError naming it.
   void SetParams(const LearnerParams& p);
-  const PrototypeMemory& memory() const { return memory_; }
-  const LearnerStats& stats() const { return stats_; }
-  uint64_t clock() const { return stats_.samples; }
+  const PrototypeMemory& Memory() const { return memory_; }
+  const LearnerStats& Stats() const { return stats_; }
+  uint64_t Clock() const { return stats_.samples; }
   /// Bytes held by the learner (memory, buffers).
   size_t MemoryBytes() const;
 

@@ -32,14 +32,14 @@ class Metric {
   Metric(double mp, double ma);
   /// d for a position difference squared and the cosine of the angle between unit directions.
   float operator()(float dist_sq, float cos_theta) const;
-  /// The same for a fixed number of doublings K (K = doublings()), for the search's inner
+  /// The same for a fixed number of doublings K (K = Doublings()), for the search's inner
   /// loops (defined in metric_kernels.h, instantiated in metric.cpp for K = 0 to 3).
   template <int K>
   float Eval(float dist_sq, float cos_theta) const;
   float General(float dist_sq, float cos_theta) const;
   /// k with M_a = pi / 2^(k+1) for k = 0..3, else -1 (the acos/cos path).
-  int doublings() const { return doublings_; }
-  double mp() const { return mp_; }
+  int Doublings() const { return doublings_; }
+  double MatchBound() const { return mp_; }
 
  private:
   double mp_, ma_;
@@ -55,7 +55,7 @@ struct SearchResult {
   int voxels = 0;    ///< offset-list entries visited
   int compared = 0;  ///< prototypes whose distance was computed
   bool cut = false;  ///< the budget ended the search before it terminated by itself
-  bool found() const { return slot != kNone; }
+  bool Found() const { return slot != kNone; }
 };
 
 /// A stored prototype, widened to double (the memory keeps it in single precision).
@@ -159,8 +159,8 @@ class PrototypeMemory {
     uint32_t heap_pos;  // kNone for a free slot
     uint32_t loc;       // chunk << 2 | lane; kNone for a free slot
     uint32_t deletion_lo, deletion_hi;
-    uint64_t deletion() const { return uint64_t{deletion_hi} << 32 | deletion_lo; }
-    void set_deletion(uint64_t d) {
+    uint64_t Deletion() const { return uint64_t{deletion_hi} << 32 | deletion_lo; }
+    void SetDeletion(uint64_t d) {
       deletion_lo = static_cast<uint32_t>(d);
       deletion_hi = static_cast<uint32_t>(d >> 32);
     }

@@ -84,9 +84,9 @@ class RobotModel {
   int NumLinks() const { return static_cast<int>(links_.size()); }
   int NumDofs() const { return static_cast<int>(dof_links_.size()); }
   const std::vector<Link>& Links() const { return links_; }
-  const Link& GetLink(int i) const { return links_.at(static_cast<size_t>(i)); }
+  const Link& LinkAt(int i) const { return links_.at(static_cast<size_t>(i)); }
   /// The link whose joint is degree of freedom k.
-  const Link& DofLink(int k) const { return GetLink(dof_links_.at(static_cast<size_t>(k))); }
+  const Link& DofLink(int k) const { return LinkAt(dof_links_.at(static_cast<size_t>(k))); }
   int DofLinkIndex(int k) const { return dof_links_.at(static_cast<size_t>(k)); }
 
   /// Index of the link so named, or -1.

@@ -65,7 +65,7 @@ struct PartnerCommand {
 
 class PartnerScript {
  public:
-  /// Loads the recordings (csv_override stands in for an empty csv field; GetScenario() shows
+  /// Loads the recordings (csv_override stands in for an empty csv field; ScenarioPlayed() shows
   /// the file used) and plans the phase. Throws ScenarioError "scenario:line: ..." for a recording
   /// that is missing, malformed (the CSV's own file:line follows), too short or out of reach, and
   /// core::ArgumentError for a radius or stiffness that is not positive and finite.
@@ -84,7 +84,7 @@ class PartnerScript {
   /// The partner's phase at time t, in laps.
   double Phase(double t) const;
 
-  const Scenario& GetScenario() const { return scenario_; }
+  const Scenario& ScenarioPlayed() const { return scenario_; }
   /// The push (N) every segment uses from now on instead of its own (>= 0, finite; the
   /// window's Partner panel), or < 0: the scenario's again. core::ArgumentError for NaN or
   /// more than kMaxPush.

@@ -94,10 +94,10 @@ class SceneBuilder {
   const std::vector<LinkShape>& Shapes() const { return shapes_; }
   /// The floor grid's height (W y): the lowest point of the root link's shapes.
   double FloorY() const { return floor_y_; }
-  Palette& palette() { return palette_; }
-  const Palette& palette() const { return palette_; }
-  Marks& marks() { return marks_; }
-  const Marks& marks() const { return marks_; }
+  Palette& Colours() { return palette_; }
+  const Palette& Colours() const { return palette_; }
+  Marks& Sizes() { return marks_; }
+  const Marks& Sizes() const { return marks_; }
 
  private:
   // a line of the frame to (re)fill: the next of the old ones, or a new one
