@@ -1,6 +1,7 @@
-#include "cli_common.h"
+#include "sticky/app/cli_common.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -8,6 +9,11 @@
 #include "sticky/io/files.h"
 
 namespace sticky::app {
+
+std::string AssetsDir() {
+  if (const char* env = std::getenv("STICKY_ASSETS"); env && *env) return env;
+  return STICKY_ASSETS_DIR;
+}
 
 learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::string& params_file,
                                        const std::vector<std::string>& sets) {

@@ -1,6 +1,6 @@
-#include "demo_command.h"
+#include "sticky/app/demo_command.h"
 
-#include "cli_common.h"
+#include "sticky/app/cli_common.h"
 
 #include <cstdio>
 

@@ -1,4 +1,4 @@
-#include "frame_output.h"
+#include "sticky/app/frame_output.h"
 
 #include <algorithm>
 #include <chrono>
@@ -17,7 +17,7 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include "cli_common.h"
+#include "sticky/app/cli_common.h"
 #include "sticky/io/outputs.h"
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"

@@ -1,9 +1,8 @@
-#include "game_setup.h"
+#include "sticky/app/game_setup.h"
 
 #include <utility>
 
-#include "cli_common.h"
-#include "play_command.h"
+#include "sticky/app/cli_common.h"
 #include "sticky/control/controller.h"
 #include "sticky/control/params.h"
 #include "sticky/core/error.h"

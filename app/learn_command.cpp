@@ -1,4 +1,4 @@
-#include "learn_command.h"
+#include "sticky/app/learn_command.h"
 
 #include <cmath>
 #include <cstdio>
@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli_common.h"
+#include "sticky/app/cli_common.h"
 #include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/learning/evaluate.h"

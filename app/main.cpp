@@ -4,17 +4,17 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli_common.h"
-#include "demo_command.h"
-#include "gui/gui_command.h"
-#include "learn_command.h"
-#include "play_command.h"
-#include "render_command.h"
+#include "sticky/app/cli_common.h"
+#include "sticky/app/demo_command.h"
+#include "sticky/gui/gui_command.h"
+#include "sticky/app/learn_command.h"
+#include "sticky/app/play_command.h"
+#include "sticky/app/render_command.h"
 #include "sticky/core/error.h"
 #include "sticky/io/files.h"
 #include "sticky/io/outputs.h"
-#include "sweep_command.h"
-#include "trajectory_command.h"
+#include "sticky/app/sweep_command.h"
+#include "sticky/app/trajectory_command.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "play_command.h"
+#include "sticky/app/play_command.h"
 
 #include <chrono>
 #include <cstdio>
@@ -12,9 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli_common.h"
-#include "frame_output.h"
-#include "game_setup.h"
+#include "sticky/app/cli_common.h"
+#include "sticky/app/frame_output.h"
+#include "sticky/app/game_setup.h"
 #include "sticky/control/params.h"
 #include "sticky/game/session.h"
 #include "sticky/io/outputs.h"
@@ -191,11 +191,6 @@ int FinishPlay(const game::Session& session, double wall, FrameOutput* frames,
 }
 
 }  // namespace
-
-std::string AssetsDir() {
-  if (const char* env = std::getenv("STICKY_ASSETS"); env && *env) return env;
-  return STICKY_ASSETS_DIR;
-}
 
 void AddPlayCommand(CLI::App& app, PlayOptions& opt) {
   auto* cmd = app.add_subcommand(

@@ -1,4 +1,4 @@
-#include "render_command.h"
+#include "sticky/app/render_command.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,8 @@
 #include <iostream>
 #include <memory>
 
-#include "cli_common.h"
-#include "frame_output.h"
-#include "play_command.h"
+#include "sticky/app/cli_common.h"
+#include "sticky/app/frame_output.h"
 #include "sticky/learning/learner.h"
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"

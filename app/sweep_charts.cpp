@@ -1,4 +1,4 @@
-#include "sweep_charts.h"
+#include "sticky/app/sweep_charts.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "sweep_command.h"
+#include "sticky/app/sweep_command.h"
 
 #include <unistd.h>
 
@@ -10,19 +10,19 @@
 #include <string_view>
 #include <thread>
 
-#include "cli_common.h"
-#include "game_setup.h"
+#include "sticky/app/cli_common.h"
+#include "sticky/app/game_setup.h"
 #include "sticky/core/error.h"
 #include "sticky/io/files.h"
 #include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/learning/evaluate.h"
 #include "sticky/render/offscreen.h"
-#include "sweep/plan.h"
-#include "sweep/report.h"
-#include "sweep/runner.h"
-#include "sweep/slurm.h"
-#include "sweep_charts.h"
+#include "sticky/sweep/plan.h"
+#include "sticky/sweep/report.h"
+#include "sticky/sweep/runner.h"
+#include "sticky/sweep/slurm.h"
+#include "sticky/app/sweep_charts.h"
 
 namespace sticky::app {
 namespace {

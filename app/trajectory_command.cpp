@@ -1,8 +1,8 @@
-#include "trajectory_command.h"
+#include "sticky/app/trajectory_command.h"
 
 #include <iostream>
 
-#include "cli_common.h"
+#include "sticky/app/cli_common.h"
 #include "sticky/io/outputs.h"
 #include "sticky/io/trajectory.h"
 #include "sticky/scenarios/paths.h"

@@ -1,4 +1,4 @@
-#include "data_panels.h"
+#include "sticky/gui/data_panels.h"
 
 #include <algorithm>
 #include <cstdio>

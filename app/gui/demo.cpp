@@ -1,4 +1,4 @@
-#include "demo.h"
+#include "sticky/gui/demo.h"
 
 #include <algorithm>
 #include <cmath>

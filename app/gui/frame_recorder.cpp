@@ -1,11 +1,11 @@
-#include "frame_recorder.h"
+#include "sticky/gui/frame_recorder.h"
 
 #include <algorithm>
 #include <exception>
 #include <stdexcept>
 #include <string>
 
-#include "../frame_output.h"
+#include "sticky/app/frame_output.h"
 #include "sticky/core/error.h"
 #include "sticky/render/offscreen.h"
 

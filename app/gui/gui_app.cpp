@@ -1,4 +1,4 @@
-#include "gui_app.h"
+#include "sticky/gui/gui_app.h"
 
 // epoxy before any other GL header; GLFW includes none
 #include <epoxy/gl.h>
@@ -24,16 +24,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../cli_common.h"
-#include "../frame_output.h"
-#include "data_panels.h"
-#include "demo.h"
-#include "frame_recorder.h"
-#include "input.h"
-#include "panels.h"
-#include "param_panels.h"
-#include "settings.h"
-#include "sim_clock.h"
+#include "sticky/app/cli_common.h"
+#include "sticky/app/frame_output.h"
+#include "sticky/gui/data_panels.h"
+#include "sticky/gui/demo.h"
+#include "sticky/gui/frame_recorder.h"
+#include "sticky/gui/input.h"
+#include "sticky/gui/panels.h"
+#include "sticky/gui/param_panels.h"
+#include "sticky/gui/settings.h"
+#include "sticky/gui/sim_clock.h"
 #include "sticky/io/outputs.h"
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"

@@ -1,11 +1,11 @@
-#include "gui_command.h"
+#include "sticky/gui/gui_command.h"
 
 #include <cstdint>
 
-#include "../cli_common.h"
-#include "../game_setup.h"
-#include "demo.h"
-#include "input.h"
+#include "sticky/app/cli_common.h"
+#include "sticky/app/game_setup.h"
+#include "sticky/gui/demo.h"
+#include "sticky/gui/input.h"
 
 namespace sticky::gui {
 

@@ -1,4 +1,4 @@
-#include "history.h"
+#include "sticky/gui/history.h"
 #include "sticky/core/error.h"
 
 #include <algorithm>

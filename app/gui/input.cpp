@@ -1,4 +1,4 @@
-#include "input.h"
+#include "sticky/gui/input.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "panels.h"
+#include "sticky/gui/panels.h"
 
 #include <algorithm>
 #include <cmath>

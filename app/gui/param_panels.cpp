@@ -1,4 +1,4 @@
-#include "param_panels.h"
+#include "sticky/gui/param_panels.h"
 
 #include <algorithm>
 #include <cmath>

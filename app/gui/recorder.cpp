@@ -1,4 +1,4 @@
-#include "recorder.h"
+#include "sticky/gui/recorder.h"
 
 #include <algorithm>
 #include <cmath>

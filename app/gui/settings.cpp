@@ -1,4 +1,4 @@
-#include "settings.h"
+#include "sticky/gui/settings.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -16,7 +16,7 @@
 #include <imgui.h>
 #include <imgui_internal.h>
 
-#include "sim_clock.h"
+#include "sticky/gui/sim_clock.h"
 #include "sticky/io/outputs.h"
 
 namespace sticky::gui {

@@ -1,4 +1,4 @@
-#include "sim_clock.h"
+#include "sticky/gui/sim_clock.h"
 #include "sticky/core/error.h"
 
 #include <algorithm>

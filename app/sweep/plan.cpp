@@ -1,4 +1,4 @@
-#include "sweep/plan.h"
+#include "sticky/sweep/plan.h"
 #include "sticky/core/error.h"
 
 #include <algorithm>

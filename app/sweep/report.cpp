@@ -1,4 +1,4 @@
-#include "sweep/report.h"
+#include "sticky/sweep/report.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "sweep/runner.h"
+#include "sticky/sweep/runner.h"
 
 #include <fcntl.h>
 #include <signal.h>

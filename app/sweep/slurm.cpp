@@ -1,4 +1,4 @@
-#include "sweep/slurm.h"
+#include "sticky/sweep/slurm.h"
 
 #include <fcntl.h>
 #include <spawn.h>

@@ -30,10 +30,8 @@ sticky_add_test(history_test SOURCES history_test.cpp
   LIBS sticky_gui_core sticky_scenarios LABELS app)
 sticky_add_test(data_panels_test SOURCES data_panels_test.cpp
   LIBS sticky_gui_core sticky_scenarios LABELS app)
-sticky_add_test(frame_sink_test
-  SOURCES frame_sink_test.cpp ${CMAKE_SOURCE_DIR}/app/frame_output.cpp ${CMAKE_SOURCE_DIR}/app/cli_common.cpp
-  LIBS sticky_render sticky_game sticky_scene CLI11::CLI11 LABELS app)
-target_include_directories(frame_sink_test PRIVATE ${CMAKE_SOURCE_DIR}/app)
+sticky_add_test(frame_sink_test SOURCES frame_sink_test.cpp
+  LIBS sticky_app sticky_render sticky_game sticky_scene LABELS app)
 # the settings kept in imgui.ini (an ImGui context with no backend) and the demo's tour
 sticky_add_test(settings_test SOURCES settings_test.cpp LIBS sticky_gui_core LABELS app)
 sticky_add_test(demo_test SOURCES demo_test.cpp LIBS sticky_gui_core sticky_scenarios LABELS app)

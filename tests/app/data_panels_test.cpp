@@ -3,7 +3,7 @@
 // a missing or malformed file keeps the memory) and Clear; the CSV log (exactly the headless
 // header and rows, renamed into place when it stops); the frames' schedule by simulated time;
 // and the panels' buttons doing these things.
-#include "data_panels.h"
+#include "sticky/gui/data_panels.h"
 
 #include <unistd.h>
 

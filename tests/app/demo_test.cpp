@@ -1,7 +1,7 @@
 // The demo's tour with no window: its stages in order, each naming a shipped scenario and
 // covering the moment it is there to show; the caption at a time; the stage's end, held
 // while the user plays; Next and Previous.
-#include "demo.h"
+#include "sticky/gui/demo.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Where frames go (app::FrameSink, shared by `play --frames` and the window's Record panel):
 // PNGs in place only at the commit, a sink dropped without a commit leaves the old frames,
 // an mp4 through ffmpeg (when installed), and a clear message without ffmpeg.
-#include "frame_output.h"
+#include "sticky/app/frame_output.h"
 
 #include <unistd.h>
 
@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cli_common.h"
+#include "sticky/app/cli_common.h"
 #include "sticky/render/offscreen.h"
 
 namespace {

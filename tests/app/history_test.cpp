@@ -1,5 +1,5 @@
 // The Plots panel's history: a ring of the newest samples, oldest first.
-#include "history.h"
+#include "sticky/gui/history.h"
 
 #include <stdexcept>
 #include <string>

@@ -1,6 +1,6 @@
 // The window's bindings: keys to actions (none while ImGui has the keyboard), drags to the
 // camera (none while ImGui has the mouse).
-#include "input.h"
+#include "sticky/gui/input.h"
 
 #include <cmath>
 

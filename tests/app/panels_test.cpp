@@ -1,7 +1,7 @@
 // The panels run with ImGui and no backend (no window, no GL): they draw, ask for nothing
 // untouched, and the speed slider's logarithmic mapping covers 0.25x to 8x.
-#include "panels.h"
-#include "param_panels.h"
+#include "sticky/gui/panels.h"
+#include "sticky/gui/param_panels.h"
 
 #include <algorithm>
 #include <cmath>

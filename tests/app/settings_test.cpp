@@ -2,7 +2,7 @@
 // reads them back through ImGui's own ini text (with no backend), ignores what it cannot
 // read, the per-user folder comes from XDG_CONFIG_HOME or HOME, and the file is replaced
 // whole or not at all.
-#include "settings.h"
+#include "sticky/gui/settings.h"
 
 #include <unistd.h>
 

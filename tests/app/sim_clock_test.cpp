@@ -1,6 +1,6 @@
 // SimClock: the steps each frame takes at various speeds, pause, single steps, the cap on a
 // slow frame, and no drift over a minute of frames.
-#include "sim_clock.h"
+#include "sticky/gui/sim_clock.h"
 #include "sticky/core/error.h"
 
 #include <algorithm>

@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "sticky/core/error.h"
-#include "sweep/plan.h"
-#include "sweep/report.h"
-#include "sweep/slurm.h"
+#include "sticky/sweep/plan.h"
+#include "sticky/sweep/report.h"
+#include "sticky/sweep/slurm.h"
 
 namespace sticky::sweep {
 namespace {

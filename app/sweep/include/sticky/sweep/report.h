@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "sweep/plan.h"
-#include "sweep/runner.h"
+#include "sticky/sweep/plan.h"
+#include "sticky/sweep/runner.h"
 
 namespace sticky::sweep {
 

@@ -12,8 +12,8 @@
 #include <optional>
 #include <string>
 
-#include "data_panels.h"
-#include "recorder.h"
+#include "sticky/gui/data_panels.h"
+#include "sticky/gui/recorder.h"
 
 namespace sticky::render {
 struct Image;

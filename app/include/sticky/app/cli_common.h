@@ -19,6 +19,9 @@ class UsageError : public core::Error {
   using core::Error::Error;
 };
 
+/// The folder of the shipped assets: $STICKY_ASSETS, else the source tree's assets/.
+std::string AssetsDir();
+
 /// base, then the --params file, then the --set NAME=VALUE pairs (variant first), validated.
 learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::string& params_file,
                                        const std::vector<std::string>& sets);

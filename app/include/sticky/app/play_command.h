@@ -33,7 +33,4 @@ void AddPlayCommand(CLI::App& app, PlayOptions& opt);
 /// summary on stdout.
 int RunPlay(const PlayOptions& opt);
 
-/// The folder of the shipped assets: $STICKY_ASSETS, else the source tree's assets/.
-std::string AssetsDir();
-
 }  // namespace sticky::app

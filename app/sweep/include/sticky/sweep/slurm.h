@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sweep/plan.h"
+#include "sticky/sweep/plan.h"
 
 namespace sticky::sweep {
 

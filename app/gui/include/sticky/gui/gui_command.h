@@ -3,7 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "gui_app.h"
+#include "sticky/gui/gui_app.h"
 
 namespace sticky::gui {
 

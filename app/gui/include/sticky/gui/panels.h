@@ -8,9 +8,9 @@
 
 #include <imgui.h>
 
-#include "demo.h"
-#include "input.h"
-#include "sim_clock.h"
+#include "sticky/gui/demo.h"
+#include "sticky/gui/input.h"
+#include "sticky/gui/sim_clock.h"
 #include "sticky/game/session.h"
 #include "sticky/scene/scene.h"
 

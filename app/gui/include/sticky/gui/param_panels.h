@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "panels.h"
+#include "sticky/gui/panels.h"
 #include "sticky/control/params.h"
 #include "sticky/game/session.h"
 #include "sticky/learning/params.h"

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "sweep/report.h"
+#include "sticky/sweep/report.h"
 
 namespace sticky::app {
 

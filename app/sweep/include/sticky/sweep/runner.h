@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sweep/plan.h"
+#include "sticky/sweep/plan.h"
 
 namespace sticky::sweep {
 

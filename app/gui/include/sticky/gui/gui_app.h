@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "../game_setup.h"
+#include "sticky/app/game_setup.h"
 
 namespace sticky::gui {
 

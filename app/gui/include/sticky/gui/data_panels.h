@@ -7,9 +7,9 @@
 
 #include <string>
 
-#include "history.h"
-#include "panels.h"
-#include "recorder.h"
+#include "sticky/gui/history.h"
+#include "sticky/gui/panels.h"
+#include "sticky/gui/recorder.h"
 #include "sticky/game/session.h"
 
 namespace sticky::gui {
