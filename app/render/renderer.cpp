@@ -419,7 +419,8 @@ void Renderer::Impl::DrawCloud(const scene::PointCloud& pc, const Eigen::Matrix4
       const size_t first = patch->first[k], count = patch->first[k + 1] - first;
       if (count == 0) continue;
       // scissored a pixel wider and held to the rectangle by the stencil: scissored to it
-      // exactly, llvmpipe left a few samples of its edge pixels undrawn (4x)
+      // exactly, llvmpipe left samples of its edge pixels undrawn under multisampling
+      // (CloudCacheTest.APatchedLayerEqualsOneDrawnAfresh)
       const internal::PixelRect& rect = patch->rects[k];
       glScissor(rect.x - 1, rect.y - 1, rect.width + 2, rect.height + 2);
       glDrawElements(mode, static_cast<GLsizei>(per_point * count), GL_UNSIGNED_INT,
@@ -561,9 +562,9 @@ bool Renderer::Impl::DrawCloudFromLayer(const scene::PointCloud& pc, const Frame
   glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, l.fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target));
-  // stencil too though nothing uses it: with the whole depth-stencil format Mesa
-  // copies the samples' memory, with depth alone it runs a shader that keeps the
-  // stencil (10 ms a frame instead of 1 at 720p x4 on llvmpipe)
+  // stencil too though nothing uses it: with the whole depth-stencil format Mesa copies
+  // the samples' memory, with depth alone it runs a slower shader that keeps the stencil
+  // (tests/bench/RESULTS.md, section 7)
   glBlitFramebuffer(0, 0, f.width, f.height, 0, 0, f.width, f.height,
                     GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read));
