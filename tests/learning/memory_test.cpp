@@ -404,7 +404,7 @@ struct ModelEntry {
 class HeapModel {
  public:
   explicit HeapModel(const LearnerParams& p) : params_(p), m_(p) {}
-  PrototypeMemory& memory() { return m_; }
+  PrototypeMemory& Memory() { return m_; }
   const std::map<uint32_t, ModelEntry>& entries() const { return model_; }
 
   // the next to go: the smallest deletion index, ties to the lower slot
