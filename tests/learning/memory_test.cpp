@@ -404,8 +404,8 @@ struct ModelEntry {
 class HeapModel {
  public:
   explicit HeapModel(const LearnerParams& p) : params_(p), m_(p) {}
-  PrototypeMemory& memory() { return m_; }
-  const std::map<uint32_t, ModelEntry>& entries() const { return model_; }
+  PrototypeMemory& Memory() { return m_; }
+  const std::map<uint32_t, ModelEntry>& Entries() const { return model_; }
 
   // the next to go: the smallest deletion index, ties to the lower slot
   uint32_t ExpectedTop() const {
@@ -479,12 +479,12 @@ void RunHeapOps(const LearnerParams& params, int ops, int check_every, uint32_t 
   size_t updates = 0, moved = 0, deletions_seen = 0;
   for (int i = 0; i < ops; ++i) {
     const double op = u01(rng);
-    if (op < 0.5 || model.entries().empty()) {
+    if (op < 0.5 || model.Entries().empty()) {
       model.Insert(RandomInside(rng, lo, hi), del(rng));
     } else {
       // any live slot: a small move (a blend) or a jump across the cube
-      auto it = model.entries().begin();
-      std::advance(it, static_cast<long>(u01(rng) * model.entries().size()));
+      auto it = model.Entries().begin();
+      std::advance(it, static_cast<long>(u01(rng) * model.Entries().size()));
       const uint32_t slot = it->first;
       Prototype P = model.Memory().Get(slot).proto;
       if (u01(rng) < 0.5) {

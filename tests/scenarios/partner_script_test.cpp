@@ -366,11 +366,12 @@ TEST(PartnerScript, DriftStartsWithoutAJump) {
   }
   // the circle stays a circle about the moving centre, and ends at the right shoulder's side
   for (double t = 60; t < 300; t += 1.3)
-    EXPECT_NEAR(
-        (ps.PathPoint(ps.ScenarioPlayed().SegmentAt(t), t) -
-         ps.ScenarioPlayed().segments[static_cast<size_t>(ps.ScenarioPlayed().SegmentAt(t))].CenterAt(t))
-            .norm(),
-        0.10, 1e-12);
+    EXPECT_NEAR((ps.PathPoint(ps.ScenarioPlayed().SegmentAt(t), t) -
+                 ps.ScenarioPlayed()
+                     .segments[static_cast<size_t>(ps.ScenarioPlayed().SegmentAt(t))]
+                     .CenterAt(t))
+                    .norm(),
+                0.10, 1e-12);
   EXPECT_NEAR(ps.PathPoint(2, 300).z(), 0.32, 1e-12);
   EXPECT_NEAR(ps.PathPoint(1, 180).z(), 0.30, 1e-12);
 }
@@ -519,9 +520,11 @@ TEST_F(Recording, FromTheCommandLine) {
   }
   // a csv named in the file wins over the command line
   const std::string path = Write("s.toml", kCsvLead + "csv = \"rec/hand.csv\"\n");
-  EXPECT_EQ(
-      PartnerScript(LoadScenario(path), kR, kK, "/no/such.csv").ScenarioPlayed().segments[0].path.csv,
-      csv);
+  EXPECT_EQ(PartnerScript(LoadScenario(path), kR, kK, "/no/such.csv")
+                .ScenarioPlayed()
+                .segments[0]
+                .path.csv,
+            csv);
 }
 
 TEST_F(Recording, MissingOrMalformedNamesTheFile) {
