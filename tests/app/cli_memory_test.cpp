@@ -4,7 +4,7 @@
 
 namespace {
 
-using namespace sticky_test::cli;
+using namespace sticky::testing;
 
 // =======================================================================================
 // memory

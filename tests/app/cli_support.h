@@ -32,7 +32,7 @@
 #include "sticky/control/params.h"
 #include "sticky/learning/params.h"
 
-namespace sticky_test::cli {
+namespace sticky::testing {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -41,12 +41,7 @@ using Vec = std::array<double, 3>;
 // ---------------------------------------------------------------------------------------
 // running the program
 
-using sticky_test::Describe;
-using sticky_test::ReadFile;
-using sticky_test::RunProgram;
-using sticky_test::RunResult;
-using sticky_test::WriteFile;
-inline const fs::path kProgram = sticky_test::Program();
+inline const fs::path kProgram = Program();
 
 /// stdout must be exactly one JSON object on one line.
 inline json SummaryOf(const RunResult& r) {
@@ -285,7 +280,7 @@ inline std::set<std::string> Keys(const json& obj) {
 // ---------------------------------------------------------------------------------------
 // the fixture: a fresh folder per test
 
-class Cli : public sticky_test::ProgramTest {
+class Cli : public ProgramTest {
  protected:
   Cli() : ProgramTest("sticky_cli_") {}
   RunResult Sticky(const std::vector<std::string>& args) const { return RunProgram(io_, args); }
@@ -311,8 +306,6 @@ class Cli : public sticky_test::ProgramTest {
   }
 };
 
-using sticky_test::ExpectOneLineError;
-
 /// text contains the number n as a whole token after position from.
 inline bool MentionsNumber(const std::string& text, size_t from, long n) {
   const std::regex re("(^|[^0-9.])" + std::to_string(n) + "([^0-9.]|$)");
@@ -329,4 +322,4 @@ inline bool ContainsAnyCaseless(std::string text, const std::vector<std::string>
   return false;
 }
 
-}  // namespace sticky_test::cli
+}  // namespace sticky::testing

@@ -5,7 +5,7 @@
 
 namespace {
 
-using namespace sticky_test::cli;
+using namespace sticky::testing;
 
 // =======================================================================================
 // help, params, demo

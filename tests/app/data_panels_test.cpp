@@ -291,7 +291,7 @@ class DataPanelsUi : public DataPanels {
     imgui_.reset();
     DataPanels::TearDown();
   }
-  std::optional<sticky_test::HeadlessImGui> imgui_;
+  std::optional<sticky::testing::HeadlessImGui> imgui_;
   // one frame of the three panels (expanded: they start collapsed)
   PanelRequests Frame() {
     ImGui::NewFrame();

@@ -18,13 +18,13 @@
 namespace {
 
 namespace fs = std::filesystem;
-using sticky_test::Describe;
-using sticky_test::ExpectOneLineError;
-using sticky_test::ReadFile;
-using sticky_test::RunResult;
-using sticky_test::WriteFile;
+using sticky::testing::Describe;
+using sticky::testing::ExpectOneLineError;
+using sticky::testing::ReadFile;
+using sticky::testing::RunResult;
+using sticky::testing::WriteFile;
 
-class Frames : public sticky_test::ProgramTest {
+class Frames : public sticky::testing::ProgramTest {
  protected:
   Frames() : ProgramTest("sticky_frames_") {}
   void SetUp() override {
@@ -41,7 +41,7 @@ class Frames : public sticky_test::ProgramTest {
   RunResult Run(const std::string& cmd, std::vector<std::string> args) const {
     args.insert(args.begin(), cmd);
     if (cmd == "play") args.push_back("--quiet");
-    return sticky_test::RunProgram(io_, args);
+    return sticky::testing::RunProgram(io_, args);
   }
   // the size in a PNG's header
   static std::pair<int, int> PngSize(const std::string& path) {
@@ -122,10 +122,10 @@ TEST_F(Frames, BadSizeViewAndFramesAreOneLineErrorsAndWriteNothing) {
 TEST_F(Frames, VideoWithoutFfmpegSaysSoBeforeTheRun) {
   // no ffmpeg on the PATH the program sees
   const RunResult r =
-      sticky_test::RunProgram(io_,
-                              {"play", "--scenario", "circle", "--seconds", "86400", "--video",
-                               P("game.mp4"), "--out", P("out"), "--quiet"},
-                              {"PATH=" + P("empty-path")});
+      sticky::testing::RunProgram(io_,
+                                  {"play", "--scenario", "circle", "--seconds", "86400", "--video",
+                                   P("game.mp4"), "--out", P("out"), "--quiet"},
+                                  {"PATH=" + P("empty-path")});
   ExpectOneLineError(r, {"--video", "ffmpeg"});
   EXPECT_FALSE(fs::exists(P("game.mp4")));
   EXPECT_FALSE(fs::exists(P("out/log.csv")));

@@ -33,11 +33,11 @@ extern char** environ;
 namespace {
 
 namespace fs = std::filesystem;
-using sticky_test::Describe;
-using sticky_test::ExpectOneLineError;
-using sticky_test::RunResult;
+using sticky::testing::Describe;
+using sticky::testing::ExpectOneLineError;
+using sticky::testing::RunResult;
 
-class GuiNoDisplay : public sticky_test::ProgramTest {
+class GuiNoDisplay : public sticky::testing::ProgramTest {
  protected:
   GuiNoDisplay() : ProgramTest("sticky_gui_") {}
 };
@@ -45,21 +45,21 @@ class GuiNoDisplay : public sticky_test::ProgramTest {
 TEST_F(GuiNoDisplay, SaysSoInOneLineAndHowToRunHeadless) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"gui", "--scenario", "circle"}, std::vector<std::string>{}}) {
-    const RunResult r = sticky_test::RunProgram(io_, args, {"DISPLAY="});
+    const RunResult r = sticky::testing::RunProgram(io_, args, {"DISPLAY="});
     ExpectOneLineError(r, {"no display", "sticky-hands play --scenario NAME --frames 30"});
   }
 }
 
 TEST_F(GuiNoDisplay, BadInputIsRefusedBeforeAnyWindow) {
   ExpectOneLineError(
-      sticky_test::RunProgram(io_, {"gui", "--scenario", "no-such-scenario"}, {"DISPLAY="}),
+      sticky::testing::RunProgram(io_, {"gui", "--scenario", "no-such-scenario"}, {"DISPLAY="}),
       {"no-such-scenario"});
   ExpectOneLineError(
-      sticky_test::RunProgram(io_, {"gui", "--screenshot", P("x.png")}, {"DISPLAY="}),
+      sticky::testing::RunProgram(io_, {"gui", "--screenshot", P("x.png")}, {"DISPLAY="}),
       {"--screenshot", "--smoke-frames"});
   // a timed run's two files on one path, before any window
   ExpectOneLineError(
-      sticky_test::RunProgram(
+      sticky::testing::RunProgram(
           io_, {"gui", "--seconds", "1", "--screenshot", P("x.png"), "--log", P("x.png")},
           {"DISPLAY="}),
       {"--screenshot and --log name the same file"});
@@ -133,7 +133,7 @@ class Xvfb {
                       "window to open here";                                               \
   } while (0)
 
-class GuiSmoke : public sticky_test::ProgramTest {
+class GuiSmoke : public sticky::testing::ProgramTest {
  protected:
   GuiSmoke() : ProgramTest("sticky_gui_smoke_") {}
 };
@@ -148,7 +148,7 @@ TEST_F(GuiSmoke, RunsFramesAndTheScreenshotHoldsTheRobotAndThePanels) {
   Xvfb x;
   ASSERT_FALSE(x.Display().empty()) << "Xvfb did not start";
   const std::string shot = P("smoke.png");
-  const RunResult r = sticky_test::RunProgram(
+  const RunResult r = sticky::testing::RunProgram(
       io_, {"gui", "--scenario", "circle", "--smoke-frames", "120", "--screenshot", shot},
       {"DISPLAY=" + x.Display()});
   ASSERT_EQ(r.rc, 0) << Describe(r);
@@ -212,15 +212,15 @@ TEST_F(GuiSmoke, RunsFramesAndTheScreenshotHoldsTheRobotAndThePanels) {
 
 TEST_F(GuiNoDisplay, TheDemoPlaysItsOwnScenarios) {
   ExpectOneLineError(
-      sticky_test::RunProgram(io_, {"gui", "--demo", "--scenario", "circle"}, {"DISPLAY="}),
+      sticky::testing::RunProgram(io_, {"gui", "--demo", "--scenario", "circle"}, {"DISPLAY="}),
       {"--demo", "--scenario"});
-  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--demo-stage", "2"}, {"DISPLAY="}),
+  ExpectOneLineError(sticky::testing::RunProgram(io_, {"gui", "--demo-stage", "2"}, {"DISPLAY="}),
                      {"--demo-stage", "--demo"});
   ExpectOneLineError(
-      sticky_test::RunProgram(io_, {"gui", "--demo", "--demo-stage", "9"}, {"DISPLAY="}),
+      sticky::testing::RunProgram(io_, {"gui", "--demo", "--demo-stage", "9"}, {"DISPLAY="}),
       {"--demo-stage"});
   // no display: refused before any config folder is made
-  const RunResult r = sticky_test::RunProgram(
+  const RunResult r = sticky::testing::RunProgram(
       io_, {"gui", "--demo"}, {"DISPLAY=", "HOME=" + P("home"), "XDG_CONFIG_HOME="});
   ExpectOneLineError(r, {"no display"});
   EXPECT_FALSE(fs::exists(P("home")));
@@ -237,7 +237,7 @@ nlohmann::json Smoke(const fs::path& io, const std::vector<std::string>& args,
   env.push_back("DISPLAY=" + x.Display());
   std::vector<std::string> all = {"gui"};
   all.insert(all.end(), args.begin(), args.end());
-  const RunResult r = sticky_test::RunProgram(io, all, env);
+  const RunResult r = sticky::testing::RunProgram(io, all, env);
   if (r.rc != 0 || std::count(r.out.begin(), r.out.end(), '\n') != 1) {
     ADD_FAILURE() << Describe(r);
     return {};
@@ -271,20 +271,20 @@ TEST_F(GuiSmoke, TheLayoutAndSettingsAreKeptInTheConfigFolder) {
   const nlohmann::json a = Smoke(io_, {"--smoke-frames", "5", "--config-dir", dir.string()});
   ASSERT_FALSE(a.is_null());
   EXPECT_EQ(a.at("settings"), (dir / "imgui.ini").string());
-  const std::string ini = sticky_test::ReadFile(dir / "imgui.ini");
+  const std::string ini = sticky::testing::ReadFile(dir / "imgui.ini");
   EXPECT_NE(ini.find("[Window][Simulation]"), std::string::npos) << ini;
   EXPECT_NE(ini.find("[StickyHands][Settings]"), std::string::npos) << ini;
   EXPECT_NE(ini.find("camera=three-quarter"), std::string::npos) << ini;
 
   // settings of its own, amid lines it cannot read: taken, the rest ignored, and kept
-  sticky_test::WriteFile(dir / "imgui.ini",
-                         "[StickyHands][Settings]\ncamera=top\nspeed=2\nspeed=zzz\nhelp=1\n"
-                         "nonsense\n[Window][Simulation\nPos=1,2\n[Broken]\n");
+  sticky::testing::WriteFile(dir / "imgui.ini",
+                             "[StickyHands][Settings]\ncamera=top\nspeed=2\nspeed=zzz\nhelp=1\n"
+                             "nonsense\n[Window][Simulation\nPos=1,2\n[Broken]\n");
   const nlohmann::json b = Smoke(io_, {"--smoke-frames", "5", "--config-dir", dir.string()});
   ASSERT_FALSE(b.is_null());
   EXPECT_EQ(b.at("camera"), "top");
   EXPECT_EQ(b.at("speed").get<double>(), 2.0);
-  const std::string again = sticky_test::ReadFile(dir / "imgui.ini");
+  const std::string again = sticky::testing::ReadFile(dir / "imgui.ini");
   EXPECT_NE(again.find("camera=top"), std::string::npos) << again;
   EXPECT_NE(again.find("help=1"), std::string::npos) << again;
   EXPECT_EQ(again.find("nonsense"), std::string::npos) << again;
@@ -304,13 +304,13 @@ TEST_F(GuiSmoke, ALayoutKeptAtAnotherSizeOpensInItsShape) {
   SKIP_WITHOUT_XVFB();
   const fs::path dir = P("cfg_size");
   fs::create_directories(dir);
-  sticky_test::WriteFile(dir / "imgui.ini",
-                         "[Window][Learner]\nPos=1280,10\nSize=310,330\nCollapsed=0\n\n"
-                         "[Window][Simulation]\nPos=10,10\nSize=253,230\nCollapsed=0\n\n"
-                         "[StickyHands][Settings]\ndisplay=1600x900\n");
+  sticky::testing::WriteFile(dir / "imgui.ini",
+                             "[Window][Learner]\nPos=1280,10\nSize=310,330\nCollapsed=0\n\n"
+                             "[Window][Simulation]\nPos=10,10\nSize=253,230\nCollapsed=0\n\n"
+                             "[StickyHands][Settings]\ndisplay=1600x900\n");
   const nlohmann::json a = Smoke(io_, {"--smoke-frames", "5", "--config-dir", dir.string()});
   ASSERT_FALSE(a.is_null());
-  const std::string ini = sticky_test::ReadFile(dir / "imgui.ini");
+  const std::string ini = sticky::testing::ReadFile(dir / "imgui.ini");
   EXPECT_NE(ini.find("[Window][Learner]\nPos=960,10\n"), std::string::npos) << ini;
   EXPECT_NE(ini.find("[Window][Simulation]\nPos=10,10\n"), std::string::npos) << ini;
   EXPECT_NE(ini.find("display=1280x720"), std::string::npos) << ini;
@@ -326,7 +326,7 @@ TEST_F(GuiSmoke, ASmokeRunLeavesTheUsersFolderAloneAndABadFolderIsSaidOnce) {
   EXPECT_FALSE(fs::exists(P("xdg")));
 
   // a folder that cannot be made: one line, and the window runs all the same
-  sticky_test::WriteFile(P("file"), "x");
+  sticky::testing::WriteFile(P("file"), "x");
   const nlohmann::json b =
       Smoke(io_, {"--smoke-frames", "5", "--config-dir", (fs::path(P("file")) / "cfg").string()});
   ASSERT_FALSE(b.is_null());
@@ -355,25 +355,25 @@ TEST_F(GuiSmoke, ATimedRunPrintsPlaysSummaryAndLogsWhatPlayLogs) {
   EXPECT_GT(j.at("frames").get<int>(), 10);
   EXPECT_GT(j.at("contact_fraction").get<double>(), 0.9);
   EXPECT_EQ(j.at("log").get<std::string>(), log);
-  const RunResult play = sticky_test::RunProgram(
+  const RunResult play = sticky::testing::RunProgram(
       io_, {"play", "--scenario", "circle", "--seconds", "2.5", "--out", P("play"), "--quiet"});
   ASSERT_EQ(play.rc, 0) << Describe(play);
-  EXPECT_EQ(sticky_test::ReadFile(log), sticky_test::ReadFile(P("play/log.csv")));
+  EXPECT_EQ(sticky::testing::ReadFile(log), sticky::testing::ReadFile(P("play/log.csv")));
 }
 
 TEST_F(GuiNoDisplay, TimedRunsAndLogsRefuseBadInputInOneLine) {
-  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--seconds", "nan"}, {"DISPLAY="}),
+  ExpectOneLineError(sticky::testing::RunProgram(io_, {"gui", "--seconds", "nan"}, {"DISPLAY="}),
                      {"--seconds"});
-  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--seconds", "-1"}, {"DISPLAY="}),
+  ExpectOneLineError(sticky::testing::RunProgram(io_, {"gui", "--seconds", "-1"}, {"DISPLAY="}),
                      {"--seconds"});
   // two ways to end a run: one at a time
+  ExpectOneLineError(sticky::testing::RunProgram(
+                         io_, {"gui", "--seconds", "2", "--smoke-frames", "5"}, {"DISPLAY="}),
+                     {"--seconds", "--smoke-frames"});
   ExpectOneLineError(
-      sticky_test::RunProgram(io_, {"gui", "--seconds", "2", "--smoke-frames", "5"}, {"DISPLAY="}),
-      {"--seconds", "--smoke-frames"});
-  ExpectOneLineError(
-      sticky_test::RunProgram(io_, {"gui", "--log", P("absent/log.csv")}, {"DISPLAY="}),
+      sticky::testing::RunProgram(io_, {"gui", "--log", P("absent/log.csv")}, {"DISPLAY="}),
       {"absent"});
-  ExpectOneLineError(sticky_test::RunProgram(io_, {"gui", "--log", P("")}, {"DISPLAY="}),
+  ExpectOneLineError(sticky::testing::RunProgram(io_, {"gui", "--log", P("")}, {"DISPLAY="}),
                      {"folder"});
 }
 
@@ -382,14 +382,14 @@ TEST_F(GuiNoDisplay, TimedRunsAndLogsRefuseBadInputInOneLine) {
 // way or the other, the release; the log (--log) and the summary (--seconds) of the real
 // window then say whether it held. Issue 13 had it lose the contact in 91% of the
 // rows and freeze on release in the three-quarter view.
-class GuiDriven : public sticky_test::ProgramTest {
+class GuiDriven : public sticky::testing::ProgramTest {
  protected:
   GuiDriven() : ProgramTest("sticky_gui_driven_") {}
 
   // a program started with ours as its environment but the display; its stdout into `out`
   static pid_t Start(const std::vector<std::string>& args, const std::string& display,
                      const std::string& out = "/dev/null", const std::string& err = "/dev/null") {
-    std::vector<std::string> env = sticky_test::Environment({"DISPLAY=" + display});
+    std::vector<std::string> env = sticky::testing::Environment({"DISPLAY=" + display});
     std::vector<char*> argv, envp;
     std::vector<std::string> a = args;
     for (auto& x : a) argv.push_back(x.data());
@@ -451,7 +451,7 @@ TEST_P(GuiDrivenView, GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTh
                       out = P(std::string("drive") + view + ".json");
     const double seconds = 2.0 + kLaps * kLap + kAfter;
     // the window, in the background; its JSON line into a file
-    const pid_t gui = Start({sticky_test::Program().string(), "gui", "--scenario", "circle",
+    const pid_t gui = Start({sticky::testing::Program().string(), "gui", "--scenario", "circle",
                              "--no-settings", "--seconds", std::to_string(seconds), "--log", log},
                             d, out, out + ".err");
     ASSERT_GT(gui, 0);
@@ -475,12 +475,12 @@ TEST_P(GuiDrivenView, GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTh
       std::this_thread::sleep_for(std::chrono::milliseconds(15));
     }
     Xdo(d, {"mouseup", "1"});
-    ASSERT_EQ(Wait(gui), 0) << sticky_test::ReadFile(out + ".err");
-    const nlohmann::json j = nlohmann::json::parse(sticky_test::ReadFile(out));
+    ASSERT_EQ(Wait(gui), 0) << sticky::testing::ReadFile(out + ".err");
+    const nlohmann::json j = nlohmann::json::parse(sticky::testing::ReadFile(out));
     EXPECT_EQ(j.at("freezes").get<int>(), 0) << j.dump();
 
     // the log: the user's lead (partner_mode lead, from G to the release), then following
-    const sticky_test::Log rows = sticky_test::ParseLog(sticky_test::ReadFile(log));
+    const sticky::testing::Log rows = sticky::testing::ParseLog(sticky::testing::ReadFile(log));
     ASSERT_FALSE(rows.rows.empty()) << "an empty log";
     double led_from = -1, released = -1;
     for (size_t i = 0; i < rows.rows.size(); ++i) {
@@ -531,7 +531,7 @@ TEST_P(GuiDrivenView, GTakesTheHandADragLeadsAndAfterTheReleaseTheRobotCarriesTh
     EXPECT_GE(double(during_contact) / during, 0.98) << "the contact held while dragging";
     EXPECT_GE(double(after_contact) / after, 0.98) << "in contact after the release";
     EXPECT_GE(double(after_playing) / after, 0.98)
-        << "not lost, not frozen; the window said: " << sticky_test::ReadFile(out + ".err");
+        << "not lost, not frozen; the window said: " << sticky::testing::ReadFile(out + ".err");
     // a loop carried on: moving at a hand's pace, not run away
     EXPECT_GT(path / after_s, 0.03) << "the robot carried a loop on";
     EXPECT_LT((hi - lo).maxCoeff(), 0.30) << "and stayed on it";
@@ -548,7 +548,7 @@ TEST_F(GuiDriven, AKeyTappedFasterThanAFrameStillActs) {
   Xvfb x;
   ASSERT_FALSE(x.Display().empty()) << "Xvfb did not start";
   const std::string d = x.Display(), out = P("tap.json");
-  const pid_t gui = Start({sticky_test::Program().string(), "gui", "--scenario", "circle",
+  const pid_t gui = Start({sticky::testing::Program().string(), "gui", "--scenario", "circle",
                            "--no-settings", "--seconds", "4"},
                           d, out, out + ".err");
   ASSERT_GT(gui, 0);
@@ -558,8 +558,8 @@ TEST_F(GuiDriven, AKeyTappedFasterThanAFrameStillActs) {
   Xdo(d, {"key", "--delay", "0", "minus"});
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   Xdo(d, {"key", "--delay", "0", "minus"});
-  ASSERT_EQ(Wait(gui), 0) << sticky_test::ReadFile(out + ".err");
-  const nlohmann::json j = nlohmann::json::parse(sticky_test::ReadFile(out));
+  ASSERT_EQ(Wait(gui), 0) << sticky::testing::ReadFile(out + ".err");
+  const nlohmann::json j = nlohmann::json::parse(sticky::testing::ReadFile(out));
   EXPECT_DOUBLE_EQ(j.at("speed").get<double>(), 0.25) << j.dump();
 }
 

@@ -5,7 +5,7 @@
 
 #include <imgui.h>
 
-namespace sticky_test {
+namespace sticky::testing {
 
 class HeadlessImGui {
  public:
@@ -24,4 +24,4 @@ class HeadlessImGui {
   HeadlessImGui& operator=(const HeadlessImGui&) = delete;
 };
 
-}  // namespace sticky_test
+}  // namespace sticky::testing

@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-namespace sticky_test {
+namespace sticky::testing {
 
-inline std::vector<std::string> SplitCells(const std::string& line) {
+inline std::vector<std::string> SplitLogRow(const std::string& line) {
   std::vector<std::string> cells;
   std::stringstream ss(line);
   std::string c;
@@ -23,7 +23,7 @@ inline std::vector<std::string> SplitCells(const std::string& line) {
 }
 
 /// The number in s, all of it, or NaN.
-inline double Num(const std::string& s) {
+inline double NumberOrNaN(const std::string& s) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   return (!s.empty() && end == s.c_str() + s.size()) ? v : std::nan("");
@@ -38,7 +38,7 @@ struct Log {
     EXPECT_NE(it, header.end()) << "no column " << name;
     return static_cast<size_t>(it - header.begin());
   }
-  double At(size_t row, const std::string& name) const { return Num(rows[row][Col(name)]); }
+  double At(size_t row, const std::string& name) const { return NumberOrNaN(rows[row][Col(name)]); }
   const std::string& Word(size_t row, const std::string& name) const {
     return rows[row][Col(name)];
   }
@@ -48,9 +48,9 @@ inline Log ParseLog(const std::string& text) {
   Log log;
   std::stringstream ss(text);
   std::string line;
-  if (std::getline(ss, line)) log.header = SplitCells(line);
-  while (std::getline(ss, line)) log.rows.push_back(SplitCells(line));
+  if (std::getline(ss, line)) log.header = SplitLogRow(line);
+  while (std::getline(ss, line)) log.rows.push_back(SplitLogRow(line));
   return log;
 }
 
-}  // namespace sticky_test
+}  // namespace sticky::testing

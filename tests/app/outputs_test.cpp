@@ -22,20 +22,20 @@
 namespace {
 
 namespace fs = std::filesystem;
-using sticky_test::Background;
-using sticky_test::Describe;
-using sticky_test::ExpectOneLineError;
-using sticky_test::ReadFile;
-using sticky_test::RunResult;
-using sticky_test::Start;
-using sticky_test::Wait;
-using sticky_test::WriteFile;
+using sticky::testing::Background;
+using sticky::testing::Describe;
+using sticky::testing::ExpectOneLineError;
+using sticky::testing::ReadFile;
+using sticky::testing::RunResult;
+using sticky::testing::Start;
+using sticky::testing::Wait;
+using sticky::testing::WriteFile;
 
-class Outputs : public sticky_test::ProgramTest {
+class Outputs : public sticky::testing::ProgramTest {
  protected:
   Outputs() : ProgramTest("sticky_outputs_") {}
   RunResult Run(const std::vector<std::string>& args) const {
-    return sticky_test::RunProgram(io_, args);
+    return sticky::testing::RunProgram(io_, args);
   }
   // names under dir_ (recursively) that hold ".tmp"
   std::vector<std::string> Temporaries() const {
@@ -127,10 +127,11 @@ TEST_F(Outputs, ZeroSecondsIsRefusedNotTakenForTheScenarios) {
 // the log's disk full (a file size limit here): the memory saved by an earlier run stays
 TEST_F(Outputs, AFailedWriteRenamesNoOutput) {
   WriteFile(P("mem.bin"), "earlier memory\n");
-  const std::string cmd = "ulimit -f 24; trap '' XFSZ; exec '" + sticky_test::Program().string() +
+  const std::string cmd = "ulimit -f 24; trap '' XFSZ; exec '" +
+                          sticky::testing::Program().string() +
                           "' play --scenario circle --seconds 20 --quiet --out '" + P("out") +
                           "' --save-memory '" + P("mem.bin") + "'";
-  const RunResult r = sticky_test::RunProgram(io_, {}, {}, {"/bin/sh", "-c", cmd});
+  const RunResult r = sticky::testing::RunProgram(io_, {}, {}, {"/bin/sh", "-c", cmd});
   // (24 blocks of 512 bytes: the 10 KB memory fits, the 27 KB log does not)
   ExpectOneLineError(r, {P("out/log.csv"), "write failed (File too large)"});
   EXPECT_EQ(ReadFile(P("mem.bin")), "earlier memory\n");

@@ -87,7 +87,7 @@ TEST(ParamEdits, AControllerParameterAppliesAtOnce) {
 
 class Panels : public ::testing::Test {
  protected:
-  sticky_test::HeadlessImGui imgui_;
+  sticky::testing::HeadlessImGui imgui_;
 };
 
 TEST(PanelsSpeed, TheSliderIsLogarithmicOverTheSpeedRange) {
@@ -308,7 +308,7 @@ TEST_F(Panels, TheSignFollowsWhatThePartnerDoes) {
 // left column (to its folded panels, clear of the bottom) stays, and the layout comes back
 // as it was
 TEST(PanelLayout, PanelsOnTheRightAndBottomFollowTheirEdgesWhenTheDisplayResizes) {
-  sticky_test::HeadlessImGui imgui;
+  sticky::testing::HeadlessImGui imgui;
   struct Panel {
     const char* name;
     ImVec2 at, size;

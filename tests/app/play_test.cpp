@@ -25,10 +25,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using sticky_test::Describe;
-using sticky_test::ReadFile;
-using sticky_test::RunResult;
-using sticky_test::WriteFile;
+using sticky::testing::Describe;
+using sticky::testing::ReadFile;
+using sticky::testing::RunResult;
+using sticky::testing::WriteFile;
 
 constexpr double kPi = 3.14159265358979323846;
 const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
@@ -45,9 +45,9 @@ const std::vector<std::string> kColumns = {
 // columns that hold words, not numbers
 const std::set<std::string> kWordColumns = {"partner_mode", "gaze", "mode"};
 
-using sticky_test::Log;
-using sticky_test::Num;
-using sticky_test::ParseLog;
+using sticky::testing::Log;
+using sticky::testing::NumberOrNaN;
+using sticky::testing::ParseLog;
 
 /// Every row has every column, and every numeric cell is a finite number.
 void ExpectWellFormed(const Log& log) {
@@ -55,7 +55,7 @@ void ExpectWellFormed(const Log& log) {
     ASSERT_EQ(log.rows[i].size(), log.header.size()) << "row " << i + 1;
     for (size_t c = 0; c < log.header.size(); ++c) {
       if (kWordColumns.count(log.header[c])) continue;
-      const double v = Num(log.rows[i][c]);
+      const double v = NumberOrNaN(log.rows[i][c]);
       ASSERT_TRUE(std::isfinite(v))
           << "row " << i + 1 << " column " << log.header[c] << ": '" << log.rows[i][c] << "'";
     }
@@ -95,7 +95,7 @@ void ExpectSummaryTypes(const json& j) {
 // ---------------------------------------------------------------------------------------
 // the fixture: a fresh folder per test
 
-class Play : public sticky_test::ProgramTest {
+class Play : public sticky::testing::ProgramTest {
  protected:
   Play() : ProgramTest("sticky_play_") {}
 
@@ -103,7 +103,7 @@ class Play : public sticky_test::ProgramTest {
   RunResult Run(std::vector<std::string> args, const std::vector<std::string>& env = {}) const {
     args.insert(args.begin(), "play");
     args.push_back("--quiet");
-    return sticky_test::RunProgram(io_, args, env);
+    return sticky::testing::RunProgram(io_, args, env);
   }
 
   /// A run that must succeed: exit 0, stdout the JSON of out/summary.json; returns it.
@@ -130,7 +130,7 @@ class Play : public sticky_test::ProgramTest {
   }
 };
 
-using sticky_test::ExpectOneLineError;
+using sticky::testing::ExpectOneLineError;
 
 /// The shipped file's text with line n (1-based) replaced by `line` ("" and erase: deleted).
 std::string WithLine(const std::string& text, size_t n, const std::string& line,
@@ -162,7 +162,7 @@ size_t LineOf(const std::string& text, const std::string& s) {
 TEST_F(Play, CircleWritesTheLogAndSummaryAndKeepsLightContact) {
   const std::string out = P("circle");
   // with the progress line on: it goes to stderr, stdout stays the summary alone
-  const RunResult r = sticky_test::RunProgram(
+  const RunResult r = sticky::testing::RunProgram(
       io_, {"play", "--scenario", "circle", "--seconds", "20", "--out", out});
   ASSERT_EQ(r.rc, 0) << Describe(r);
   EXPECT_NE(r.err.find("circle"), std::string::npos) << Describe(r);
@@ -217,7 +217,7 @@ TEST_F(Play, CircleWritesTheLogAndSummaryAndKeepsLightContact) {
 }
 
 TEST_F(Play, HelpListsTheShippedScenariosAndControllerParameters) {
-  const RunResult r = sticky_test::RunProgram(io_, {"play", "--help"});
+  const RunResult r = sticky::testing::RunProgram(io_, {"play", "--help"});
   EXPECT_EQ(r.rc, 0) << Describe(r);
   for (const char* s : {"circle", "figure-eight", "lead-then-follow", "let-go", "paper-session",
                         "recorded", "shove", "offset", "stiffness", "max_joint_speed"})

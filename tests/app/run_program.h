@@ -25,7 +25,7 @@
 
 extern char** environ;
 
-namespace sticky_test {
+namespace sticky::testing {
 
 inline const std::filesystem::path& Program() {
   static const std::filesystem::path p = std::filesystem::path(STICKY_BIN_DIR) / "sticky-hands";
@@ -216,4 +216,4 @@ inline int Wait(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-}  // namespace sticky_test
+}  // namespace sticky::testing

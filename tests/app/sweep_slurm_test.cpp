@@ -12,10 +12,10 @@
 namespace {
 
 namespace fs = std::filesystem;
-using sticky_test::Describe;
-using sticky_test::ReadFile;
-using sticky_test::RunProgram;
-using sticky_test::RunResult;
+using sticky::testing::Describe;
+using sticky::testing::ReadFile;
+using sticky::testing::RunProgram;
+using sticky::testing::RunResult;
 
 const std::string kCluster = std::string(STICKY_SOURCE_DIR) + "/scripts/slurm_cluster.sh";
 
@@ -39,7 +39,7 @@ std::string Untimed(const std::string& csv) {
   return out;
 }
 
-class SweepSlurm : public sticky_test::ProgramTest {
+class SweepSlurm : public sticky::testing::ProgramTest {
  protected:
   SweepSlurm() : ProgramTest("sticky_slurm_") {}
   void TearDown() override {

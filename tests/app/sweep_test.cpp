@@ -19,14 +19,14 @@
 namespace {
 
 namespace fs = std::filesystem;
-using sticky_test::Describe;
-using sticky_test::ExpectOneLineError;
-using sticky_test::ReadFile;
-using sticky_test::RunProgram;
-using sticky_test::RunResult;
-using sticky_test::Start;
-using sticky_test::Wait;
-using sticky_test::WriteFile;
+using sticky::testing::Describe;
+using sticky::testing::ExpectOneLineError;
+using sticky::testing::ReadFile;
+using sticky::testing::RunProgram;
+using sticky::testing::RunResult;
+using sticky::testing::Start;
+using sticky::testing::Wait;
+using sticky::testing::WriteFile;
 
 using Rows = std::vector<std::vector<std::string>>;
 
@@ -105,7 +105,7 @@ std::vector<std::string> Temporaries(const std::string& runs) {
   return t;
 }
 
-class Sweep : public sticky_test::ProgramTest {
+class Sweep : public sticky::testing::ProgramTest {
  protected:
   Sweep() : ProgramTest("sticky_sweep_") {}
   // four short circles: gp 0.05 and 0.2, seeds 1 and 2

@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Files : public sticky_test::TempDirTest {
+class Files : public sticky::testing::TempDirTest {
  protected:
   std::string Write(const std::string& name, const std::string& text) {
     const std::string p = P(name);

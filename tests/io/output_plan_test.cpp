@@ -23,7 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class OutputPlanTest : public sticky_test::TempDirTest {
+class OutputPlanTest : public sticky::testing::TempDirTest {
  protected:
   void Touch(const std::string& name) const { std::ofstream(P(name)) << "x"; }
 };

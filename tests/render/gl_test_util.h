@@ -17,11 +17,11 @@
 #include "sticky/render/offscreen.h"
 #include "sticky/render/renderer.h"
 
-namespace sticky::render::testing {
+namespace sticky::testing {
 
 /// The process' context, made on first use; null (with `why`) when EGL cannot make one.
-inline EglContext* SharedContext(std::string* why) {
-  static std::unique_ptr<EglContext> context;
+inline render::EglContext* SharedContext(std::string* why) {
+  static std::unique_ptr<render::EglContext> context;
   static std::string failure;
   static bool tried = false;
   if (!tried) {
@@ -30,8 +30,8 @@ inline EglContext* SharedContext(std::string* why) {
     unsetenv("DISPLAY");
     unsetenv("WAYLAND_DISPLAY");
     try {
-      context = EglContext::Create();
-    } catch (const RenderError& e) {
+      context = render::EglContext::Create();
+    } catch (const render::RenderError& e) {
       failure = e.what();
     }
   }
@@ -44,21 +44,21 @@ class GlTest : public ::testing::Test {
  protected:
   void SetUp() override {
     std::string why;
-    EglContext* context = SharedContext(&why);
+    render::EglContext* context = SharedContext(&why);
     if (context == nullptr) GTEST_SKIP() << "no EGL context, so no GL test: " << why;
     context->MakeCurrent();
   }
 
  public:
-  static Renderer& SharedRenderer() {
-    static std::unique_ptr<Renderer> renderer = std::make_unique<Renderer>();
+  static render::Renderer& SharedRenderer() {
+    static std::unique_ptr<render::Renderer> renderer = std::make_unique<render::Renderer>();
     return *renderer;
   }
 
   /// The frame drawn at width x height (4x multisampled) and read back.
-  static Image Render(const scene::SceneFrame& frame, const scene::Camera& camera, int width,
-                      int height, const scene::Overlay* overlay = nullptr) {
-    OffscreenTarget target(width, height, 4);
+  static render::Image Render(const scene::SceneFrame& frame, const scene::Camera& camera,
+                              int width, int height, const scene::Overlay* overlay = nullptr) {
+    render::OffscreenTarget target(width, height, 4);
     target.Bind();
     SharedRenderer().Draw(frame, camera, width, height);
     if (overlay != nullptr) SharedRenderer().DrawOverlay(*overlay, width, height);
@@ -70,10 +70,10 @@ class GlTest : public ::testing::Test {
 struct Difference {
   int max = 0;
   double mean = 0.0;
-  Image image;  ///< the difference, amplified, opaque
+  render::Image image;  ///< the difference, amplified, opaque
 };
 
-inline Difference Compare(const Image& a, const Image& b) {
+inline Difference Compare(const render::Image& a, const render::Image& b) {
   Difference d;
   d.image.width = a.width;
   d.image.height = a.height;
@@ -121,16 +121,16 @@ inline bool UpdateGoldens() {
 
 // Compares with the golden (or rewrites it when asked); on a mismatch leaves the actual
 // picture and the difference in the build folder and says where.
-inline void ExpectMatchesGolden(const std::string& name, const Image& actual) {
+inline void ExpectMatchesGolden(const std::string& name, const render::Image& actual) {
   const std::filesystem::path golden = GoldenPath(name);
   if (UpdateGoldens()) {
-    WritePng(golden.string(), actual);
+    render::WritePng(golden.string(), actual);
     std::cout << "updated " << golden << "\n";
     return;
   }
   ASSERT_TRUE(std::filesystem::exists(golden))
       << golden << " is missing: run with STICKY_UPDATE_GOLDENS=1 to make it";
-  const Image expected = ReadPng(golden.string());
+  const render::Image expected = render::ReadPng(golden.string());
   ASSERT_EQ(expected.width, actual.width);
   ASSERT_EQ(expected.height, actual.height);
   const Difference d = Compare(expected, actual);
@@ -138,8 +138,8 @@ inline void ExpectMatchesGolden(const std::string& name, const Image& actual) {
   if (d.max > kMaxChannelDifference || d.mean > kMeanChannelDifference) {
     const std::filesystem::path actual_path = OutputDir() / (name + "_actual.png");
     const std::filesystem::path diff_path = OutputDir() / (name + "_diff.png");
-    WritePng(actual_path.string(), actual);
-    WritePng(diff_path.string(), d.image);
+    render::WritePng(actual_path.string(), actual);
+    render::WritePng(diff_path.string(), d.image);
     ADD_FAILURE() << name << " differs from " << golden << ": max " << d.max << " (tolerance "
                   << kMaxChannelDifference << "), mean " << d.mean << " (tolerance "
                   << kMeanChannelDifference << ")\n  actual: " << actual_path
@@ -148,4 +148,4 @@ inline void ExpectMatchesGolden(const std::string& name, const Image& actual) {
   }
 }
 
-}  // namespace sticky::render::testing
+}  // namespace sticky::testing

@@ -11,7 +11,7 @@
 #include "sticky/scene/camera.h"
 #include "sticky/scene/scene.h"
 
-namespace sticky::render::testing {
+namespace sticky::testing {
 
 inline uint32_t Pack(float r, float g, float b, float a = 1.0f) {
   auto byte = [](float v) {
@@ -88,4 +88,4 @@ inline scene::SceneFrame TestScene(int cloud_points = 300) {
   return f;
 }
 
-}  // namespace sticky::render::testing
+}  // namespace sticky::testing

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-namespace sticky_test {
+namespace sticky::testing {
 
 class TempDirTest : public ::testing::Test {
  protected:
@@ -28,4 +28,4 @@ class TempDirTest : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-}  // namespace sticky_test
+}  // namespace sticky::testing
