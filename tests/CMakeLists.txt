@@ -23,13 +23,15 @@ if(STICKY_BUILD_TESTS)
 
   add_library(sticky_test_support INTERFACE)
   target_include_directories(sticky_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  # test_support.h moves recordings into the workspace with io's resampling
-  target_link_libraries(sticky_test_support INTERFACE sticky_io)
+  # test_support.h moves recordings into the workspace with io's resampling;
+  # eigen_matchers.h's matchers are GoogleMock's
+  target_link_libraries(sticky_test_support INTERFACE sticky_io GTest::gmock)
   target_compile_definitions(sticky_test_support INTERFACE
     STICKY_SHARED_DATA_DIR="${STICKY_SHARED_DATA_DIR}"
     STICKY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     STICKY_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
+  add_subdirectory(support)
   add_subdirectory(learning)
   add_subdirectory(io)
   add_subdirectory(robot)
