@@ -7,9 +7,14 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "eigen_matchers.h"
+
 namespace {
+
+using sticky::testing::IsNear;
 
 using namespace sticky::gui;
 using sticky::scene::Camera;
@@ -81,7 +86,7 @@ TEST(Input, TheCameraFollowsTheMouseUnlessImGuiHasIt) {
   cam.Reset();
   EXPECT_EQ(cam.Camera().yaw, start.yaw);
   EXPECT_EQ(cam.Camera().distance, start.distance);
-  EXPECT_TRUE(cam.Camera().target.isApprox(start.target));
+  EXPECT_THAT(cam.Camera().target, IsNear(start.target, 1e-13));
   cam.SetView(ViewPreset::kTop);
   EXPECT_EQ(cam.Preset(), ViewPreset::kTop);
   EXPECT_EQ(cam.Camera().pitch, Camera::Preset(ViewPreset::kTop).pitch);
@@ -127,11 +132,11 @@ TEST(HandGrab, TheHandFollowsThePointerOnItsPlane) {
   ASSERT_TRUE(g.Begin(o, d, c, forward));
   EXPECT_TRUE(g.Active());
   ASSERT_TRUE(g.Target(o, d, &out));
-  EXPECT_LT((out - c).norm(), 1e-9);
+  EXPECT_THAT(out, IsNear(c, 1e-9));
   // the pointer 10 cm left on the plane: the hand 10 cm left, at the same depth
   RayTo(eye, c + Eigen::Vector3d(0.12, 0.01, 0), &o, &d);
   ASSERT_TRUE(g.Target(o, d, &out));
-  EXPECT_LT((out - (c + Eigen::Vector3d(0.10, 0, 0))).norm(), 1e-9);
+  EXPECT_THAT(out, IsNear(c + Eigen::Vector3d(0.10, 0, 0), 1e-9));
   // two clicks into the scene: the plane (and the hand) 2 cm back along -normal
   g.Nudge(2);
   EXPECT_NEAR(g.Depth(), 0.02, 1e-12);
@@ -147,7 +152,7 @@ TEST(HandGrab, TheHandFollowsThePointerOnItsPlane) {
   // a ray grazing the plane would throw the hand far: it stays within reach
   g.Nudge(1000);
   ASSERT_TRUE(g.Target(eye, Eigen::Vector3d(1, 0, -1e-3).normalized(), &out));
-  EXPECT_LE((out - (c - HandGrab::kMaxDepth * forward)).norm(), HandGrab::kMaxReach + 1e-9);
+  EXPECT_THAT(out, IsNear(c - HandGrab::kMaxDepth * forward, HandGrab::kMaxReach + 1e-9));
   // along the plane or away from it: keep the last point
   EXPECT_FALSE(g.Target(eye, Eigen::Vector3d(1, 0, 0), &out));
   EXPECT_FALSE(g.Target(eye, Eigen::Vector3d(0, 0, 1), &out));
@@ -250,7 +255,7 @@ TEST(HandGrab, APressNearTheHandOrAnywhereOnceSelectedTakesIt) {
   ASSERT_TRUE(cam.Ray(px.x() + 300, px.y() + 150, 1280, 720, &o, &d));
   ASSERT_TRUE(g.Begin(o, d, c, cam.Eye() - c));
   ASSERT_TRUE(g.Target(o, d, &out));
-  EXPECT_LT((out - c).norm(), 1e-9);
+  EXPECT_THAT(out, IsNear(c, 1e-9));
   ASSERT_TRUE(cam.Ray(px.x() + 330, px.y() + 150, 1280, 720, &o, &d));
   ASSERT_TRUE(g.Target(o, d, &out));
   Eigen::Vector3d q;
@@ -267,7 +272,7 @@ TEST(Input, TheFollowingCameraFramesBothHandsAndAPanEndsIt) {
       << "not following: nothing moves";
   cam.SetFollow(true);
   for (int i = 0; i < 300; ++i) cam.Follow(palm, hand, 1.0 / 60);  // 5 s
-  EXPECT_LT((cam.Camera().target - 0.5 * (palm + hand)).norm(), 1e-4);
+  EXPECT_THAT(cam.Camera().target, IsNear(0.5 * (palm + hand), 1e-4));
   // the hands and the margin fill kFollowFill of the height
   const double shown = 2 * cam.Camera().distance * std::tan(cam.Camera().fov_y / 2);
   EXPECT_NEAR(shown * CameraControl::kFollowFill, 0.05 + 2 * CameraControl::kFollowMargin, 1e-3);

@@ -9,15 +9,19 @@
 #include <limits>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <Eigen/SVD>
 
+#include "eigen_matchers.h"
 #include "sticky/robot/ik.h"
 #include "sticky/sim/world.h"
 #include "test_support.h"
 
 namespace sticky::control {
 namespace {
+
+using sticky::testing::IsNear;
 
 const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 constexpr double kDt = 0.002;
@@ -241,7 +245,7 @@ TEST_F(ControllerTest, AHandNobodyPushesIsNotChased) {
       EXPECT_EQ(c.Status().mode, Mode::kLost);
       EXPECT_EQ(c.Status().losses, 1);
       // back where the game was, the offset out, still
-      EXPECT_LT((c.Status().hand - start).norm(), p.offset + 0.03);
+      EXPECT_THAT(c.Status().hand, IsNear(start, p.offset + 0.03));
       EXPECT_LT(c.Status().hand_v.norm(), 1e-3);
       EXPECT_EQ(c.Status().gaze, GazeTarget::kFace);  // looking for the partner
     } else {

@@ -5,10 +5,15 @@
 
 #include <cmath>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "eigen_matchers.h"
 
 namespace sticky::control {
 namespace {
+
+using sticky::testing::IsNear;
 
 constexpr double kDt = 0.002;
 
@@ -30,11 +35,11 @@ TEST(KnotPath, SplineIsPiecewiseLinearAndHeldBeyondItsEnds) {
   k.SetKnots({1.0, 2.0, 4.0},
              {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 2, 0)}, 1.0);
   EXPECT_EQ(k.Spline(0.0), Eigen::Vector3d(0, 0, 0));
-  EXPECT_TRUE(k.Spline(1.5).isApprox(Eigen::Vector3d(0.5, 0, 0)));
-  EXPECT_TRUE(k.Spline(3.0).isApprox(Eigen::Vector3d(1, 1, 0)));
+  EXPECT_THAT(k.Spline(1.5), IsNear(Eigen::Vector3d(0.5, 0, 0), 1e-13));
+  EXPECT_THAT(k.Spline(3.0), IsNear(Eigen::Vector3d(1, 1, 0), 1e-12));
   EXPECT_EQ(k.Spline(9.0), Eigen::Vector3d(1, 2, 0));
-  EXPECT_TRUE(k.SplineVelocity(1.5).isApprox(Eigen::Vector3d(1, 0, 0)));
-  EXPECT_TRUE(k.SplineVelocity(3.0).isApprox(Eigen::Vector3d(0, 1, 0)));
+  EXPECT_THAT(k.SplineVelocity(1.5), IsNear(Eigen::Vector3d(1, 0, 0), 1e-12));
+  EXPECT_THAT(k.SplineVelocity(3.0), IsNear(Eigen::Vector3d(0, 1, 0), 1e-12));
   EXPECT_EQ(k.SplineVelocity(5.0), Eigen::Vector3d::Zero());
 }
 
@@ -49,12 +54,12 @@ TEST(KnotPath, TranslatesExactlyWhenTheDisplacementPassesTheThreshold) {
     EXPECT_EQ(k.Shifts(), d > 0.02 ? 1 : 0) << d;
     if (s.shifted) {
       // by the displacement: the spline now runs through the hand
-      EXPECT_LT((s.displacement - d * dir).norm(), 1e-15);
-      EXPECT_LT((k.Spline(t) - (on + d * dir)).norm(), 1e-15);
-      EXPECT_LT((k.Knots().back() - (Eigen::Vector3d(0.1, 0, 0) + d * dir)).norm(), 1e-15);
+      EXPECT_THAT(s.displacement, IsNear(d * dir, 1e-15));
+      EXPECT_THAT(k.Spline(t), IsNear(on + d * dir, 1e-15));
+      EXPECT_THAT(k.Knots().back(), IsNear(Eigen::Vector3d(0.1, 0, 0) + d * dir, 1e-15));
     }
     // and the suggested point stays where it was
-    EXPECT_LT((s.p - on).norm(), 1e-15) << d;
+    EXPECT_THAT(s.p, IsNear(on, 1e-15)) << d;
   }
 }
 
@@ -77,15 +82,15 @@ TEST(KnotPath, TheSmoothingVectorCarriesTheSuggestionWithoutAJump) {
     }
     // no jump: a cycle moves it by at most the spline's step plus the smoothing's decay
     const double bound = 0.1 * kDt + (1 - decay) * push.norm() + 1e-12;
-    EXPECT_LE((s.p - prev).norm(), bound) << i;
+    EXPECT_THAT(s.p, IsNear(prev, bound)) << i;
     prev = s.p;
   }
   EXPECT_EQ(shifted_at, 10);
   // after n cycles the smoothing vector is decay^n of the displacement
   const int n = 399 - 10;
   EXPECT_NEAR(k.Smoothing().norm(), std::pow(decay, n + 1) * push.norm(), 1e-12);
-  EXPECT_LT((prev - (Eigen::Vector3d(0.1 * t, 0, 0) + push)).norm(),
-            0.03 * std::pow(decay, n) + 1e-9);
+  EXPECT_THAT(prev,
+              IsNear(Eigen::Vector3d(0.1 * t, 0, 0) + push, 0.03 * std::pow(decay, n) + 1e-9));
 }
 
 TEST(KnotPath, NewKnotsKeepTheSuggestionInPlace) {
@@ -93,7 +98,7 @@ TEST(KnotPath, NewKnotsKeepTheSuggestionInPlace) {
   const double t = 0.45;
   const Eigen::Vector3d before = k.Update(t, k.Spline(t)).p;
   k.SetKnots({t, t + 0.1}, {Eigen::Vector3d(0.3, 0.2, 0.1), Eigen::Vector3d(0.31, 0.2, 0.1)}, t);
-  EXPECT_LT((k.Spline(t) + k.Smoothing() - before).norm(), 1e-15);
+  EXPECT_THAT(k.Spline(t) + k.Smoothing(), IsNear(before, 1e-15));
 }
 
 TEST(KnotPath, OutwardDisplacementsAreNotChasedUnlessAskedTo) {
@@ -114,7 +119,7 @@ TEST(KnotPath, OutwardDisplacementsAreNotChasedUnlessAskedTo) {
     EXPECT_TRUE(s.shifted);
     // without chasing, only the sideways part translates
     if (!chase) {
-      EXPECT_LT((s.displacement - Eigen::Vector3d(0, 0.025, 0)).norm(), 1e-15);
+      EXPECT_THAT(s.displacement, IsNear(Eigen::Vector3d(0, 0.025, 0), 1e-15));
     }
   }
 }
@@ -131,7 +136,7 @@ TEST(KnotPath, TheNormalShareOfADisplacementCountsAsGiven) {
     // 1.5 cm sideways and 4 cm inward: past the threshold unless the depth is left out
     EXPECT_EQ(s.shifted, share > 0.3) << share;
     if (s.shifted) {
-      EXPECT_LT((s.displacement - Eigen::Vector3d(0, 0.015, -0.04 * share)).norm(), 1e-15);
+      EXPECT_THAT(s.displacement, IsNear(Eigen::Vector3d(0, 0.015, -0.04 * share), 1e-15));
     }
   }
 }
@@ -143,12 +148,12 @@ TEST(KnotPath, TranslateMovesTheKnotsAndTheSuggestionGlidesAfter) {
   const Eigen::Vector3d d(0, 0, -0.02);
   const Eigen::Vector3d spline = k.Spline(t);
   k.Translate(d);
-  EXPECT_LT((k.Spline(t) - (spline + d)).norm(), 1e-15);
+  EXPECT_THAT(k.Spline(t), IsNear(spline + d, 1e-15));
   // no jump: the smoothing vector takes the translation up, then decays
-  EXPECT_LT((k.Spline(t) + k.Smoothing() - before).norm(), 1e-15);
+  EXPECT_THAT(k.Spline(t) + k.Smoothing(), IsNear(before, 1e-15));
   Suggestion s;
   for (int i = 0; i < 2000; ++i) s = k.Update(t, k.Spline(t), false);
-  EXPECT_LT((s.p - k.Spline(t)).norm(), 1e-6);
+  EXPECT_THAT(s.p, IsNear(k.Spline(t), 1e-6));
 }
 
 }  // namespace

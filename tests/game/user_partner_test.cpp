@@ -10,8 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "eigen_matchers.h"
 #include "humanoid.h"
 #include "sticky/core/error.h"
 #include "sticky/game/session.h"
@@ -19,6 +21,8 @@
 
 namespace sticky::game {
 namespace {
+
+using sticky::testing::IsNear;
 
 const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
 
@@ -94,11 +98,11 @@ TEST_F(UserPartnerTest, AUserWhoLeadsMovesTheRobotsHandThroughTheContact) {
   std::printf("the user's drag of %.0f cm: the palm moved (%.1f, %.1f, %.1f) cm, contact %.3f\n",
               100 * move.norm(), 100 * moved.x(), 100 * moved.y(), 100 * moved.z(), r.Contact());
   // the palm went with the hand, in the frontal plane, most of the way
-  EXPECT_LT((palm1 - (palm0 + move)).head<2>().norm(), 0.03);
+  EXPECT_THAT(palm1.head<2>(), IsNear((palm0 + move).head<2>(), 0.03));
   EXPECT_GE(r.Contact(), 0.95);
   EXPECT_FALSE(r.frozen);
   // the hand's target is the low-passed point, pressing along the palm normal
-  EXPECT_LT((s.UserFiltered() - (centre0 + move)).norm(), 1e-3);
+  EXPECT_THAT(s.UserFiltered(), IsNear(centre0 + move, 1e-3));
 }
 
 // a jerk of the mouse is a fast lead, not a teleport: the point the hand's target follows goes
@@ -122,7 +126,7 @@ TEST_F(UserPartnerTest, AYankOfTheMouseIsAFastLeadNotATeleport) {
     const Eigen::Vector3d p = s.UserFiltered();
     // the first step starts at the centre the script's command held, at rest
     if (++steps == 1) {
-      EXPECT_LT((p - centre0).norm(), 0.01);
+      EXPECT_THAT(p, IsNear(centre0, 0.01));
     }
     if (steps >= 2) {
       const Eigen::Vector3d v = (p - last) / kDt;
@@ -141,7 +145,7 @@ TEST_F(UserPartnerTest, AYankOfTheMouseIsAFastLeadNotATeleport) {
   EXPECT_GE(vmax, 0.9 * Session::kUserMaxSpeed);  // it does lead fast
   EXPECT_LE(amax, Session::kUserMaxAccel + 1e-3);
   EXPECT_LT(beyond, 0.001);
-  EXPECT_LT((s.UserFiltered() - goal).norm(), 1e-3);
+  EXPECT_THAT(s.UserFiltered(), IsNear(goal, 1e-3));
   EXPECT_FALSE(frozen);
 }
 
@@ -317,7 +321,7 @@ TEST_F(UserPartnerTest, TheScenarioTakesTheHandBackWhereItsScriptHasGot) {
   std::printf("back to the script: %.2f mm from its path point, contact %.3f\n", 1000 * off,
               r.Contact());
   EXPECT_LT(off, 1e-6);
-  EXPECT_LT((s.Controller().Status().hand - path).norm(), 0.03);
+  EXPECT_THAT(s.Controller().Status().hand, IsNear(path, 0.03));
   EXPECT_GE(r.Contact(), 0.98);
   EXPECT_FALSE(r.frozen);
 }

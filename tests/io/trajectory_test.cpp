@@ -10,11 +10,16 @@
 #include <sstream>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "eigen_matchers.h"
+
 namespace sticky::io {
 namespace {
+
+using sticky::testing::IsNear;
 
 namespace fs = std::filesystem;
 
@@ -178,7 +183,7 @@ TEST(Resample, HundredHertzToTen) {
   for (size_t k = 0; k < out.size(); ++k) {
     EXPECT_NEAR(out.t[k], 0.1 * static_cast<double>(k), 1e-12);
     // every tenth input sample
-    EXPECT_LT((out.p[k] - in.p[10 * k]).norm(), 1e-9) << k;
+    EXPECT_THAT(out.p[k], IsNear(in.p[10 * k], 1e-9)) << k;
   }
 }
 
@@ -228,9 +233,9 @@ TEST(Resample, InterpolatesLinearlyBetweenSamples) {
       ASSERT_GE(f, -1e-9);
       ASSERT_LE(f, 1.0 + 1e-9);
       const Eigen::Vector3d expect = (1 - f) * in.p[j] + f * in.p[j + 1];
-      ASSERT_LT((out.p[k] - expect).norm(), 1e-12) << k;
+      ASSERT_THAT(out.p[k], IsNear(expect, 1e-12)) << k;
       // and close to the path itself (the steps are short)
-      ASSERT_LT((out.p[k] - Path3(tk)).norm(), 0.01) << k;
+      ASSERT_THAT(out.p[k], IsNear(Path3(tk), 0.01)) << k;
     }
   }
   // a linear path comes through exactly
@@ -242,7 +247,7 @@ TEST(Resample, InterpolatesLinearlyBetweenSamples) {
   const Trajectory out = Resample(line, 10.0);
   for (size_t k = 0; k < out.size(); ++k) {
     const double s = out.t[k];
-    EXPECT_LT((out.p[k] - Eigen::Vector3d(1 + 2 * s, -s, 0.5 * s)).norm(), 1e-12);
+    EXPECT_THAT(out.p[k], IsNear(Eigen::Vector3d(1 + 2 * s, -s, 0.5 * s), 1e-12));
   }
 }
 

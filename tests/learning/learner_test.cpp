@@ -9,12 +9,17 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "sticky/scenarios/paths.h"
 
+#include "eigen_matchers.h"
+
 namespace sticky::learning {
 namespace {
+
+using sticky::testing::IsNear;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -69,7 +74,7 @@ TEST_P(DelayBuffer, FreshTrajectoryCannotMatchItselfBeforeTheDelay) {
       Vec3 p = Vec3::Zero();
       for (int i = 0; i < params.smoothing; ++i)
         p += w[static_cast<size_t>(i)] * samples[static_cast<size_t>(i + 1)];
-      EXPECT_LT((L.Memory().Get(L.Memory().HeapTop()).proto.p - p).norm(), 1e-6);
+      EXPECT_THAT(L.Memory().Get(L.Memory().HeapTop()).proto.p, IsNear(p, 1e-6));
     } else {
       // from then on one prototype leaves the delay buffer per sample
       ASSERT_EQ(L.Stats().inserted + L.Stats().blended + L.Stats().outside,
@@ -119,8 +124,8 @@ TEST(Learner, ShiftMovesTheTrajectoryNotTheMemory) {
   b.Shift(d);
   const std::vector<Prediction> ra = a.Rollout(5), rb = b.Rollout(5);
   ASSERT_EQ(ra.size(), rb.size());
-  for (size_t h = 0; h < ra.size(); ++h) EXPECT_LT((rb[h].p - (ra[h].p + d)).norm(), 1e-12) << h;
-  EXPECT_LT((b.Start().p0 - (a.Start().p0 + d)).norm(), 1e-12);
+  for (size_t h = 0; h < ra.size(); ++h) EXPECT_THAT(rb[h].p, IsNear(ra[h].p + d, 1e-12)) << h;
+  EXPECT_THAT(b.Start().p0, IsNear(a.Start().p0 + d, 1e-12));
   // the samples after it go on from there; a non-finite shift changes nothing
   const Learner before = b;
   b.Shift(Vec3(std::nan(""), 0, 0));
@@ -253,10 +258,10 @@ TEST_P(Variants, StepHandlesDegenerateStates) {
   const Vec3 d(0.005, 0.004, -0.003);
   const Prediction line = L.Step({Vec3(5, 5, 5), Vec3(5, 5, 5) - d, Vec3(5, 5, 5) - 2 * d, 3});
   EXPECT_FALSE(line.matched);
-  EXPECT_LT((line.p - (Vec3(5, 5, 5) + d)).norm(), 1e-12);
+  EXPECT_THAT(line.p, IsNear(Vec3(5, 5, 5) + d, 1e-12));
   const Prediction back = L.Step({Vec3(5, 5, 5), Vec3(5, 5, 5) - d, Vec3(5, 5, 5), 3});
   EXPECT_TRUE(back.p.allFinite());
-  EXPECT_LT((back.p - (Vec3(5, 5, 5) - d)).norm(), 1e-12);  // reversed again by the half turn
+  EXPECT_THAT(back.p, IsNear(Vec3(5, 5, 5) - d, 1e-12));  // reversed again by the half turn
   // no prediction before the first sample
   Learner fresh(Params());
   EXPECT_TRUE(fresh.Predict(10).empty());
@@ -276,12 +281,12 @@ TEST_P(Variants, ExtrapolationFollowsACircle) {
   for (int k = 3; k < 200; ++k) {
     const Prediction p = L.Step(s);
     ASSERT_FALSE(p.matched);
-    ASSERT_LT((p.p - at(k)).norm(), 1e-11) << k;
+    ASSERT_THAT(p.p, IsNear(at(k), 1e-11)) << k;
     s = {p.p, s.p0, s.p1, 3};
   }
   // with two points only, constant velocity
   const Prediction two = L.Step({at(1), at(0), Vec3::Zero(), 2});
-  EXPECT_LT((two.p - (2 * at(1) - at(0))).norm(), 1e-15);
+  EXPECT_THAT(two.p, IsNear(2 * at(1) - at(0), 1e-15));
 }
 
 // eqs 6-7 as written: the paper variant, and the improved one without its damping terms and
@@ -317,7 +322,7 @@ TEST(Learner, MatchedStepFollowsEqs6And7) {
         const Quat T =
             params.bend_scale ? ScaleRotation(P.T, std::min(params.bend_scale_max, s_j / vi)) : P.T;
         const Vec3 expect = s.p0 + s_j * (T * u) + params.gp * (P.p - s.p0);  // eq 6
-        ASSERT_LT((got.p - expect).norm(), 1e-12) << k << " at speed " << speed;
+        ASSERT_THAT(got.p, IsNear(expect, 1e-12)) << k << " at speed " << speed;
         ASSERT_LE(got.d, 1.0f);
         // the match is the memory's best prototype for (p'_j, direction of p'_j - p'_{j-1})
         const SearchResult r = L.Memory().BruteForce(s.p0, u, Bounds::kPredict);
@@ -510,7 +515,7 @@ TEST(Learner, SetParamsRefusesStructuralChanges) {
   ASSERT_EQ(p1.slot, p0.slot);
   // eq 6: the difference is (g_p' - g_p)(p_i - p'_j)
   const Vec3 pull = L.Memory().Get(p0.slot).proto.p - L.Start().p0;
-  EXPECT_LT(((p1.p - p0.p) - (0.01 - 0.0025) * pull).norm(), 1e-12);
+  EXPECT_THAT(p1.p - p0.p, IsNear((0.01 - 0.0025) * pull, 1e-12));
   EXPECT_GT(pull.norm(), 1e-4);
   // the time bound can change too
   p.search_budget = 8;

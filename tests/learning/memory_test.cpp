@@ -10,10 +10,15 @@
 #include <tuple>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "eigen_matchers.h"
 
 namespace sticky::learning {
 namespace {
+
+using sticky::testing::IsNear;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -267,7 +272,7 @@ TEST(Memory, SearchFindsAStoredPrototypeAtDistanceZero) {
     ASSERT_TRUE(r.Found());
     EXPECT_LT(r.d, 1e-5f);
     EXPECT_EQ(s.proto.p, P.p.cast<float>().cast<double>());
-    EXPECT_LT((s.proto.v - P.v).norm(), 1e-8);
+    EXPECT_THAT(s.proto.v, IsNear(P.v, 1e-8));
     EXPECT_NEAR(s.proto.a, P.a, 1e-6 * P.a);
     EXPECT_LT(s.proto.T.angularDistance(P.T), 1e-6);
   }

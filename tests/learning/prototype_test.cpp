@@ -7,10 +7,15 @@
 #include <random>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "eigen_matchers.h"
 
 namespace sticky::learning {
 namespace {
+
+using sticky::testing::IsNear;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -50,8 +55,8 @@ TEST(MakePrototype, RebuildsOutgoingVelocityOnRandomTriples) {
     EXPECT_NEAR(P->T.norm(), 1.0, 1e-14);
     // v_i = a_i T_i v_{i-1}, and the incoming velocity comes back from the stored values
     const Vec3 rebuilt = P->a * (P->T * v_in);
-    ASSERT_LE((rebuilt - v_out).norm(), 1e-12 * v_out.norm()) << i;
-    ASSERT_LE((P->VIn() - v_in).norm(), 1e-12 * v_in.norm()) << i;
+    ASSERT_THAT(rebuilt, IsNear(v_out, 1e-12 * v_out.norm())) << i;
+    ASSERT_THAT(P->VIn(), IsNear(v_in, 1e-12 * v_in.norm())) << i;
     // the turn is about v_{i-1} x v_i by the angle between them (no twist about either)
     const double phi = std::acos(std::clamp(v_in.normalized().dot(v_out.normalized()), -1.0, 1.0));
     ASSERT_NEAR(AngleOf(P->T), phi, 1e-7) << i;
@@ -73,7 +78,7 @@ TEST(MakePrototype, ParallelStepsGiveTheIdentity) {
     ASSERT_TRUE(P.has_value());
     EXPECT_NEAR(P->a, 2.0, 1e-12);
     EXPECT_LT(P->T.angularDistance(Quat::Identity()), 1e-7);
-    EXPECT_LE((P->a * (P->T * (p1 - p0)) - (p2 - p1)).norm(), 1e-12);
+    EXPECT_THAT(P->a * (P->T * (p1 - p0)), IsNear(p2 - p1, 1e-12));
   }
 }
 
@@ -97,8 +102,8 @@ TEST(MakePrototype, AntiParallelStepsGiveAHalfTurnAboutAnOrthogonalAxis) {
     EXPECT_NEAR(P->T.norm(), 1.0, 1e-14);
     // the axis of a half turn is the vector part; it must be orthogonal to v
     EXPECT_NEAR(P->T.vec().normalized().dot(u), 0.0, 1e-12);
-    EXPECT_LE((P->a * (P->T * (p1 - p0)) - (p2 - p1)).norm(), 1e-12 * 0.01);
-    EXPECT_LE((P->VIn() - (p1 - p0)).norm(), 1e-12 * 0.02);
+    EXPECT_THAT(P->a * (P->T * (p1 - p0)), IsNear(p2 - p1, 1e-12 * 0.01));
+    EXPECT_THAT(P->VIn(), IsNear(p1 - p0, 1e-12 * 0.02));
   }
 }
 
@@ -179,11 +184,11 @@ TEST(AveragePrototypes, VectorAverageKeepsVelocityRelation) {
       continue;
     }
     ASSERT_TRUE(A.has_value()) << i;
-    EXPECT_LE((A->p - p).norm(), 1e-15);
-    EXPECT_LE((A->v - v_out).norm(), 1e-15);
+    EXPECT_THAT(A->p, IsNear(p, 1e-15));
+    EXPECT_THAT(A->v, IsNear(v_out, 1e-15));
     // v = a T v_in holds for the average
-    ASSERT_LE((A->a * (A->T * v_in) - A->v).norm(), 1e-12 * A->v.norm()) << i;
-    ASSERT_LE((A->VIn() - v_in).norm(), 1e-12 * v_in.norm()) << i;
+    ASSERT_THAT(A->a * (A->T * v_in), IsNear(A->v, 1e-12 * A->v.norm())) << i;
+    ASSERT_THAT(A->VIn(), IsNear(v_in, 1e-12 * v_in.norm())) << i;
     EXPECT_NEAR(A->a, v_out.norm() / v_in.norm(), 1e-12 * A->a);
   }
 }
@@ -206,8 +211,8 @@ TEST(AveragePrototypes, ComponentAverageIsThePapers) {
       v += w[k] * ps[k].v;
       a += w[k] * ps[k].a;
     }
-    EXPECT_LE((A->p - p).norm(), 1e-15);
-    EXPECT_LE((A->v - v).norm(), 1e-15);
+    EXPECT_THAT(A->p, IsNear(p, 1e-15));
+    EXPECT_THAT(A->v, IsNear(v, 1e-15));
     EXPECT_NEAR(A->a, a, 1e-14);
     EXPECT_NEAR(A->T.norm(), 1.0, 1e-14);
     EXPECT_LT(A->T.angularDistance(B->T), 1e-12);
@@ -366,8 +371,8 @@ TEST(ScaleRotation, CapsAtHalfTurnAndHandlesEdges) {
   ASSERT_LT(big.w(), 0.0);
   const Quat half = ScaleRotation(big, 0.5);  // the rotation is -0.5 pi about z: -0.25 pi
   EXPECT_NEAR(AngleOf(half), 0.25 * kPi, 1e-12);
-  EXPECT_LT((half * Vec3::UnitX() - Vec3(std::cos(-0.25 * kPi), std::sin(-0.25 * kPi), 0)).norm(),
-            1e-12);
+  EXPECT_THAT(half * Vec3::UnitX(),
+              IsNear(Vec3(std::cos(-0.25 * kPi), std::sin(-0.25 * kPi), 0), 1e-12));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include "eigen_matchers.h"
 #include "gl_test_util.h"
 #include "humanoid.h"
 #include "sticky/game/session.h"
@@ -16,6 +17,7 @@ namespace sticky::render {
 namespace {
 
 using testing::GlTest;
+using testing::IsNear;
 constexpr int kWidth = 320, kHeight = 240;
 const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
 
@@ -309,7 +311,7 @@ TEST_F(GameGlTest, APlayedGameShowsTheBodiesWhereTheSimulationSaysTheyAre) {
     return c;
   };
   const Eigen::Vector3d hand = session.Hand().Position();
-  EXPECT_LT((hand - frame.partner_W).norm(), 1e-9);
+  EXPECT_THAT(hand, IsNear(frame.partner_W, 1e-9));
   EXPECT_TRUE(IsSkin(pixel(hand, "the partner's hand")));
   EXPECT_TRUE(IsRobot(pixel(ShapeCentre(builder, frame, "head"), "the robot's head")));
   // the palm touches the partner's hand: one of the two is in front

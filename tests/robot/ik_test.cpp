@@ -7,13 +7,17 @@
 #include <random>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "eigen_matchers.h"
 #include "postures.h"
 #include "test_support.h"
 
 namespace sticky::robot {
 namespace {
+
+using sticky::testing::IsNear;
 
 const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 
@@ -79,7 +83,7 @@ TEST_F(IkTest, ReachesRandomReachableTargets) {
       const IkResult r = ik_.Solve(Target(p), q0);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       EXPECT_TRUE(r.reached) << trial << ": error " << r.position_error;
-      EXPECT_LT((Palm(r.q) - p).norm(), 1e-3) << trial;
+      EXPECT_THAT(Palm(r.q), IsNear(p, 1e-3)) << trial;
       EXPECT_NEAR((Palm(r.q) - p).norm(), r.position_error, 1e-12);
       ExpectInBox(r.q);
       // only the arm moved

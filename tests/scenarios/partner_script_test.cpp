@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <Eigen/Geometry>
@@ -19,8 +20,12 @@
 #include "sticky/core/error.h"
 #include "sticky/scenarios/paths.h"
 
+#include "eigen_matchers.h"
+
 namespace sticky::scenarios {
 namespace {
+
+using sticky::testing::IsNear;
 
 namespace fs = std::filesystem;
 
@@ -33,10 +38,6 @@ const std::string kDir = std::string(STICKY_SOURCE_DIR) + "/assets/scenarios";
 
 Scenario Asset(const std::string& name) {
   return LoadScenario(ResolveScenario(name, kDir));
-}
-
-void ExpectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol) {
-  EXPECT_LE((a - b).norm(), tol) << a.transpose() << " vs " << b.transpose();
 }
 
 // a palm exactly where the partner leads it (or still, off a lead), the hand on it
@@ -81,13 +82,13 @@ TEST(PartnerScript, CircleIsWhatTheFileSays) {
     ASSERT_NEAR(p.z(), 0.30, 1e-15) << i;
     mean += p;
   }
-  ExpectNear(mean / n, c, 1e-12);
+  EXPECT_THAT(mean / n, IsNear(c, 1e-12));
   // one lap per 6 s, from +x toward +y first (counter-clockwise seen by the partner)
-  ExpectNear(ps.PathPoint(0, 0), c + Eigen::Vector3d(0.1, 0, 0), 1e-12);
-  ExpectNear(ps.PathPoint(0, 1.5), c + Eigen::Vector3d(0, 0.1, 0), 1e-12);
-  ExpectNear(ps.PathPoint(0, 3.0), c + Eigen::Vector3d(-0.1, 0, 0), 1e-12);
-  ExpectNear(ps.PathPoint(0, 6.0), ps.PathPoint(0, 0), 1e-12);
-  ExpectNear(ps.PathPoint(0, 117.0), ps.PathPoint(0, 3.0), 1e-11);
+  EXPECT_THAT(ps.PathPoint(0, 0), IsNear(c + Eigen::Vector3d(0.1, 0, 0), 1e-12));
+  EXPECT_THAT(ps.PathPoint(0, 1.5), IsNear(c + Eigen::Vector3d(0, 0.1, 0), 1e-12));
+  EXPECT_THAT(ps.PathPoint(0, 3.0), IsNear(c + Eigen::Vector3d(-0.1, 0, 0), 1e-12));
+  EXPECT_THAT(ps.PathPoint(0, 6.0), IsNear(ps.PathPoint(0, 0), 1e-12));
+  EXPECT_THAT(ps.PathPoint(0, 117.0), IsNear(ps.PathPoint(0, 3.0), 1e-11));
   EXPECT_NEAR(ps.Phase(120), 20.0, 1e-12);
 }
 
@@ -95,7 +96,7 @@ TEST(PartnerScript, TorsionLoopAndFigureEight) {
   // the loop of lead-then-follow is paths.h's TorsionLoop
   const PartnerScript loop(Asset("lead-then-follow"), kR, kK);
   const TorsionLoop ref;
-  for (double t = 0; t < 60; t += 0.37) ExpectNear(loop.PathPoint(0, t), ref.At(t), 1e-12);
+  for (double t = 0; t < 60; t += 0.37) EXPECT_THAT(loop.PathPoint(0, t), IsNear(ref.At(t), 1e-12));
   // the figure eight: 2 r wide, r tall, through the centre at phase 0 and 1/2
   const PartnerScript eight(Asset("figure-eight"), kR, kK);
   const Eigen::Vector3d c(0.18, 0.28, 0.30);
@@ -108,9 +109,9 @@ TEST(PartnerScript, TorsionLoopAndFigureEight) {
   EXPECT_NEAR(hi.x() - lo.x(), 0.20, 1e-9);
   EXPECT_NEAR(hi.y() - lo.y(), 0.10, 1e-6);
   EXPECT_NEAR(hi.z() - lo.z(), 0.0, 1e-15);
-  ExpectNear(eight.PathPoint(0, 0), c, 1e-15);
-  ExpectNear(eight.PathPoint(0, 4), c, 1e-12);
-  ExpectNear(eight.PathPoint(0, 2), c + Eigen::Vector3d(0.1, 0, 0), 1e-12);
+  EXPECT_THAT(eight.PathPoint(0, 0), IsNear(c, 1e-15));
+  EXPECT_THAT(eight.PathPoint(0, 4), IsNear(c, 1e-12));
+  EXPECT_THAT(eight.PathPoint(0, 2), IsNear(c + Eigen::Vector3d(0.1, 0, 0), 1e-12));
 }
 
 TEST(PartnerScript, EllipseAndTilt) {
@@ -123,15 +124,15 @@ TEST(PartnerScript, EllipseAndTilt) {
   const PartnerScript ps(s, kR, kK);
   const Eigen::Vector3d c(0.18, 0.28, 0.30);
   // the ellipse: 2 x 12 cm wide, 2 x 7 cm tall, starting on the right (phase 0) going up
-  ExpectNear(ps.PathPoint(0, 0), c + Eigen::Vector3d(0.12, 0, 0), 1e-12);
-  ExpectNear(ps.PathPoint(0, 1), c + Eigen::Vector3d(0, 0.07, 0), 1e-12);
+  EXPECT_THAT(ps.PathPoint(0, 0), IsNear(c + Eigen::Vector3d(0.12, 0, 0), 1e-12));
+  EXPECT_THAT(ps.PathPoint(0, 1), IsNear(c + Eigen::Vector3d(0, 0.07, 0), 1e-12));
   // the tilted circle: its top turned toward the partner by 0.5 rad about x
   const double u = ps.Phase(10.0);
   const double a = 2 * kPi * u;
   const Eigen::Vector3d flat(0.1 * std::cos(a), 0.1 * std::sin(a), 0);
-  ExpectNear(ps.PathPoint(1, 10.0),
-             c + Eigen::Vector3d(flat.x(), std::cos(0.5) * flat.y(), std::sin(0.5) * flat.y()),
-             1e-12);
+  EXPECT_THAT(ps.PathPoint(1, 10.0), IsNear(c + Eigen::Vector3d(flat.x(), std::cos(0.5) * flat.y(),
+                                                                std::sin(0.5) * flat.y()),
+                                            1e-12));
   // every point of the tilted circle stays 10 cm from the centre
   for (double t = 10; t < 14; t += 0.1) EXPECT_NEAR((ps.PathPoint(1, t) - c).norm(), 0.1, 1e-12);
 }
@@ -172,14 +173,15 @@ TEST(PartnerScript, LeadPressesPushAlongTheNormalAndMovesWithThePath) {
   for (int i = 0; i <= 1500; ++i) cmd = ps.Step(OnPath(ps, i * kDt, n), kDt);  // past the blend
   const double t = 1500 * kDt;
   const Eigen::Vector3d c = ps.PathPoint(0, t);
-  ExpectNear(cmd.p_WT, c + n * (kR - 4.0 / kK), 1e-12);
-  ExpectNear(cmd.path_point, c, 1e-15);
+  EXPECT_THAT(cmd.p_WT, IsNear(c + n * (kR - 4.0 / kK), 1e-12));
+  EXPECT_THAT(cmd.path_point, IsNear(c, 1e-15));
   EXPECT_EQ(cmd.mode, PartnerMode::kLead);
   EXPECT_EQ(cmd.segment, 0);
   // dc/dt of the circle: 2 pi r / T along the tangent
   const double w = 2 * kPi / 6.0;
-  ExpectNear(cmd.v_WT, Eigen::Vector3d(-0.1 * w * std::sin(w * t), 0.1 * w * std::cos(w * t), 0),
-             1e-8);
+  EXPECT_THAT(
+      cmd.v_WT,
+      IsNear(Eigen::Vector3d(-0.1 * w * std::sin(w * t), 0.1 * w * std::cos(w * t), 0), 1e-8));
 }
 
 TEST(PartnerScript, LeadKeepsTheHandOnTheMiddleOfThePalm) {
@@ -192,7 +194,7 @@ TEST(PartnerScript, LeadKeepsTheHandOnTheMiddleOfThePalm) {
   off = ps.Step(s, kDt);
   // the normal offset is left to the spring; the sideways one is pulled back at half gain,
   // plus the first step of its integral (dt / 2 s)
-  ExpectNear(off.p_WT - on.p_WT, -(0.5 + kDt / 2.0) * slip, 1e-12);
+  EXPECT_THAT(off.p_WT - on.p_WT, IsNear(-(0.5 + kDt / 2.0) * slip, 1e-12));
 }
 
 TEST(PartnerScript, FollowPushesLightlyWhereThePalmGoes) {
@@ -207,9 +209,9 @@ TEST(PartnerScript, FollowPushesLightlyWhereThePalmGoes) {
     const PartnerCommand cmd = ps.Step(sense, kDt);
     EXPECT_EQ(cmd.mode, PartnerMode::kFollow);
     if (i * kDt < 0.5) continue;
-    ASSERT_LE((cmd.p_WT - (sense.palm_W + sense.normal_W * (kR - 3.0 / kK))).norm(), 1e-12) << i;
-    ASSERT_LE((cmd.v_WT - sense.palm_v_W).norm(), 1e-12) << i;
-    ASSERT_LE((cmd.path_point - sense.palm_W).norm(), 0.0) << i;
+    ASSERT_THAT(cmd.p_WT, IsNear(sense.palm_W + sense.normal_W * (kR - 3.0 / kK), 1e-12)) << i;
+    ASSERT_THAT(cmd.v_WT, IsNear(sense.palm_v_W, 1e-12)) << i;
+    ASSERT_THAT(cmd.path_point, IsNear(sense.palm_W, 0.0)) << i;
   }
   // and yields sideways: a hand slid off the palm's centre is left where it is (no pull
   // back, which under sticking friction would drag the palm along), pressed along the normal
@@ -218,13 +220,13 @@ TEST(PartnerScript, FollowPushesLightlyWhereThePalmGoes) {
     const Eigen::Vector3d side = sense.normal_W.cross(Eigen::Vector3d::UnitY()).normalized() * 0.02;
     sense.hand_W += side;
     const PartnerCommand cmd = ps.Step(sense, kDt);
-    ExpectNear(cmd.p_WT, sense.palm_W + side + sense.normal_W * (kR - 3.0 / kK), 1e-12);
+    EXPECT_THAT(cmd.p_WT, IsNear(sense.palm_W + side + sense.normal_W * (kR - 3.0 / kK), 1e-12));
   }
   // a normal given unnormalised counts as its direction
   PartnerSense sense = Wandering(20);
   const PartnerCommand a = ps.Step(sense, kDt);
   sense.normal_W *= 7.0;
-  ExpectNear(ps.Step(sense, kDt).p_WT, a.p_WT, 1e-12);
+  EXPECT_THAT(ps.Step(sense, kDt).p_WT, IsNear(a.p_WT, 1e-12));
 }
 
 TEST(PartnerScript, ShovePutsTheTargetBehindThePalmAtOnce) {
@@ -237,7 +239,7 @@ TEST(PartnerScript, ShovePutsTheTargetBehindThePalmAtOnce) {
   EXPECT_EQ(cmd.mode, PartnerMode::kShove);
   EXPECT_EQ(cmd.segment, 1);
   const Eigen::Vector3d hold = at.palm_W - at.normal_W * (0.50 - kR);
-  ExpectNear(cmd.p_WT, hold, 1e-15);
+  EXPECT_THAT(cmd.p_WT, IsNear(hold, 1e-15));
   // sudden: from pressing 4 N to 0.5 m behind the palm in one step
   EXPECT_NEAR((cmd.p_WT - before.p_WT).norm(), 0.50 - 4.0 / kK, 1e-3);
   // the spring pulls with about k d once the sphere touches the palm
@@ -247,7 +249,7 @@ TEST(PartnerScript, ShovePutsTheTargetBehindThePalmAtOnce) {
     PartnerSense s = Wandering(i * kDt);
     s.palm_W -= Eigen::Vector3d(0, 0, 0.1);
     cmd = ps.Step(s, kDt);
-    ASSERT_LE((cmd.p_WT - hold).norm(), 0.0) << i;
+    ASSERT_THAT(cmd.p_WT, IsNear(hold, 0.0)) << i;
     ASSERT_EQ(cmd.v_WT.norm(), 0.0) << i;
   }
   // then relaxes to following, without a jump
@@ -255,7 +257,7 @@ TEST(PartnerScript, ShovePutsTheTargetBehindThePalmAtOnce) {
   for (; i * kDt < 25; ++i) {
     const PartnerSense s = Wandering(i * kDt);
     cmd = ps.Step(s, kDt);
-    ASSERT_LT((cmd.p_WT - prev.p_WT).norm(), 0.01) << i;  // 0.5 m over 0.2 s
+    ASSERT_THAT(cmd.p_WT, IsNear(prev.p_WT, 0.01)) << i;  // 0.5 m over 0.2 s
     prev = cmd;
     if (i * kDt > 20.5 + 1e-9) {
       // following: on the palm's normal line, pressing with the light push that the stance
@@ -281,9 +283,9 @@ TEST(PartnerScript, AwayRetreatsFromWhereThePalmWas) {
     cmd = ps.Step(s, kDt);
     if (t < 31.0 + 1e-9) continue;  // the 1 s blend
     EXPECT_EQ(cmd.mode, PartnerMode::kAway);
-    ASSERT_LE((cmd.p_WT - (start.palm_W + start.normal_W * (kR + 0.25))).norm(), 1e-15) << i;
+    ASSERT_THAT(cmd.p_WT, IsNear(start.palm_W + start.normal_W * (kR + 0.25), 1e-15)) << i;
     ASSERT_EQ(cmd.v_WT.norm(), 0.0) << i;
-    ASSERT_LE((cmd.path_point - s.palm_W).norm(), 0.0) << i;
+    ASSERT_THAT(cmd.path_point, IsNear(s.palm_W, 0.0)) << i;
   }
 }
 
@@ -294,9 +296,9 @@ void ExpectSmooth(PartnerScript& ps, double seconds, double max_step, double max
   std::vector<PartnerCommand> cmds;
   for (int i = 0; i * kDt < seconds; ++i) cmds.push_back(ps.Step(sense(i * kDt), kDt));
   for (size_t i = 1; i + 1 < cmds.size(); ++i) {
-    ASSERT_LT((cmds[i].p_WT - cmds[i - 1].p_WT).norm(), max_step) << i * kDt << " s";
+    ASSERT_THAT(cmds[i].p_WT, IsNear(cmds[i - 1].p_WT, max_step)) << i * kDt << " s";
     const Eigen::Vector3d fd = (cmds[i + 1].p_WT - cmds[i - 1].p_WT) / (2 * kDt);
-    ASSERT_LT((fd - cmds[i].v_WT).norm(), max_v) << i * kDt << " s";
+    ASSERT_THAT(fd, IsNear(cmds[i].v_WT, max_v)) << i * kDt << " s";
   }
 }
 
@@ -305,7 +307,7 @@ TEST(PartnerScript, LetGoBlendsContinuously) {
   // the first segment blends from the hand's first position
   PartnerScript first = ps;
   const PartnerSense s0 = Wandering(0);
-  ExpectNear(first.Step(s0, kDt).p_WT, s0.hand_W, 1e-15);
+  EXPECT_THAT(first.Step(s0, kDt).p_WT, IsNear(s0.hand_W, 1e-15));
   // v_T leaves out the turning of the palm normal (a sense has no palm rotation): the target
   // sits 2 cm along a normal turning at 0.13 rad/s, 2.5 mm/s
   ExpectSmooth(ps, 70, 2e-3, 5e-3, Wandering);
@@ -342,8 +344,8 @@ TEST(PartnerScript, LeadToLeadSwitchesNeverJump) {
   const double fastest = 2 * kPi * 0.1 * 1.5 / 4.0;  // m/s
   for (int k : {1, 2, 5}) {
     const double at = s.segments[static_cast<size_t>(k)].at;
-    EXPECT_LT((ps.PathPoint(k, at + kDt) - ps.PathPoint(k - 1, at)).norm(), fastest * kDt) << k;
-    EXPECT_LT((ps.PathPoint(k, at) - ps.PathPoint(k - 1, at)).norm(), 1e-15) << k;
+    EXPECT_THAT(ps.PathPoint(k, at + kDt), IsNear(ps.PathPoint(k - 1, at), fastest * kDt)) << k;
+    EXPECT_THAT(ps.PathPoint(k, at), IsNear(ps.PathPoint(k - 1, at), 1e-15)) << k;
   }
   // the hand's target, through changes of path kind too, never jumps and moves at v_T
   ExpectSmooth(ps, 60, 1e-3, 1e-3, [&](double t) { return OnPath(ps, t); });
@@ -359,8 +361,8 @@ TEST(PartnerScript, DriftStartsWithoutAJump) {
     const double drift = (*seg.drift_to - seg.path.center).norm() / seg.drift_seconds;
     for (double t = at - 0.01; t < at + 0.01; t += kDt) {
       const int a = ps.ScenarioPlayed().SegmentAt(t), b = ps.ScenarioPlayed().SegmentAt(t + kDt);
-      EXPECT_LE((ps.PathPoint(b, t + kDt) - ps.PathPoint(a, t)).norm(),
-                (lap + drift) * kDt * (1 + 1e-6))
+      EXPECT_THAT(ps.PathPoint(b, t + kDt),
+                  IsNear(ps.PathPoint(a, t), (lap + drift) * kDt * (1 + 1e-6)))
           << t;
     }
   }
@@ -405,11 +407,11 @@ TEST(PartnerScript, DeterministicAndNeverNaN) {
   const PartnerCommand expect = b.Step(no_clock, kDt);
   no_clock.t = std::nan("");
   const PartnerCommand got = a.Step(no_clock, kDt);
-  ExpectNear(got.p_WT, expect.p_WT, 1e-12);
+  EXPECT_THAT(got.p_WT, IsNear(expect.p_WT, 1e-12));
   // before any valid sense: pressing on the first path point
   PartnerScript fresh(Asset("circle"), kR, kK);
   const PartnerCommand f = fresh.Step(bad, kDt);
-  ExpectNear(f.p_WT, fresh.PathPoint(0, 0) + Eigen::Vector3d(0, 0, kR - 4.0 / kK), 1e-15);
+  EXPECT_THAT(f.p_WT, IsNear(fresh.PathPoint(0, 0) + Eigen::Vector3d(0, 0, kR - 4.0 / kK), 1e-15));
   EXPECT_TRUE(f.v_WT.allFinite());
 }
 
@@ -478,17 +480,17 @@ TEST_F(Recording, ResolvedAgainstTheScenarioAndMoved) {
   const double lap = 3.99 * 2;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i = 0; i < 100; ++i) mean += ps.PathPoint(0, lap * i / 100.0);
-  ExpectNear(mean / 100, c, 2e-3);
+  EXPECT_THAT(mean / 100, IsNear(c, 2e-3));
   EXPECT_NEAR((ps.PathPoint(0, 1.0) - c).norm(), 0.10, 2e-3);
-  ExpectNear(ps.PathPoint(0, 2.0), c + Eigen::Vector3d(0, 0.1, 0), 2e-3);  // a quarter lap
+  EXPECT_THAT(ps.PathPoint(0, 2.0), IsNear(c + Eigen::Vector3d(0, 0.1, 0), 2e-3));  // a quarter lap
   EXPECT_NEAR(ps.Phase(lap), 1.0, 1e-12);
   // looping: the join does not jump
   double worst = 0;
   for (double t = lap - 0.1; t < lap + 0.1; t += kDt)
     worst = std::max(worst, (ps.PathPoint(0, t + kDt) - ps.PathPoint(0, t)).norm());
   EXPECT_LT(worst, 0.5e-3);
-  ExpectNear(ps.PathPoint(0, lap), ps.PathPoint(0, 0), 1e-12);
-  ExpectNear(ps.PathPoint(0, 3 * lap + 1.0), ps.PathPoint(0, 1.0), 1e-9);
+  EXPECT_THAT(ps.PathPoint(0, lap), IsNear(ps.PathPoint(0, 0), 1e-12));
+  EXPECT_THAT(ps.PathPoint(0, 3 * lap + 1.0), IsNear(ps.PathPoint(0, 1.0), 1e-9));
 }
 
 TEST_F(Recording, HeldAtTheEndWithoutLoop) {
@@ -498,9 +500,9 @@ TEST_F(Recording, HeldAtTheEndWithoutLoop) {
   // in its own coordinates, the last sample held
   const double a = 2 * kPi * 3.99 / 4.0;
   const Eigen::Vector3d last(1 + 0.05 * std::cos(a), 1 + 0.05 * std::sin(a), 1);
-  ExpectNear(ps.PathPoint(0, 3.99), last, 1e-9);
-  ExpectNear(ps.PathPoint(0, 50), last, 1e-9);
-  ExpectNear(ps.PathPoint(0, 0), Eigen::Vector3d(1.05, 1, 1), 1e-9);
+  EXPECT_THAT(ps.PathPoint(0, 3.99), IsNear(last, 1e-9));
+  EXPECT_THAT(ps.PathPoint(0, 50), IsNear(last, 1e-9));
+  EXPECT_THAT(ps.PathPoint(0, 0), IsNear(Eigen::Vector3d(1.05, 1, 1), 1e-9));
 }
 
 TEST_F(Recording, FromTheCommandLine) {

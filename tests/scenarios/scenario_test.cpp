@@ -8,11 +8,16 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "eigen_matchers.h"
+
 namespace sticky::scenarios {
 namespace {
+
+using sticky::testing::IsNear;
 
 namespace fs = std::filesystem;
 
@@ -20,10 +25,6 @@ const std::string kDir = std::string(STICKY_SOURCE_DIR) + "/assets/scenarios";
 
 Scenario Asset(const std::string& name) {
   return LoadScenario(ResolveScenario(name, kDir));
-}
-
-void ExpectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol = 1e-12) {
-  EXPECT_LE((a - b).norm(), tol) << a.transpose() << " vs " << b.transpose();
 }
 
 TEST(ScenarioFiles, EveryFileParses) {
@@ -51,13 +52,13 @@ TEST(ScenarioFiles, Circle) {
   EXPECT_EQ(s.seed, 1u);
   EXPECT_EQ(s.push, 4.0);
   EXPECT_EQ(s.recenter_gain, 0.5);
-  ExpectNear(s.stance.face, {0.05, 0.55, 0.80});
-  ExpectNear(s.stance.shoulder, {0.20, 0.42, 0.78});
+  EXPECT_THAT(s.stance.face, IsNear(Eigen::Vector3d(0.05, 0.55, 0.80), 1e-12));
+  EXPECT_THAT(s.stance.shoulder, IsNear(Eigen::Vector3d(0.20, 0.42, 0.78), 1e-12));
   ASSERT_EQ(s.segments.size(), 1u);
   const Segment& seg = s.segments[0];
   EXPECT_EQ(seg.mode, PartnerMode::kLead);
   EXPECT_EQ(seg.path.kind, PathKind::kCircle);
-  ExpectNear(seg.path.center, {0.18, 0.28, 0.30});
+  EXPECT_THAT(seg.path.center, IsNear(Eigen::Vector3d(0.18, 0.28, 0.30), 1e-12));
   EXPECT_EQ(seg.path.radius, 0.10);
   EXPECT_EQ(seg.path.period, 6.0);
   EXPECT_EQ(seg.path.speed, 1.0);
@@ -80,15 +81,15 @@ TEST(ScenarioFiles, PaperSessionDriftsFromWhereTheLastDriftEnded) {
   EXPECT_EQ(s.segments[1].at, 60);
   EXPECT_EQ(s.segments[2].at, 180);
   // the second segment inherits the circle, the third starts where the second's drift ended
-  ExpectNear(s.segments[1].path.center, {0.18, 0.28, 0.30});
-  ExpectNear(*s.segments[1].drift_to, {0.22, 0.34, 0.30});
+  EXPECT_THAT(s.segments[1].path.center, IsNear(Eigen::Vector3d(0.18, 0.28, 0.30), 1e-12));
+  EXPECT_THAT(*s.segments[1].drift_to, IsNear(Eigen::Vector3d(0.22, 0.34, 0.30), 1e-12));
   EXPECT_EQ(s.segments[1].drift_seconds, 120);
-  ExpectNear(s.segments[2].path.center, {0.22, 0.34, 0.30});
-  ExpectNear(*s.segments[2].drift_to, {0.12, 0.30, 0.32});
+  EXPECT_THAT(s.segments[2].path.center, IsNear(Eigen::Vector3d(0.22, 0.34, 0.30), 1e-12));
+  EXPECT_THAT(*s.segments[2].drift_to, IsNear(Eigen::Vector3d(0.12, 0.30, 0.32), 1e-12));
   // the centre halfway through the first drift, and at the end
-  ExpectNear(s.segments[1].CenterAt(120), {0.20, 0.31, 0.30}, 1e-15);
-  ExpectNear(s.segments[1].CenterAt(0), {0.18, 0.28, 0.30});
-  ExpectNear(s.segments[2].CenterAt(1000), {0.12, 0.30, 0.32});
+  EXPECT_THAT(s.segments[1].CenterAt(120), IsNear(Eigen::Vector3d(0.20, 0.31, 0.30), 1e-15));
+  EXPECT_THAT(s.segments[1].CenterAt(0), IsNear(Eigen::Vector3d(0.18, 0.28, 0.30), 1e-12));
+  EXPECT_THAT(s.segments[2].CenterAt(1000), IsNear(Eigen::Vector3d(0.12, 0.30, 0.32), 1e-12));
 }
 
 TEST(ScenarioFiles, LeadThenFollow) {
@@ -124,7 +125,7 @@ TEST(ScenarioFiles, ShoveAndLetGo) {
   EXPECT_EQ(let_go.segments[1].away_distance, 0.25);
   // the last lead repeats the first one's circle
   EXPECT_EQ(let_go.segments[3].path.kind, PathKind::kCircle);
-  ExpectNear(let_go.segments[3].path.center, {0.18, 0.28, 0.30});
+  EXPECT_THAT(let_go.segments[3].path.center, IsNear(Eigen::Vector3d(0.18, 0.28, 0.30), 1e-12));
   EXPECT_EQ(let_go.segments[3].path.radius, 0.10);
   EXPECT_EQ(let_go.SegmentAt(-1), 0);
   EXPECT_EQ(let_go.SegmentAt(29.999), 0);
@@ -140,7 +141,7 @@ TEST(ScenarioFiles, RecordedNeedsACsv) {
   EXPECT_EQ(s.segments[0].path.kind, PathKind::kCsv);
   EXPECT_EQ(s.segments[0].path.csv, "");
   EXPECT_TRUE(s.segments[0].path.recenter);
-  ExpectNear(s.segments[0].path.center, {0.18, 0.28, 0.30});
+  EXPECT_THAT(s.segments[0].path.center, IsNear(Eigen::Vector3d(0.18, 0.28, 0.30), 1e-12));
   EXPECT_TRUE(s.NeedsCsv());
 }
 
@@ -223,13 +224,13 @@ TEST(Scenario, LeadPathCarriesOverAndCanChange) {
   EXPECT_EQ(a.radius, 0.05);
   EXPECT_EQ(a.period, 4);
   EXPECT_EQ(a.speed, 2);
-  ExpectNear(a.center, {0.23, 0.28, 0.30}, 1e-15);
+  EXPECT_THAT(a.center, IsNear(Eigen::Vector3d(0.23, 0.28, 0.30), 1e-15));
   EXPECT_FALSE(s.segments[2].drift_to);  // a drift belongs to its segment
   const PathSpec& b = s.segments[3].path;
   EXPECT_EQ(b.kind, PathKind::kTorsionLoop);
   EXPECT_EQ(b.speed, 2);
   EXPECT_EQ(b.direction, -1);
-  ExpectNear(b.center, {0, 0.3, 0.3});
+  EXPECT_THAT(b.center, IsNear(Eigen::Vector3d(0, 0.3, 0.3), 1e-12));
   EXPECT_EQ(s.PushOf(1), 2.0);
   EXPECT_EQ(s.PushOf(2), 4.0);
 }

@@ -11,10 +11,15 @@
 #include <utility>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "eigen_matchers.h"
 
 namespace sticky::scene {
 namespace {
+
+using sticky::testing::IsNear;
 
 const std::string kAssets = std::string(STICKY_SOURCE_DIR) + "/assets";
 
@@ -137,7 +142,7 @@ TEST_F(BuilderTest, OneSolidPerRobotShapePosedByTheWorldsFrames) {
   for (size_t i = 0; i < f.solids.size(); ++i) {
     const LinkShape& ls = builder_.Shapes()[i];
     const Eigen::Isometry3d X_WS = X_WL[static_cast<size_t>(ls.link)] * ls.X_LS;
-    EXPECT_TRUE(f.solids[i].X_WS.isApprox(X_WS, 1e-12)) << i;
+    EXPECT_THAT(f.solids[i].X_WS, IsNear(X_WS, 1e-12)) << i;
     EXPECT_EQ(f.solids[i].shape, ls.shape);
   }
   // the palm centre is a frame without shapes: its solid is the palm's box, half its
@@ -148,18 +153,18 @@ TEST_F(BuilderTest, OneSolidPerRobotShapePosedByTheWorldsFrames) {
   ASSERT_NE(it, builder_.Shapes().end());
   const Solid& box = f.solids[static_cast<size_t>(it - builder_.Shapes().begin())];
   EXPECT_EQ(box.shape, Primitive::kBox);
-  EXPECT_TRUE(box.scale.isApprox(Eigen::Vector3d(0.08, 0.10, 0.025)));
+  EXPECT_THAT(box.scale, IsNear(Eigen::Vector3d(0.08, 0.10, 0.025), 1e-13));
   const Eigen::Isometry3d& X_WC = X_WL[static_cast<size_t>(center)];
   EXPECT_NEAR((box.X_WS.translation() - X_WC.translation()).norm(), 0.0125, 1e-9);
   // the frame's palm centre is the controller's, one step old at most
-  EXPECT_LT((f.hand_W - X_WC.translation()).norm(), 0.002);
+  EXPECT_THAT(f.hand_W, IsNear(X_WC.translation(), 0.002));
   EXPECT_EQ(f.t, session_->Time());
   // a URDF cylinder (the upper arm, along the link's -y) keeps its radius and length
   const int upper = model_->LinkIndex("l_upper_arm");
   for (size_t i = 0; i < f.solids.size(); ++i)
     if (builder_.Shapes()[i].link == upper) {
       EXPECT_EQ(f.solids[i].shape, Primitive::kCylinder);
-      EXPECT_TRUE(f.solids[i].scale.isApprox(Eigen::Vector3d(0.09, 0.09, 0.30)));
+      EXPECT_THAT(f.solids[i].scale, IsNear(Eigen::Vector3d(0.09, 0.09, 0.30), 1e-13));
     }
 }
 
@@ -173,16 +178,16 @@ TEST_F(BuilderTest, ThePartnersHandAndArm) {
   ASSERT_EQ(f.solids.size(), 5u);
   const Solid& hand = f.solids[0];
   EXPECT_EQ(hand.shape, Primitive::kSphere);
-  EXPECT_TRUE(hand.X_WS.translation().isApprox(session_->Hand().Position(), 1e-12));
+  EXPECT_THAT(hand.X_WS.translation(), IsNear(session_->Hand().Position(), 1e-13));
   EXPECT_NEAR(hand.scale.x(), 2.0 * session_->Hand().Params().radius, 1e-12);
   EXPECT_TRUE(f.has_partner);
   EXPECT_EQ(f.partner_W, session_->Hand().Position());
   // the arm from the scenario's shoulder to the hand, bent at an elbow below the line
   const scenarios::Stance& stance = session_->Config().scenario.stance;
   const Solid &upper = f.solids[3], &fore = f.solids[4];
-  EXPECT_LT((End(upper, -1) - stance.shoulder).norm(), 1e-9);
-  EXPECT_LT((End(fore, +1) - session_->Hand().Position()).norm(), 1e-9);
-  EXPECT_LT((End(upper, +1) - End(fore, -1)).norm(), 1e-9);
+  EXPECT_THAT(End(upper, -1), IsNear(stance.shoulder, 1e-9));
+  EXPECT_THAT(End(fore, +1), IsNear(session_->Hand().Position(), 1e-9));
+  EXPECT_THAT(End(upper, +1), IsNear(End(fore, -1), 1e-9));
   EXPECT_NEAR(upper.scale.z(), builder_.Sizes().upper_arm, 1e-9);
   EXPECT_NEAR(fore.scale.z(), builder_.Sizes().forearm, 1e-9);
   EXPECT_LT(End(upper, +1).y(), 0.5 * (stance.shoulder.y() + session_->Hand().Position().y()));
@@ -227,14 +232,14 @@ TEST_F(BuilderTest, TheForceArrowIsForceTimesScaleAlongTheNormal) {
   EXPECT_EQ(f.force_n, c.normal_force);
   EXPECT_EQ(f.contact_W, c.point_W);
   ASSERT_EQ(f.solids.size(), 3u);  // the marker, the shaft, the head
-  EXPECT_TRUE(f.solids[0].X_WS.translation().isApprox(c.point_W));
+  EXPECT_THAT(f.solids[0].X_WS.translation(), IsNear(c.point_W, 1e-13));
   const Solid &shaft = f.solids[1], &head = f.solids[2];
   EXPECT_EQ(shaft.shape, Primitive::kCylinder);
   EXPECT_EQ(head.shape, Primitive::kCone);
-  EXPECT_LT((End(shaft, -1) - c.point_W).norm(), 1e-9);
+  EXPECT_THAT(End(shaft, -1), IsNear(c.point_W, 1e-9));
   const Eigen::Vector3d tip = End(head, +1);
   EXPECT_NEAR((tip - c.point_W).norm(), c.normal_force * o.force_scale, 1e-9);
-  EXPECT_LT(((tip - c.point_W).normalized() - c.normal_W.normalized()).norm(), 1e-9);
+  EXPECT_THAT((tip - c.point_W).normalized(), IsNear(c.normal_W.normalized(), 1e-9));
   std::printf("t %.2f s: force %.2f N, arrow %.3f m\n", session_->Time(), c.normal_force,
               (tip - c.point_W).norm());
 }
@@ -254,8 +259,8 @@ TEST_F(BuilderTest, TheCloudIsTheLearnersMemory) {
   for (size_t i = 0; i < m.Size(); ++i) {
     const learning::StoredPrototype sp = m.Get(m.HeapArray()[i]);
     const CloudPoint& c = f.prototypes.points[i];
-    EXPECT_LT((c.p.cast<double>() - sp.proto.p).norm(), 1e-6);
-    EXPECT_LT((c.v.cast<double>() - sp.proto.v).norm(), 1e-6);
+    EXPECT_THAT(c.p.cast<double>(), IsNear(sp.proto.p, 1e-6));
+    EXPECT_THAT(c.v.cast<double>(), IsNear(sp.proto.v, 1e-6));
     EXPECT_EQ(c.rgba, PackRgba(BlendColour(sp.blends)));
     by_blends.emplace_back(sp.blends, Luminance(c.rgba));
     most = std::max(most, sp.blends);
@@ -296,7 +301,7 @@ TEST_F(BuilderTest, KnotsSuggestionGazeWorkspaceAndGrid) {
   ASSERT_EQ(f.solids.size(), knots + 1);
   ASSERT_EQ(f.lines.size(), 1u);
   EXPECT_EQ(f.lines[0].points.size(), knots);
-  EXPECT_TRUE(f.solids.back().X_WS.translation().isApprox(c.Status().suggested));
+  EXPECT_THAT(f.solids.back().X_WS.translation(), IsNear(c.Status().suggested, 1e-13));
   EXPECT_EQ(f.solids.back().colour, builder_.Colours().suggested);
   EXPECT_NE(f.solids.front().colour, f.solids.back().colour);
 
@@ -310,9 +315,9 @@ TEST_F(BuilderTest, KnotsSuggestionGazeWorkspaceAndGrid) {
     EXPECT_TRUE(ray.on_top);
     ASSERT_EQ(ray.points.size(), 2u);
     const int eye = model_->LinkIndex(k == 0 ? "l_eye" : "r_eye");
-    EXPECT_LT((ray.points[0].cast<double>() - X_WL[static_cast<size_t>(eye)].translation()).norm(),
-              1e-6);
-    EXPECT_LT((ray.points[1].cast<double>() - c.Status().gaze_point).norm(), 1e-6);
+    EXPECT_THAT(ray.points[0].cast<double>(),
+                IsNear(X_WL[static_cast<size_t>(eye)].translation(), 1e-6));
+    EXPECT_THAT(ray.points[1].cast<double>(), IsNear(c.Status().gaze_point, 1e-6));
   }
 
   o = Nothing();

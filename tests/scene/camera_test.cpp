@@ -5,10 +5,15 @@
 #include <cmath>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "eigen_matchers.h"
 
 namespace sticky::scene {
 namespace {
+
+using sticky::testing::IsNear;
 
 constexpr double kHalfPi = 1.57079632679489661923;
 constexpr int kW = 800, kH = 600;
@@ -146,13 +151,13 @@ TEST(Camera, ViewIsARigidTransform) {
   for (const Camera& c : AllPresets()) {
     const Eigen::Matrix4d V = c.View().cast<double>();
     const Eigen::Matrix3d R = V.topLeftCorner<3, 3>();
-    EXPECT_LT((R * R.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-5);
+    EXPECT_THAT(R * R.transpose(), IsNear(Eigen::Matrix3d::Identity(), 1e-5));
     EXPECT_NEAR(R.determinant(), 1.0, 1e-5);
     EXPECT_EQ(V.row(3), Eigen::RowVector4d(0, 0, 0, 1));
     // the eye at the origin, the target straight ahead (-z) at the distance
     EXPECT_LT((V * c.Eye().homogeneous()).head<3>().norm(), 1e-5);
     const Eigen::Vector3d t = (V * c.target.homogeneous()).head<3>();
-    EXPECT_LT((t - Eigen::Vector3d(0, 0, -c.distance)).norm(), 1e-5);
+    EXPECT_THAT(t, IsNear(Eigen::Vector3d(0, 0, -c.distance), 1e-5));
   }
 }
 

@@ -10,10 +10,12 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "postures.h"
 
+#include "eigen_matchers.h"
 #include "sticky/robot/kinematics.h"
 #include "sticky/sim/contact.h"
 #include "sticky/sim/world.h"
@@ -25,6 +27,8 @@ using robot::Kinematics;
 using robot::LinkFrames;
 using robot::RobotModel;
 namespace {
+
+using sticky::testing::IsNear;
 
 const std::string kHumanoid = sticky::testing::HumanoidUrdf();
 
@@ -201,8 +205,8 @@ TEST_F(PartnerTest, NoContactReadsZero) {
     hold.Apply(world);
     world.Step();
   }
-  EXPECT_NEAR((hand.Position() - (p1 + world.Params().dt * 100 * v1)).norm(), 0.0, 1e-12);
-  EXPECT_NEAR((hand.Velocity() - v1).norm(), 0.0, 1e-15);
+  EXPECT_THAT(hand.Position(), IsNear(p1 + world.Params().dt * 100 * v1, 1e-12));
+  EXPECT_THAT(hand.Velocity(), IsNear(v1, 1e-15));
 }
 
 TEST_F(PartnerTest, ObliquePushSlidesOffAndContactEnds) {
@@ -258,7 +262,7 @@ TEST_F(PartnerTest, ObliquePushSlidesOffAndContactEnds) {
   EXPECT_LT(last, 1000);  // and then gone for good
   EXPECT_LT(balance, 1e-8);
   // off the palm it settles at the target (nothing else touches it)
-  EXPECT_LT((hand.Position() - hand.Target()).norm(), 1e-3);
+  EXPECT_THAT(hand.Position(), IsNear(hand.Target(), 1e-3));
 }
 
 struct Tracking {
