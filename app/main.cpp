@@ -6,15 +6,15 @@
 
 #include "sticky/app/cli_common.h"
 #include "sticky/app/demo_command.h"
-#include "sticky/gui/gui_command.h"
 #include "sticky/app/learn_command.h"
 #include "sticky/app/play_command.h"
 #include "sticky/app/render_command.h"
-#include "sticky/core/error.h"
-#include "sticky/io/files.h"
-#include "sticky/io/outputs.h"
 #include "sticky/app/sweep_command.h"
 #include "sticky/app/trajectory_command.h"
+#include "sticky/core/error.h"
+#include "sticky/gui/gui_command.h"
+#include "sticky/io/files.h"
+#include "sticky/io/outputs.h"
 
 namespace {
 

@@ -12,6 +12,7 @@
 
 #include "sticky/app/cli_common.h"
 #include "sticky/app/game_setup.h"
+#include "sticky/app/sweep_charts.h"
 #include "sticky/core/error.h"
 #include "sticky/io/files.h"
 #include "sticky/io/outputs.h"
@@ -22,7 +23,6 @@
 #include "sticky/sweep/report.h"
 #include "sticky/sweep/runner.h"
 #include "sticky/sweep/slurm.h"
-#include "sticky/app/sweep_charts.h"
 
 namespace sticky::app {
 namespace {

@@ -7,10 +7,10 @@
 
 #include <string>
 
+#include "sticky/game/session.h"
 #include "sticky/gui/history.h"
 #include "sticky/gui/panels.h"
 #include "sticky/gui/recorder.h"
-#include "sticky/game/session.h"
 
 namespace sticky::gui {
 

@@ -8,10 +8,10 @@
 
 #include <imgui.h>
 
+#include "sticky/game/session.h"
 #include "sticky/gui/demo.h"
 #include "sticky/gui/input.h"
 #include "sticky/gui/sim_clock.h"
-#include "sticky/game/session.h"
 #include "sticky/scene/scene.h"
 
 namespace sticky::gui {

@@ -7,9 +7,9 @@
 #include <map>
 #include <string>
 
-#include "sticky/gui/panels.h"
 #include "sticky/control/params.h"
 #include "sticky/game/session.h"
+#include "sticky/gui/panels.h"
 #include "sticky/learning/params.h"
 
 namespace sticky::gui {
