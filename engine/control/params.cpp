@@ -3,16 +3,7 @@
 #include <cmath>
 
 namespace sticky::control {
-namespace {
-
-using Field = core::ParamField<ControlParams>;
-namespace pf = core::param_table;
-
-const std::vector<Field>& Fields() {
-  return ControlFields();
-}
-
-}  // namespace
+namespace pt = core::param_table;
 
 Eigen::Vector3d ControlParams::Forward() const {
   return {std::sin(palm_yaw) * std::cos(palm_pitch), std::sin(palm_pitch),
@@ -20,19 +11,15 @@ Eigen::Vector3d ControlParams::Forward() const {
 }
 
 void ControlParams::Set(std::string_view name, std::string_view value) {
-  const Field* f = pf::Find(Fields(), name);
-  if (!f) throw ParamError("unknown parameter '" + std::string(name) + "'");
-  pf::Set(*f, *this, value);
+  pt::Set(pt::Named(ControlFields(), name), *this, value);
 }
 
 std::string ControlParams::Get(std::string_view name) const {
-  const Field* f = pf::Find(Fields(), name);
-  if (!f) throw ParamError("unknown parameter '" + std::string(name) + "'");
-  return pf::Get(*f, *this);
+  return pt::Get(pt::Named(ControlFields(), name), *this);
 }
 
 void ControlParams::Validate() const {
-  pf::Validate(Fields(), *this);
+  pt::Validate(ControlFields(), *this);
   if (press_min > press_max)
     throw ParamError("parameter press_min = " + Get("press_min") +
                      " must not exceed press_max = " + Get("press_max"));
@@ -42,16 +29,12 @@ void ControlParams::Validate() const {
 }
 
 const std::vector<ParamInfo>& ControlParamTable() {
-  static const std::vector<ParamInfo> table = [] {
-    std::vector<ParamInfo> t;
-    pf::AppendInfo(Fields(), &t);
-    return t;
-  }();
+  static const std::vector<ParamInfo> table = pt::Info(ControlFields());
   return table;
 }
 
 bool IsControlParam(std::string_view name) {
-  return pf::Find(Fields(), name) != nullptr;
+  return pt::Find(ControlFields(), name) != nullptr;
 }
 
 }  // namespace sticky::control

@@ -9,15 +9,7 @@
 #include "sticky/io/files.h"
 
 namespace sticky::learning {
-namespace {
-
 namespace pt = core::param_table;
-
-const core::ParamField<LearnerParams>* Find(std::string_view name) {
-  return pt::Find(LearnerFields(), name);
-}
-
-}  // namespace
 
 void LearnerParams::ApplyVariant(Variant v) {
   variant = v;
@@ -44,16 +36,12 @@ void LearnerParams::Set(std::string_view name, std::string_view value) {
     }
     return;
   }
-  const auto* e = Find(name);
-  if (!e) throw ParamError("unknown parameter '" + std::string(name) + "'");
-  pt::Set(*e, *this, value);
+  pt::Set(pt::Named(LearnerFields(), name), *this, value);
 }
 
 std::string LearnerParams::Get(std::string_view name) const {
   if (name == "variant") return variant == Variant::kPaper ? "paper" : "improved";
-  const auto* e = Find(name);
-  if (!e) throw ParamError("unknown parameter '" + std::string(name) + "'");
-  return pt::Get(*e, *this);
+  return pt::Get(pt::Named(LearnerFields(), name), *this);
 }
 
 void LearnerParams::Validate() const {
@@ -70,10 +58,9 @@ void LearnerParams::Validate() const {
 
 const std::vector<ParamInfo>& ParamTable() {
   static const std::vector<ParamInfo> table = [] {
-    std::vector<ParamInfo> t;
-    t.push_back({"variant", "enum", "", "paper or improved",
-                 "preset of all improvement options (applied first)"});
-    pt::AppendInfo(LearnerFields(), &t);
+    std::vector<ParamInfo> t = pt::Info(LearnerFields());
+    t.insert(t.begin(), {"variant", "enum", "", "paper or improved",
+                         "preset of all improvement options (applied first)"});
     return t;
   }();
   return table;

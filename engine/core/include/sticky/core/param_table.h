@@ -68,6 +68,13 @@ const ParamField<P>* Find(const std::vector<ParamField<P>>& fields, std::string_
   return nullptr;
 }
 
+/// The row named `name`; ParamError "unknown parameter 'name'" when there is none.
+template <class P>
+const ParamField<P>& Named(const std::vector<ParamField<P>>& fields, std::string_view name) {
+  if (const ParamField<P>* e = Find(fields, name)) return *e;
+  throw ParamError("unknown parameter '" + std::string(name) + "'");
+}
+
 template <class P>
 void CheckRange(const ParamField<P>& e, double v) {
   const bool ok = std::isfinite(v) && (e.lo_open ? v > e.lo : v >= e.lo) && v <= e.hi;
@@ -125,10 +132,12 @@ void Validate(const std::vector<ParamField<P>>& fields, const P& p) {
   }
 }
 
-/// The rows as text, appended to `out`.
+/// The rows as text, in their order.
 template <class P>
-void AppendInfo(const std::vector<ParamField<P>>& fields, std::vector<ParamInfo>* out) {
-  for (const auto& e : fields) out->push_back({e.name, e.Kind(), e.unit, RangeText(e), e.doc});
+std::vector<ParamInfo> Info(const std::vector<ParamField<P>>& fields) {
+  std::vector<ParamInfo> out;
+  for (const auto& e : fields) out.push_back({e.name, e.Kind(), e.unit, RangeText(e), e.doc});
+  return out;
 }
 
 }  // namespace param_table
