@@ -45,6 +45,13 @@ void ExpectListedWithDefaults(const std::string& out, const std::set<std::string
     for (const auto& line : SplitLines(out))
       if (std::regex_search(line, std::regex("^\\s+" + p.name + "\\s"))) {
         EXPECT_NE(line.find("default " + defaults.Get(p.name)), std::string::npos) << line;
+        // a field with a unit shows it after its range and its default
+        if (!p.unit.empty()) {
+          EXPECT_NE(line.find(p.range + " " + p.unit + ", default " + defaults.Get(p.name) + " " +
+                              p.unit),
+                    std::string::npos)
+              << line;
+        }
       }
   }
 }
