@@ -69,14 +69,10 @@ std::string ControlParamHelp() {
       control::ControlParamTable());
 }
 
-void CheckOutputs(const io::OutputPlan& plan) {
-  plan.Check();
-}
-
 void CheckOutputFile(const std::string& path, const std::string& option) {
   io::OutputPlan plan;
   plan.Add(path, option);
-  CheckOutputs(plan);
+  plan.Check();
 }
 
 CLI::Validator FiniteRange(double lo, double hi) {

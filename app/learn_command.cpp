@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -25,7 +24,7 @@ void CheckLearnOutputs(const LearnOptions& opt) {
   if (!opt.predictions.empty()) plan.Add(opt.predictions, "--predictions");
   if (!opt.generated.empty()) plan.Add(opt.generated, "--generated");
   if (!opt.save_memory.empty()) plan.Add(opt.save_memory, "--save-memory");
-  CheckOutputs(plan);
+  plan.Check();
 }
 
 // the learner: a saved one, or fresh, with the parameters given

@@ -58,7 +58,7 @@ void CheckPlayOutputs(const PlayOptions& opt, const std::string& log_path,
   if (!opt.save_memory.empty()) plan.Add(opt.save_memory, "--save-memory");
   if (opt.frames > 0) plan.Add(opt.out + "/frames", "--frames", Kind::kReplaced);
   if (!opt.video.empty()) plan.Add(opt.video, "--video");
-  CheckOutputs(plan);
+  plan.Check();
 }
 
 // the pictures, if asked for, and when to take them

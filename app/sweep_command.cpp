@@ -262,7 +262,7 @@ int RunSweep(const SweepOptions& opt) {
   {
     io::OutputPlan plan;
     plan.Add(dir, "--out", io::OutputPlan::Kind::kFolder);
-    CheckOutputs(plan);
+    plan.Check();
   }
   std::error_code ec;
   fs::create_directories(dir, ec);

@@ -172,6 +172,11 @@ void AddUserMarks(const game::Session& session, const HandGrab& grab, scene::Sce
   frame->lines.push_back(square);
 }
 
+// why the settings cannot be kept, said once on stderr
+void SettingsNotKept(const std::string& why) {
+  std::cerr << "sticky-hands: " << why << ": the window's layout and settings are not kept\n";
+}
+
 // the ini the options ask for (its folder created), read into ImGui and *s; none, for no
 // persistence (one line on stderr when the folder cannot be had). s outlives the context.
 std::optional<IniFile> OpenSettings(const GuiOptions& opt, AppSettings* s) {
@@ -183,13 +188,15 @@ std::optional<IniFile> OpenSettings(const GuiOptions& opt, AppSettings* s) {
     if (opt.smoke_frames > 0 || opt.seconds > 0) return std::nullopt;
     dir = ConfigDirFor(std::getenv("XDG_CONFIG_HOME"), std::getenv("HOME"));
   }
+  if (dir.empty()) {
+    SettingsNotKept("no HOME");
+    return std::nullopt;
+  }
   IniFile ini((std::filesystem::path(dir) / "imgui.ini").string());
   try {
-    if (dir.empty()) throw io::OutputError("no HOME");
     ini.PrepareFolder();
   } catch (const io::OutputError& e) {
-    std::cerr << "sticky-hands: " << e.what()
-              << ": the window's layout and settings are not kept\n";
+    SettingsNotKept(e.what());
     return std::nullopt;
   }
   if (const auto text = ini.Read()) ImGui::LoadIniSettingsFromMemory(text->data(), text->size());
@@ -205,8 +212,7 @@ void SaveSettings(std::optional<IniFile>& ini) {
   try {
     ini->Write(std::string_view(text, size));
   } catch (const io::OutputError& e) {
-    std::cerr << "sticky-hands: " << e.what()
-              << ": the window's layout and settings are not kept\n";
+    SettingsNotKept(e.what());
     ini.reset();
   }
 }
@@ -331,7 +337,7 @@ GuiApp::Prepared GuiApp::Prepare(const GuiOptions& opt) {
   io::OutputPlan outputs;
   if (!opt.screenshot.empty()) outputs.Add(opt.screenshot, "--screenshot");
   if (!opt.log.empty()) outputs.Add(opt.log, "--log");
-  app::CheckOutputs(outputs);
+  outputs.Check();
   return p;
 }
 

@@ -29,9 +29,8 @@ learning::LearnerParams AssembleParams(learning::LearnerParams base, const std::
 /// --set arguments split into (NAME, VALUE); throws UsageError for one without NAME=.
 std::vector<std::pair<std::string, std::string>> SplitSets(const std::vector<std::string>& sets);
 
-/// The outputs of a command, checked before any work (io::OutputPlan::Check: io::InputError).
-void CheckOutputs(const io::OutputPlan& plan);
-/// One output file so checked; `option` names it in the message ("--screenshot").
+/// One output file checked before any work (io::OutputPlan::Check: io::InputError);
+/// `option` names it in the message ("--screenshot").
 void CheckOutputFile(const std::string& path, const std::string& option);
 
 /// A number within [lo, hi]: CLI::Range lets "nan" through (every comparison with NaN is

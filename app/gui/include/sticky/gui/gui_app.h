@@ -38,7 +38,7 @@ struct GuiOptions {
 };
 
 /// Opens the window and runs until it is closed (or the smoke frames are done); returns the
-/// exit code. Throws app::UsageError for bad input and for no display (a message saying how
+/// exit code. Throws a core::Error for bad input and for no display (a message saying how
 /// to run headless).
 int RunGui(const GuiOptions& opt);
 
